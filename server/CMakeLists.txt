@@ -1,0 +1,13 @@
+# dockpilot_io: the edge. JSON codecs, loading and validating input, shared by the CLI and the
+# daemon. Depends on core/, never the reverse.
+file(GLOB_RECURSE DOCKPILOT_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+if(DOCKPILOT_IO_SOURCES)
+  add_library(dockpilot_io STATIC ${DOCKPILOT_IO_SOURCES})
+  target_compile_options(dockpilot_io PRIVATE ${DOCKPILOT_WARNINGS})
+  set(_scope PUBLIC)
+else()
+  add_library(dockpilot_io INTERFACE)
+  set(_scope INTERFACE)
+endif()
+target_include_directories(dockpilot_io ${_scope} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dockpilot_io ${_scope} dockpilot_core nlohmann_json::nlohmann_json)

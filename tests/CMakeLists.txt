@@ -1,0 +1,20 @@
+# Tests mirror the source tree: tests/core/<family>/<Type>Test.cpp tests core/<family>/<Type>.
+include(GoogleTest)
+file(GLOB_RECURSE DOCKPILOT_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*Test.cpp)
+add_executable(core_tests ${DOCKPILOT_CORE_TESTS})
+target_link_libraries(core_tests PRIVATE dockpilot_core GTest::gtest GTest::gtest_main)
+target_compile_options(core_tests PRIVATE ${DOCKPILOT_WARNINGS})
+target_compile_definitions(core_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+file(GLOB_RECURSE DOCKPILOT_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*Test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cli/*Test.cpp)
+if(DOCKPILOT_IO_TESTS)
+  add_executable(io_tests ${DOCKPILOT_IO_TESTS})
+  target_link_libraries(io_tests PRIVATE dockpilot_io GTest::gtest GTest::gtest_main)
+  target_compile_options(io_tests PRIVATE ${DOCKPILOT_WARNINGS})
+  target_compile_definitions(io_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             DOCKPILOT_CLI="$<TARGET_FILE:dockpilot>")
+  add_dependencies(io_tests dockpilot)
+  gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

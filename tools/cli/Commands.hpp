@@ -1,0 +1,20 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dockpilot::cli {
+
+/// One subcommand: returns the process exit code. Errors go to stderr and must name the field.
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>& args);
+};
+
+/// All subcommands, defined in Commands.cpp. Add a line there when adding a subcommand.
+const std::vector<Command>& commands();
+
+// Subcommand entry points (one source file each) are declared here.
+
+}  // namespace dockpilot::cli

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Fresh-machine test command: installs dependencies, builds everything, runs every test.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$ROOT/tools/bootstrap.sh"
+"$ROOT/tools/build.sh"
+cd "${BUILD_DIR:-$ROOT/build}"
+ctest --output-on-failure -j"$(nproc)" --timeout 1200
