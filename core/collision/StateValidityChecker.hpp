@@ -15,7 +15,7 @@ class StateValidityChecker {
   virtual bool is_valid(const TruckAxleState& s) const = 0;
 
   /// As is_valid, and also free of every moving object at its predicted pose at time t [s].
-  virtual bool is_valid_at(const TruckAxleState& s, double t) const { return is_valid(s); }
+  virtual bool is_valid_at(const TruckAxleState& s, double /*t*/) const { return is_valid(s); }
 
   /// Swept check of the motion from a (time ta) to b (time tb): valid only if the whole
   /// motion is, so that a long step cannot jump over a thin obstacle.
