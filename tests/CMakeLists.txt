@@ -10,8 +10,10 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 file(GLOB_RECURSE DOCKPILOT_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*Test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cli/*Test.cpp)
 if(DOCKPILOT_IO_TESTS)
+  # expat: a real XML parser to check that the SVG output is well-formed.
+  find_package(EXPAT REQUIRED)
   add_executable(io_tests ${DOCKPILOT_IO_TESTS})
-  target_link_libraries(io_tests PRIVATE dockpilot_io GTest::gtest GTest::gtest_main)
+  target_link_libraries(io_tests PRIVATE dockpilot_io GTest::gtest GTest::gtest_main EXPAT::EXPAT)
   target_compile_options(io_tests PRIVATE ${DOCKPILOT_WARNINGS})
   target_compile_definitions(io_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              DOCKPILOT_CLI="$<TARGET_FILE:dockpilot>")

@@ -10,6 +10,7 @@ PACKAGES=(
   libspdlog-dev libsqlite3-dev libsqlitecpp-dev libvalijson-dev
   libboost-dev libboost-system-dev libboost-program-options-dev
   libompl-dev
+  libexpat1-dev
 )
 
 missing=()
