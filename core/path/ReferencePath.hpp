@@ -73,7 +73,14 @@ ReferencePath straight(double x0, double y0, double heading, double length, doub
 ReferencePath arc(double x0, double y0, double heading, double radius, double length,
                   double ds = 0.05);
 /// Figure eight: two circles of radius r touching at the origin, one full lap.
+/// Starts at the origin heading +x, a CCW lap round the upper circle (centre (0, r)), then a CW
+/// lap round the lower one (centre (0, -r)); length 4 pi r. The curvature switches from +1/r to
+/// -1/r at s = 2 pi r, where the path passes through its own start point again.
 ReferencePath figure_eight(double radius, double ds = 0.05);
+/// S shape: `lead_in` of straight line from the origin along +x, a left arc of `radius` and
+/// `arc_length`, the same arc to the right, then `lead_out` of straight line.
+ReferencePath s_shape(double lead_in, double radius, double arc_length, double lead_out,
+                      double ds = 0.05);
 }  // namespace paths
 
 }  // namespace dockpilot
