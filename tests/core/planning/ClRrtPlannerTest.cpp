@@ -1,0 +1,239 @@
+#include "planning/ClRrtPlanner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "PlanningTestScenes.hpp"
+#include "model/KinematicModel.hpp"
+
+namespace dockpilot {
+namespace {
+
+using testing_scenes::aligned;
+using testing_scenes::BoxChecker;
+using testing_scenes::DockScene;
+
+ClRrtProblem dock_problem(const DockScene& sc, const TrailerAxleState& start) {
+  ClRrtProblem p;
+  p.start = start;
+  p.slot = sc.slot;
+  p.workspace = sc.ws;
+  return p;
+}
+
+// Every pose collision-free, steering and its rate within the limits, hitch within the bound,
+// each step reproduced by the model (3.1) driven in the plan's direction, the last pose exactly
+// in the slot and the first within the goal tolerance of the start.
+void expect_plan_invariants(const ClRrtResult& r, const ClRrtPlanner& planner,
+                            const StateValidityChecker& checker, const ClRrtProblem& pb) {
+  ASSERT_TRUE(r.solved());
+  ASSERT_FALSE(r.maneuvers.empty());
+  const VehicleParams& vp = planner.vehicle();
+  const BranchSimulatorParams& sp = planner.params().simulation;
+  const KinematicModel model(vp);
+  for (std::size_t m = 0; m < r.maneuvers.size(); ++m) {
+    const ClRrtManeuver& man = r.maneuvers[m];
+    if (m > 0) {
+      EXPECT_NE(man.direction, r.maneuvers[m - 1].direction);
+      const TruckAxleState& a = r.maneuvers[m - 1].states.back();
+      const TruckAxleState& b = man.states.front();
+      EXPECT_NEAR(a.x, b.x, 1e-9);
+      EXPECT_NEAR(a.y, b.y, 1e-9);
+    }
+    ASSERT_EQ(man.states.size(), man.steering.size());
+    ASSERT_GE(man.states.size(), 2u);
+    // The plan's maneuver was grown in the opposite direction; its step is that direction's.
+    const bool plan_fwd = man.direction == Direction::Forward;
+    const double dt = plan_fwd ? sp.dt_reverse : sp.dt_forward;
+    const double v = plan_fwd ? -sp.speed_reverse : -sp.speed_forward;
+    for (std::size_t i = 0; i < man.states.size(); ++i) {
+      const TruckAxleState& s = man.states[i];
+      EXPECT_TRUE(checker.is_valid(s)) << "maneuver " << m << " pose " << i;
+      EXPECT_LE(std::abs(man.steering[i]), vp.alpha_max + 1e-12);
+      EXPECT_LE(std::abs(hitch_angle(s.beta, s.delta)), vp.gamma_max + 1e-12);
+      if (i == 0) continue;
+      EXPECT_LE(std::abs(man.steering[i] - man.steering[i - 1]), vp.alpha_rate_max * dt + 1e-9);
+      const TruckAxleState p = model.step(man.states[i - 1], v, man.steering[i], dt, 2);
+      EXPECT_NEAR(p.x, s.x, 1e-6);
+      EXPECT_NEAR(p.y, s.y, 1e-6);
+      EXPECT_NEAR(p.beta, s.beta, 1e-6);
+      EXPECT_NEAR(p.delta, s.delta, 1e-5);
+    }
+  }
+  const TrailerAxleState end = to_trailer_axle(r.maneuvers.back().states.back(), vp);
+  EXPECT_NEAR(end.x, pb.slot.x, 1e-9);
+  EXPECT_NEAR(end.y, pb.slot.y, 1e-9);
+  EXPECT_NEAR(end.delta, pb.slot.delta, 1e-9);
+  EXPECT_NEAR(end.beta, pb.slot.beta, 1e-9);
+  // The first maneuver is driven opposite to the goal run's tree direction.
+  const bool goal_run_forward = r.maneuvers.front().direction == Direction::Reverse;
+  const ClRrtGoalTolerance& tol =
+      goal_run_forward ? planner.params().goal_forward : planner.params().goal_reverse;
+  EXPECT_LE(r.start_error_distance, tol.distance + 1e-12);
+  EXPECT_LE(r.start_error_beta, tol.beta + 1e-12);
+  EXPECT_LE(r.start_error_delta, tol.delta + 1e-12);
+  EXPECT_NEAR(r.start_error_beta,
+              std::abs(wrap_angle(r.maneuvers.front().states.front().beta - pb.start.beta)), 1e-12);
+  EXPECT_GT(r.stats.cost, 0.0);
+  EXPECT_LE(r.stats.cost, r.stats.cost_before_optimization + 1e-9);
+}
+
+TEST(ClRrtPlanner, DockingPlansSatisfyInvariants) {
+  DockScene sc;
+  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
+  ClRrtPlanner planner(sc.vp);
+  const TrailerAxleState starts[] = {
+      aligned(20.0, 35.0, 0.0), aligned(70.0, 38.0, std::numbers::pi), aligned(30.0, 42.0, 0.3)};
+  int solved = 0;
+  for (const auto& st : starts) {
+    const ClRrtProblem pb = dock_problem(sc, st);
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const ClRrtResult r = planner.solve(pb, checker, seed);
+      if (!r.solved()) continue;
+      ++solved;
+      expect_plan_invariants(r, planner, checker, pb);
+    }
+  }
+  EXPECT_GE(solved, 11);
+}
+
+TEST(ClRrtPlanner, SuccessRateOverSeeds) {
+  // Statistical: 40 seeds from two starts; the planner must solve at least 90 %.
+  DockScene sc;
+  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
+  ClRrtPlanner planner(sc.vp);
+  int solved = 0, runs = 0;
+  for (const auto& st : {aligned(20.0, 35.0, 0.0), aligned(60.0, 30.0, std::numbers::pi / 2)}) {
+    const ClRrtProblem pb = dock_problem(sc, st);
+    for (std::uint64_t seed = 100; seed < 120; ++seed, ++runs)
+      solved += planner.solve(pb, checker, seed).solved() ? 1 : 0;
+  }
+  EXPECT_GE(solved, runs * 9 / 10) << solved << " of " << runs;
+}
+
+TEST(ClRrtPlanner, DeterministicForASeed) {
+  DockScene sc;
+  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
+  ClRrtPlanner planner(sc.vp);
+  const ClRrtProblem pb = dock_problem(sc, aligned(20.0, 35.0, 0.0));
+  const ClRrtResult a = planner.solve(pb, checker, 7);
+  const ClRrtResult b = planner.solve(pb, checker, 7);
+  const ClRrtResult c = planner.solve(pb, checker, 8);
+  ASSERT_TRUE(a.solved());
+  EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+  EXPECT_EQ(a.stats.nodes, b.stats.nodes);
+  EXPECT_EQ(a.stats.cost, b.stats.cost);
+  ASSERT_EQ(a.maneuvers.size(), b.maneuvers.size());
+  for (std::size_t m = 0; m < a.maneuvers.size(); ++m) {
+    ASSERT_EQ(a.maneuvers[m].states.size(), b.maneuvers[m].states.size());
+    for (std::size_t i = 0; i < a.maneuvers[m].states.size(); ++i) {
+      EXPECT_EQ(a.maneuvers[m].states[i].x, b.maneuvers[m].states[i].x);
+      EXPECT_EQ(a.maneuvers[m].states[i].delta, b.maneuvers[m].states[i].delta);
+    }
+  }
+  EXPECT_TRUE(c.stats.nodes != a.stats.nodes || c.stats.cost != a.stats.cost);
+}
+
+TEST(ClRrtPlanner, StatusInvalidStartGoalCancelledNoSolution) {
+  DockScene sc;
+  ClRrtPlanner planner(sc.vp);
+  {
+    BoxChecker checker(sc.vp, sc.ws, sc.boxes);
+    // Start overlapping the parked trailer on the left.
+    const auto r =
+        planner.solve(dock_problem(sc, aligned(40.8, 8.0, std::numbers::pi / 2)), checker, 1);
+    EXPECT_EQ(r.status, ClRrtStatus::InvalidStart);
+    // Start folded beyond the hitch bound.
+    TrailerAxleState folded = aligned(20.0, 35.0, 0.0);
+    folded.beta = 1.0;
+    EXPECT_EQ(planner.solve(dock_problem(sc, folded), checker, 1).status,
+              ClRrtStatus::InvalidStart);
+    // Cancelled before any solution.
+    const auto c =
+        planner.solve(dock_problem(sc, aligned(20.0, 35.0, 0.0)), checker, 1, [] { return true; });
+    EXPECT_EQ(c.status, ClRrtStatus::Cancelled);
+    EXPECT_TRUE(c.maneuvers.empty());
+  }
+  {
+    // A box in the slot.
+    auto boxes = sc.boxes;
+    boxes.push_back({45.0, 10.0, 0.0, 2.0, 2.0});
+    BoxChecker checker(sc.vp, sc.ws, boxes);
+    EXPECT_EQ(planner.solve(dock_problem(sc, aligned(20.0, 35.0, 0.0)), checker, 1).status,
+              ClRrtStatus::InvalidGoal);
+  }
+  {
+    // A wall across the yard: the start is unreachable; small budget -> NoSolution.
+    auto boxes = sc.boxes;
+    boxes.push_back({45.0, 28.0, 0.0, 90.0, 1.0});
+    BoxChecker checker(sc.vp, sc.ws, boxes);
+    ClRrtParams p;
+    p.iterations_per_tree = 150;
+    p.max_trees = 2;
+    const auto r =
+        ClRrtPlanner(sc.vp, p).solve(dock_problem(sc, aligned(20.0, 40.0, 0.0)), checker, 1);
+    EXPECT_EQ(r.status, ClRrtStatus::NoSolution);
+    EXPECT_EQ(r.stats.trees, 2);
+    EXPECT_EQ(r.stats.iterations, 300);
+  }
+}
+
+TEST(ClRrtPlanner, CancelAfterASolutionReturnsIt) {
+  DockScene sc;
+  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
+  ClRrtPlanner planner(sc.vp);
+  const ClRrtProblem pb = dock_problem(sc, aligned(20.0, 35.0, 0.0));
+  const ClRrtResult full = planner.solve(pb, checker, 3);
+  ASSERT_TRUE(full.solved());
+  // Stop as soon as iterations pass a point where the full run had a solution: the cancelled
+  // run returns a solved plan (the best so far) that satisfies the invariants.
+  int polls = 0;
+  const int limit = full.stats.iterations;
+  const ClRrtResult r = planner.solve(pb, checker, 3, [&] { return ++polls > limit; });
+  expect_plan_invariants(r, planner, checker, pb);
+}
+
+TEST(ClRrtPlanner, SamplingModesAllSolveOpenDock) {
+  DockScene sc;
+  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
+  for (ClRrtSampling mode :
+       {ClRrtSampling::Standard, ClRrtSampling::Maze, ClRrtSampling::MidpointOnly}) {
+    ClRrtParams p;
+    p.sampling = mode;
+    ClRrtPlanner planner(sc.vp, p);
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 5; ++seed)
+      solved += planner.solve(dock_problem(sc, aligned(20.0, 35.0, 0.0)), checker, seed).solved();
+    EXPECT_GE(solved, 4) << static_cast<int>(mode);
+  }
+}
+
+TEST(ClRrtPlanner, RejectsBadParameters) {
+  VehicleParams vp;
+  ClRrtParams p;
+  p.iterations_per_tree = 0;
+  EXPECT_THROW(ClRrtPlanner(vp, p), std::invalid_argument);
+  p = {};
+  p.mu_b = 1.5;
+  EXPECT_THROW(ClRrtPlanner(vp, p), std::invalid_argument);
+}
+
+TEST(ClRrtPlanner, ProblemFromScenario) {
+  Scenario s;
+  s.workspace = {0, 0, 50, 40};
+  s.slots.push_back({"a", {10.0, 5.0, 1.5}, 3.5, 18.0, {}});
+  s.target_slot = "a";
+  s.initial = aligned(30.0, 30.0, 0.0);
+  const ClRrtProblem p = make_clrrt_problem(s);
+  EXPECT_EQ(p.slot.x, 10.0);
+  EXPECT_EQ(p.slot.delta, 1.5);
+  EXPECT_EQ(p.slot.beta, 1.5);
+  EXPECT_EQ(p.start.x, 30.0);
+  s.target_slot = "b";
+  EXPECT_THROW(make_clrrt_problem(s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dockpilot
