@@ -27,14 +27,16 @@ struct Workspace {
 /// [origin_x + col*res, origin_x + (col+1)*res) x [origin_y + row*res, ...); row 0 is the
 /// bottom row (lowest y). cells is row-major, non-zero = occupied.
 struct OccupancyGrid {
-  double origin_x = 0.0;   ///< [m]
-  double origin_y = 0.0;   ///< [m]
-  double resolution = 0.1; ///< [m] cell edge
-  int width = 0;           ///< cells along x
-  int height = 0;          ///< cells along y
+  double origin_x = 0.0;    ///< [m]
+  double origin_y = 0.0;    ///< [m]
+  double resolution = 0.1;  ///< [m] cell edge
+  int width = 0;            ///< cells along x
+  int height = 0;           ///< cells along y
   std::vector<std::uint8_t> cells;
 
-  bool occupied(int col, int row) const { return cells[static_cast<std::size_t>(row) * width + col] != 0; }
+  bool occupied(int col, int row) const {
+    return cells[static_cast<std::size_t>(row) * width + col] != 0;
+  }
 };
 
 enum class ObstacleType { Pedestrian, Bicycle, Car, Truck, Generic };
@@ -65,11 +67,16 @@ struct SafetyZones {
 
   double margin(ObstacleType t) const {
     switch (t) {
-      case ObstacleType::Pedestrian: return pedestrian;
-      case ObstacleType::Bicycle: return bicycle;
-      case ObstacleType::Car: return car;
-      case ObstacleType::Truck: return truck;
-      case ObstacleType::Generic: return generic;
+      case ObstacleType::Pedestrian:
+        return pedestrian;
+      case ObstacleType::Bicycle:
+        return bicycle;
+      case ObstacleType::Car:
+        return car;
+      case ObstacleType::Truck:
+        return truck;
+      case ObstacleType::Generic:
+        return generic;
     }
     return generic;
   }
@@ -95,18 +102,24 @@ struct DynamicObstacle {
   std::string id;
   ObstacleType type = ObstacleType::Car;
   Shape shape;
-  Pose2 pose;                        ///< current pose
-  std::vector<TimedPose> prediction; ///< strictly increasing t; may be empty
+  Pose2 pose;                         ///< current pose
+  std::vector<TimedPose> prediction;  ///< strictly increasing t; may be empty
 };
 
 /// Parking slot: the final pose of the trailer axle (x, y) and trailer heading delta = yaw (the
 /// truck is aligned, beta = delta). The slot rectangle is w_park wide and h_park deep, extending
-/// from the slot entrance to the dock; `pose` lies on its centre line.
+/// from the slot entrance to the dock; `pose` lies on its centre line. The trailer is reversed in,
+/// so yaw points from the dock (closed end) out towards the entrance: the closed edge lies
+/// back_offset behind the pose (against yaw), the entrance depth - back_offset ahead of it
+/// (slot_corners() in scene/SceneGeometry.hpp).
 struct ParkingSlot {
   std::string id;
   Pose2 pose;
   double width = 3.5;   ///< [m] w_park
   double depth = 18.0;  ///< [m] h_park
+  /// [m] from the pose back to the closed (dock) edge; default: trailer rear overhang 3.1 m plus
+  /// 0.5 m to the dock.
+  double back_offset = 3.6;
   std::vector<std::string> neighbours;  ///< ids of the adjacent slots of a docking row
 };
 
@@ -121,10 +134,10 @@ struct Scenario {
   std::vector<StaticObstacle> obstacles;
   std::vector<DynamicObstacle> dynamic_obstacles;
   std::vector<ParkingSlot> slots;
-  std::string target_slot;       ///< id of the slot to park in
-  TrailerAxleState initial;      ///< initial truck-trailer configuration P
+  std::string target_slot;   ///< id of the slot to park in
+  TrailerAxleState initial;  ///< initial truck-trailer configuration P
   SafetyZones safety;
-  VehicleParams vehicle;         ///< the vehicle the scene is planned for
+  VehicleParams vehicle;  ///< the vehicle the scene is planned for
 };
 
 }  // namespace dockpilot
