@@ -179,9 +179,11 @@ class Search {
                          const BranchGuide& guide, double max_time, bool ranges) {
     BranchLimitCheck check(p_, checker_, ranges, s);
     ++simulations_;
-    return sim_.simulate(
+    BranchOutcome o = sim_.simulate(
         s, steer, dir, guide, max_time,
         [&check](const TruckAxleState& a, const TruckAxleState& b) { return check(a, b); });
+    collision_checks_ += check.checks;
+    return o;
   }
   int expand();  // returns the new node id or -1
   std::optional<Branch> connect(const TruckAxleState& s, double steer, Direction dir,
@@ -215,6 +217,7 @@ class Search {
   int cells_x_ = 0, cells_y_ = 0;
   std::vector<Solution> found_;
   int simulations_ = 0;
+  int collision_checks_ = 0;
   int total_nodes_ = 0;
   int shortcuts_ = 0;
   std::vector<std::pair<double, int>> cand_;
@@ -598,6 +601,7 @@ ClRrtResult Search::run(const std::function<bool()>& should_stop, bool record_tr
   if (found_.empty()) {
     res.status = cancelled ? ClRrtStatus::Cancelled : ClRrtStatus::NoSolution;
     res.stats.simulations = simulations_;
+    res.stats.collision_checks = collision_checks_;
     return res;
   }
   // Cheapest solution (ties: the first found).
@@ -610,6 +614,7 @@ ClRrtResult Search::run(const std::function<bool()>& should_stop, bool record_tr
   res.stats.cost = sol.cost;
   res.stats.shortcuts = shortcuts_;
   res.stats.simulations = simulations_;
+  res.stats.collision_checks = collision_checks_;
 
   // Driving order: the tree's branches reversed, each driven in the opposite direction. The
   // model (3.1) is driftless (rates proportional to v), so the reversed run retraces the same

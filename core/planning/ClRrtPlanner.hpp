@@ -112,12 +112,13 @@ enum class ClRrtStatus {
 const char* to_string(ClRrtStatus s);
 
 struct ClRrtStats {
-  int iterations = 0;   ///< expansion iterations over all trees
-  int trees = 0;        ///< trees grown (restarts + 1)
-  int nodes = 0;        ///< nodes over all trees (roots included)
-  int simulations = 0;  ///< closed-loop simulations (branches, goal runs, shortcuts)
-  int solutions = 0;    ///< goal connections found
-  int shortcuts = 0;    ///< accepted shortcuts of Algorithm 3
+  int iterations = 0;        ///< expansion iterations over all trees
+  int trees = 0;             ///< trees grown (restarts + 1)
+  int nodes = 0;             ///< nodes over all trees (roots included)
+  int simulations = 0;       ///< closed-loop simulations (branches, goal runs, shortcuts)
+  int solutions = 0;         ///< goal connections found
+  int shortcuts = 0;         ///< accepted shortcuts of Algorithm 3
+  int collision_checks = 0;  ///< StateValidityChecker calls
   double cost_before_optimization = 0.0;
   double cost = 0.0;  ///< (4.12) of the returned plan
 };
