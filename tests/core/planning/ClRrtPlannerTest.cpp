@@ -223,7 +223,10 @@ TEST(ClRrtPlanner, RejectsBadParameters) {
 TEST(ClRrtPlanner, ProblemFromScenario) {
   Scenario s;
   s.workspace = {0, 0, 50, 40};
-  s.slots.push_back({"a", {10.0, 5.0, 1.5}, 3.5, 18.0, {}});
+  ParkingSlot slot;
+  slot.id = "a";
+  slot.pose = {10.0, 5.0, 1.5};
+  s.slots.push_back(slot);
   s.target_slot = "a";
   s.initial = aligned(30.0, 30.0, 0.0);
   const ClRrtProblem p = make_clrrt_problem(s);
