@@ -1,1 +1,2 @@
+add_subdirectory(ompl_peers)
 add_subdirectory(cli)
