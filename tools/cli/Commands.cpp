@@ -3,7 +3,9 @@
 namespace dockpilot::cli {
 
 const std::vector<Command>& commands() {
-  static const std::vector<Command> table = {};
+  static const std::vector<Command> table = {
+      {"render", "draw a scenario as SVG (workspace, obstacles, slots, vehicle)", run_render},
+  };
   return table;
 }
 

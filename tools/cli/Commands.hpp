@@ -16,5 +16,6 @@ struct Command {
 const std::vector<Command>& commands();
 
 // Subcommand entry points (one source file each) are declared here.
+int run_render(const std::vector<std::string>& args);  // Render.cpp
 
 }  // namespace dockpilot::cli
