@@ -117,10 +117,11 @@ struct ParkingSlot {
   Pose2 pose;
   double width = 3.5;   ///< [m] w_park
   double depth = 18.0;  ///< [m] h_park
-  /// [m] from the pose back to the closed (dock) edge; default: trailer rear overhang 3.1 m plus
-  /// 0.5 m to the dock.
-  double back_offset = 3.6;
   std::vector<std::string> neighbours;  ///< ids of the adjacent slots of a docking row
+  /// [m] from the pose back to the closed (dock) edge; default: trailer rear overhang 3.1 m plus
+  /// 0.5 m to the dock. (Last member, so that aggregate initialisers written before it existed
+  /// keep their meaning.)
+  double back_offset = 3.6;
 };
 
 enum class Layout { Docking, ConstructionSite, Maze, Custom };
