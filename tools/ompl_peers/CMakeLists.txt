@@ -1,7 +1,8 @@
-#dockpilot_ompl : OMPL 's control planners set up on DockPilot' s model and checker, as peers for
-#the planning benchmark.OMPL stays out of core / (core depends on Eigen and std only).
-find_package(ompl REQUIRED) add_library(dockpilot_ompl STATIC OmplControlPeer.cpp)
-    target_include_directories(dockpilot_ompl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-        target_include_directories(dockpilot_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
-            target_link_libraries(dockpilot_ompl PUBLIC dockpilot_core ${OMPL_LIBRARIES})
-                target_compile_options(dockpilot_ompl PRIVATE ${DOCKPILOT_WARNINGS})
+# dockpilot_ompl: OMPL's control planners set up on DockPilot's model and checker, as peers for
+# the planning benchmark. OMPL stays out of core/ (core depends on Eigen and std only).
+find_package(ompl REQUIRED)
+add_library(dockpilot_ompl STATIC OmplControlPeer.cpp)
+target_include_directories(dockpilot_ompl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(dockpilot_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+target_link_libraries(dockpilot_ompl PUBLIC dockpilot_core ${OMPL_LIBRARIES})
+target_compile_options(dockpilot_ompl PRIVATE ${DOCKPILOT_WARNINGS})
