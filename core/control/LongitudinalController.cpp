@@ -13,8 +13,9 @@ void LongitudinalController::reset() {
   has_prev_ = false;
 }
 
-LongitudinalController::Output LongitudinalController::update(double v_ref, double v,
-                                                              double s_remaining, double dt) {
+LongitudinalController::Output LongitudinalController::update(double v_ref, double a_ref, double v,
+                                                              double s_remaining, double s_decel,
+                                                              double dt) {
   Output out;
   if (s_remaining <= p_.stop_distance) {
     // Precise stop: full braking, then hold.
@@ -30,9 +31,11 @@ LongitudinalController::Output LongitudinalController::update(double v_ref, doub
   const double de = has_prev_ && dt > 0.0 ? (e - prev_error_) / dt : 0.0;
   prev_error_ = e;
   has_prev_ = true;
-  double gas = p_.kp_gas * e + p_.kd_gas * de;
+  // The profile's deceleration is the brake control's job (and a stalled truck would keep the
+  // profile's negative feed-forward forever): only acceleration is fed forward.
+  double gas = (braking_ ? std::max(a_ref, 0.0) : a_ref) + p_.kp_gas * e + p_.kd_gas * de;
 
-  const double s_handover = std::max(p_.brake_distance, v * v / (2.0 * p_.a_profile));
+  const double s_handover = std::max(p_.brake_distance, s_decel);
   if (!braking_ && s_remaining <= s_handover) {
     braking_ = true;
     a_b_ = std::max(v * v / (2.0 * s_remaining), 0.05);  // (5.16)
@@ -44,7 +47,10 @@ LongitudinalController::Output LongitudinalController::update(double v_ref, doub
     const double eb = v_d - v;
     integral_ += eb * dt;
     integral_ = std::clamp(integral_, -1.0, 1.0);
-    const double brake = -a_b_ + p_.kp_brake * eb + p_.ki_brake * integral_;
+    // Feed-forward: the rate of change of v_d along the actual motion, -a_b v / v_d (= -a_b
+    // while tracking; 0 when stalled, so the PI part can pull the truck up to the end).
+    const double ff = -a_b_ * std::min(1.0, v / v_d);
+    const double brake = ff + p_.kp_brake * eb + p_.ki_brake * integral_;
     cmd = std::min(gas, brake);
     out.braking = true;
   }

@@ -24,14 +24,22 @@ PlanSample make_sample(const TruckAxleState& s, const VehicleParams& p, double a
 
 const char* to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::Solved: return "solved";
-    case PlanStatus::StartInCollision: return "start_in_collision";
-    case PlanStatus::GoalInCollision: return "goal_in_collision";
-    case PlanStatus::NoEscape: return "no_escape";
-    case PlanStatus::NoSolution: return "no_solution";
-    case PlanStatus::TimeBudgetSpent: return "time_budget_spent";
-    case PlanStatus::NotSelected: return "not_selected";
-    case PlanStatus::InvalidInput: return "invalid_input";
+    case PlanStatus::Solved:
+      return "solved";
+    case PlanStatus::StartInCollision:
+      return "start_in_collision";
+    case PlanStatus::GoalInCollision:
+      return "goal_in_collision";
+    case PlanStatus::NoEscape:
+      return "no_escape";
+    case PlanStatus::NoSolution:
+      return "no_solution";
+    case PlanStatus::TimeBudgetSpent:
+      return "time_budget_spent";
+    case PlanStatus::NotSelected:
+      return "not_selected";
+    case PlanStatus::InvalidInput:
+      return "invalid_input";
   }
   return "invalid_input";
 }
@@ -78,7 +86,8 @@ ReferencePath reference_path(const Maneuver& m) {
     }
     out.push_back(q);
   }
-  if (out.size() < 2) throw std::invalid_argument("reference_path: maneuver has < 2 distinct points");
+  if (out.size() < 2)
+    throw std::invalid_argument("reference_path: maneuver has < 2 distinct points");
   if (!fwd) {
     // Central differences of the unwrapped heading over arc length.
     const std::size_t n = out.size();

@@ -66,19 +66,19 @@ const char* to_string(PlanStatus s);
 /// Effort and quality figures of one planning call. Wall-clock time is not measured in core (no
 /// clock); the edge fills planning_ms.
 struct PlanStats {
-  int iterations = 0;          ///< outer iterations (IAM: K3 levels tried; RRT: expansions)
-  int evaluations = 0;         ///< cost-function / simulation evaluations
-  int collision_checks = 0;    ///< StateValidityChecker calls
-  int nodes = 0;               ///< tree nodes (sampling planners), 0 for IAM
-  double cost = 0.0;           ///< path cost: total truck arc length [m] plus direction-change
-                               ///< penalty (see Plan::path_cost)
-  double final_error = 0.0;    ///< residual start-pose error the plan leaves to the steering
-                               ///< connection [m + rad] (IAM: sqrt of the M1/M2 cost)
-  double planning_ms = 0.0;    ///< [ms] wall-clock planning time, filled by the caller
+  int iterations = 0;        ///< outer iterations (IAM: K3 levels tried; RRT: expansions)
+  int evaluations = 0;       ///< cost-function / simulation evaluations
+  int collision_checks = 0;  ///< StateValidityChecker calls
+  int nodes = 0;             ///< tree nodes (sampling planners), 0 for IAM
+  double cost = 0.0;         ///< path cost: total truck arc length [m] plus direction-change
+                             ///< penalty (see Plan::path_cost)
+  double final_error = 0.0;  ///< residual start-pose error the plan leaves to the steering
+                             ///< connection [m + rad] (IAM: sqrt of the M1/M2 cost)
+  double planning_ms = 0.0;  ///< [ms] wall-clock planning time, filled by the caller
   // Selector figures of the cascade (NaN when the cascade was not used).
-  double mu_l = 0.0;           ///< (4.3) likelihood figure
-  double rho_obs = 0.0;        ///< (4.4) obstacle density
-  bool iam_chosen = false;     ///< the cascade selector chose IAM
+  double mu_l = 0.0;        ///< (4.3) likelihood figure
+  double rho_obs = 0.0;     ///< (4.4) obstacle density
+  bool iam_chosen = false;  ///< the cascade selector chose IAM
 };
 
 /// A plan: maneuvers in driving order (first maneuver starts at the vehicle, last ends in the

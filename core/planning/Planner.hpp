@@ -18,10 +18,10 @@ namespace dockpilot {
 struct PlanningRequest {
   const Scenario& scenario;
   const StateValidityChecker& checker;
-  TrailerAxleState start;              ///< initial configuration P (usually scenario.initial)
-  std::string target_slot;             ///< id of the slot to park in (usually scenario.target_slot)
-  std::uint64_t seed = 1;              ///< for sampling planners; deterministic ones ignore it
-  std::function<bool()> should_stop;   ///< may be empty (= never stop)
+  TrailerAxleState start;             ///< initial configuration P (usually scenario.initial)
+  std::string target_slot;            ///< id of the slot to park in (usually scenario.target_slot)
+  std::uint64_t seed = 1;             ///< for sampling planners; deterministic ones ignore it
+  std::function<bool()> should_stop;  ///< may be empty (= never stop)
 
   PlanningRequest(const Scenario& sc, const StateValidityChecker& ch)
       : scenario(sc), checker(ch), start(sc.initial), target_slot(sc.target_slot) {}

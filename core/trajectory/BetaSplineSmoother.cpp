@@ -13,21 +13,31 @@ namespace {
 struct V2 {
   double x = 0.0, y = 0.0;
 };
-V2 operator+(V2 a, V2 b) { return {a.x + b.x, a.y + b.y}; }
-V2 operator-(V2 a, V2 b) { return {a.x - b.x, a.y - b.y}; }
-V2 operator*(double k, V2 a) { return {k * a.x, k * a.y}; }
+V2 operator+(V2 a, V2 b) {
+  return {a.x + b.x, a.y + b.y};
+}
+V2 operator-(V2 a, V2 b) {
+  return {a.x - b.x, a.y - b.y};
+}
+V2 operator*(double k, V2 a) {
+  return {k * a.x, k * a.y};
+}
 
-// Point on the truck-axle polyline at arc length s (linear interpolation of dense samples).
-V2 truck_point_at(const Maneuver& m, double s) {
+// Truck-axle point, body heading and curvature at arc length s (linear interpolation of the
+// dense samples; the curvature of the nearer sample, so that joints stay sharp).
+void truck_at(const Maneuver& m, double s, double& x, double& y, double& beta, double& K) {
   const auto& p = m.samples;
-  if (s <= p.front().s) return {p.front().x_truck, p.front().y_truck};
-  if (s >= p.back().s) return {p.back().x_truck, p.back().y_truck};
   auto it = std::upper_bound(p.begin(), p.end(), s,
                              [](double v, const PlanSample& q) { return v < q.s; });
+  if (it == p.begin()) ++it;
+  if (it == p.end()) --it;
   const auto& b = *it;
   const auto& a = *(it - 1);
-  const double f = b.s > a.s ? (s - a.s) / (b.s - a.s) : 0.0;
-  return {a.x_truck + f * (b.x_truck - a.x_truck), a.y_truck + f * (b.y_truck - a.y_truck)};
+  const double f = b.s > a.s ? std::clamp((s - a.s) / (b.s - a.s), 0.0, 1.0) : 0.0;
+  x = a.x_truck + f * (b.x_truck - a.x_truck);
+  y = a.y_truck + f * (b.y_truck - a.y_truck);
+  beta = a.beta + f * (b.beta - a.beta);
+  K = f < 0.5 ? a.curvature : b.curvature;
 }
 
 // Basis of (4.15) and its first two derivatives in u.
@@ -51,9 +61,12 @@ void basis(double u, double b[4], double d1[4], double d2[4]) {
 
 const char* to_string(SmoothingStatus s) {
   switch (s) {
-    case SmoothingStatus::Smoothed: return "smoothed";
-    case SmoothingStatus::Repaired: return "repaired";
-    case SmoothingStatus::Rejected: return "rejected";
+    case SmoothingStatus::Smoothed:
+      return "smoothed";
+    case SmoothingStatus::Repaired:
+      return "repaired";
+    case SmoothingStatus::Rejected:
+      return "rejected";
   }
   return "rejected";
 }
@@ -66,9 +79,10 @@ double BetaSplineSmoother::vertex_spacing(const Maneuver& m) const {
   for (std::size_t i = 1; i < m.samples.size(); ++i)
     jump = std::max(jump, std::abs(m.samples[i].curvature - m.samples[i - 1].curvature));
   const double v = m.direction == Direction::Forward ? params_.v_forward : params_.v_reverse;
-  // delta_3..delta_5 of (4.16): the spline spreads a curvature jump over about three vertex
-  // distances, so the steering rate needed at speed v is about L2 v dK / (3 d).
-  const double d_rate = params_.rate_gain * jump * v * vehicle_.L2 / (3.0 * vehicle_.alpha_rate_max);
+  // delta_3..delta_5 of (4.16): the steering rate needed at speed v on the smoothed jump is
+  // about L2 v dK / d (see BetaSplineParams::rate_gain).
+  const double d_rate =
+      params_.rate_gain * jump * v * vehicle_.L2 / (3.0 * vehicle_.alpha_rate_max);
   return std::clamp(d_rate, params_.min_vertex_spacing, params_.max_vertex_spacing);
 }
 
@@ -88,7 +102,17 @@ Maneuver BetaSplineSmoother::smooth(const Maneuver& m, double spacing_scale) con
     kappa = fwd ? p.curvature : -p.curvature;  // reversing flips d(heading)/d(travel)
   };
   std::vector<V2> W(static_cast<std::size_t>(n) + 3);  // W[k] = V_{k-1}
-  for (int i = 2; i <= n - 2; ++i) W[static_cast<std::size_t>(i) + 1] = truck_point_at(m, i * d);
+  // Interior vertices on the path, moved outwards by K d^2 / 6 along the normal: the spline point
+  // (V_-1 + 4 V_0 + V_1) / 6 of vertices on an arc lies that far inside it, so the corrected
+  // vertices make the spline pass (to second order) through the path instead of cutting it.
+  for (int i = 2; i <= n - 2; ++i) {
+    double x, y, b, K;
+    truck_at(m, i * d, x, y, b, K);
+    const double th = fwd ? b : b + std::numbers::pi;
+    const double kap = fwd ? K : -K;
+    const V2 nrm{-std::sin(th), std::cos(th)};
+    W[static_cast<std::size_t>(i) + 1] = V2{x, y} - (kap * d * d / 6.0) * nrm;
+  }
   {
     V2 t, nr;
     double k;
@@ -148,7 +172,8 @@ Maneuver BetaSplineSmoother::smooth(const Maneuver& m, double spacing_scale) con
   std::vector<double> s(N, 0.0), beta(N), K(N);
   double prev = m.samples.front().beta;
   for (std::size_t i = 0; i < N; ++i) {
-    if (i > 0) s[i] = s[i - 1] + std::hypot(raw[i].p.x - raw[i - 1].p.x, raw[i].p.y - raw[i - 1].p.y);
+    if (i > 0)
+      s[i] = s[i - 1] + std::hypot(raw[i].p.x - raw[i - 1].p.x, raw[i].p.y - raw[i - 1].p.y);
     const double body = fwd ? raw[i].heading : raw[i].heading + std::numbers::pi;
     prev = prev + wrap_angle(body - prev);  // continuous (unwrapped) like the input
     beta[i] = prev;
@@ -180,7 +205,8 @@ Maneuver BetaSplineSmoother::smooth(const Maneuver& m, double spacing_scale) con
   return out;
 }
 
-SmoothingResult BetaSplineSmoother::smooth(const Plan& plan, const StateValidityChecker* checker) const {
+SmoothingResult BetaSplineSmoother::smooth(const Plan& plan,
+                                           const StateValidityChecker* checker) const {
   SmoothingResult res;
   res.plan = plan;
   const double kmax = vehicle_.max_curvature();
@@ -197,9 +223,13 @@ SmoothingResult BetaSplineSmoother::smooth(const Plan& plan, const StateValidity
       }
     if (km > kmax * (1.0 + 1e-9)) ok = false;
     for (std::size_t i = 1; i < out.maneuvers.size(); ++i) {
-      const auto& a = out.maneuvers[i - 1].samples.back();
-      const auto& b = out.maneuvers[i].samples.front();
-      junction = std::max(junction, std::abs(wrap_angle((a.beta - a.delta) - (b.beta - b.delta))));
+      auto mismatch = [&](const Plan& p) {
+        const auto& a = p.maneuvers[i - 1].samples.back();
+        const auto& b = p.maneuvers[i].samples.front();
+        return std::abs(wrap_angle((a.beta - a.delta) - (b.beta - b.delta)));
+      };
+      // Only what the smoothing adds counts (an input plan may already carry a mismatch).
+      junction = std::max(junction, mismatch(out) - mismatch(plan));
     }
     if (junction > params_.max_junction_hitch_error) ok = false;
     if (ok && checker) {
@@ -209,13 +239,16 @@ SmoothingResult BetaSplineSmoother::smooth(const Plan& plan, const StateValidity
         for (std::size_t i = 1; i < s.size() && ok; ++i) {
           if (s[i].s - s[last].s < params_.check_spacing && i + 1 < s.size()) continue;
           ++res.collision_checks;
-          if (!checker->is_motion_valid(s[last].truck_state(), s[last].t, s[i].truck_state(), s[i].t))
+          if (!checker->is_motion_valid(s[last].truck_state(), s[last].t, s[i].truck_state(),
+                                        s[i].t))
             ok = false;
           last = i;
         }
         if (!ok) break;
       }
     }
+    res.max_curvature = km;
+    res.max_junction_hitch_error = junction;
     if (ok) {
       res.status = attempt == 0 ? SmoothingStatus::Smoothed : SmoothingStatus::Repaired;
       res.plan = std::move(out);

@@ -8,18 +8,22 @@ namespace dockpilot {
 
 /// Parameters of the G2 smoothing (4.6). Lengths [m], speeds [m/s].
 struct BetaSplineParams {
-  double min_vertex_spacing = 1.0;  ///< [m] lower bound of the vertex distance
+  double min_vertex_spacing = 1.5;  ///< [m] lower bound of the vertex distance
   double max_vertex_spacing = 5.0;  ///< [m] upper bound (limits corner cutting)
   /// Gain k of the steering-rate bounds delta_3..delta_5 of (4.16): the vertex distance is at
-  /// least k |dK| v L2 / (3 alpha_rate_max), dK the largest curvature jump of the maneuver.
-  double rate_gain = 1.5;
-  double v_forward = 2.78;          ///< [m/s] speed assumed by (4.16) forward
-  double v_reverse = 1.39;          ///< [m/s] speed assumed by (4.16) reverse (magnitude)
-  double sample_spacing = 0.1;      ///< [m] spacing of the dense output samples
-  double check_spacing = 0.3;       ///< [m] spacing of the swept collision checks
-  int repair_attempts = 3;          ///< halvings of the vertex distance tried after a collision
-  /// Largest hitch-angle mismatch [rad] tolerated where two smoothed maneuvers meet (forward
-  /// maneuvers keep their start hitch angle, reverse ones their end hitch angle, see smooth()).
+  /// least k |dK| v L2 / (3 alpha_rate_max), dK the largest curvature jump of the maneuver. The
+  /// cubic B-spline with the curvature-corrected vertices turns a curvature step dK into a ramp
+  /// of peak slope about dK / d (measured), so k = 3 / 0.8 keeps the steering rate at speed v
+  /// within 80 % of alpha_rate_max.
+  double rate_gain = 3.75;
+  double v_forward = 2.78;      ///< [m/s] speed assumed by (4.16) forward
+  double v_reverse = 1.39;      ///< [m/s] speed assumed by (4.16) reverse (magnitude)
+  double sample_spacing = 0.1;  ///< [m] spacing of the dense output samples
+  double check_spacing = 0.3;   ///< [m] spacing of the swept collision checks
+  int repair_attempts = 3;      ///< halvings of the vertex distance tried after a collision
+  /// Largest increase of the hitch-angle mismatch [rad] where two smoothed maneuvers meet,
+  /// compared with the input plan (forward maneuvers keep their start hitch angle, reverse ones
+  /// their end hitch angle, see smooth()).
   double max_junction_hitch_error = 0.12;
 };
 
@@ -33,10 +37,10 @@ const char* to_string(SmoothingStatus s);
 
 struct SmoothingResult {
   SmoothingStatus status = SmoothingStatus::Rejected;
-  Plan plan;                        ///< smoothed plan (or the input when rejected)
-  double spacing_scale = 1.0;       ///< factor applied to the (4.16) vertex distances
-  double max_curvature = 0.0;       ///< [1/m] largest |K| of the output
-  double max_junction_hitch_error = 0.0;  ///< [rad]
+  Plan plan;                              ///< smoothed plan (or the input when rejected)
+  double spacing_scale = 1.0;             ///< factor applied to the (4.16) vertex distances
+  double max_curvature = 0.0;             ///< [1/m] largest |K| of the output
+  double max_junction_hitch_error = 0.0;  ///< [rad] increase over the input's mismatch
   int collision_checks = 0;
 };
 

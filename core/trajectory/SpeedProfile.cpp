@@ -18,7 +18,7 @@ double transition_duration(double dv, double max_curvature, const SpeedLimits& l
     a = std::min(a, a1);  // (4.25) as a bound: the smaller one
   }
   const double t_jerk = std::sqrt(6.0 * dv / lim.jerk_max);  // (4.26)
-  const double t_acc = 1.5 * dv / a;                          // (4.27)/(4.28)
+  const double t_acc = 1.5 * dv / a;                         // (4.27)/(4.28)
   return std::max(t_jerk, t_acc);
 }
 
@@ -145,9 +145,9 @@ void apply_speed_profile(Plan& plan, const SpeedLimits& limits) {
     const bool fwd = m.direction == Direction::Forward;
     double kmax = 0.0;
     for (const auto& p : m.samples) kmax = std::max(kmax, std::abs(p.curvature));
-    const double cap = std::max(
-        limits.v_min,
-        std::min(fwd ? limits.v_forward : limits.v_reverse, geometric_speed_cap(m, plan.vehicle, limits)));
+    const double cap =
+        std::max(limits.v_min, std::min(fwd ? limits.v_forward : limits.v_reverse,
+                                        geometric_speed_cap(m, plan.vehicle, limits)));
     const SpeedProfile prof = SpeedProfile::make(m.length(), cap, kmax, limits);
     const double sign = fwd ? 1.0 : -1.0;
     for (auto& p : m.samples) {

@@ -16,7 +16,7 @@ struct SpeedLimits {
   /// Fraction of alpha_rate_max the cruise speed may demand on the path's steepest curvature
   /// change (the remainder is the controllers' authority).
   double steering_rate_fraction = 0.8;
-  double v_min = 0.05;        ///< [m/s] floor of the cruise speed when the limits demand less
+  double v_min = 0.05;  ///< [m/s] floor of the cruise speed when the limits demand less
 };
 
 /// Jerk-optimal accelerate / cruise / decelerate profile of one maneuver of length L (4.7).
@@ -44,13 +44,13 @@ class SpeedProfile {
   double length() const { return length_; }
   double cruise_speed() const { return v_c_; }
   double transition_time() const { return T_; }  ///< [s] duration of each transition
-  double duration() const { return total_; }      ///< [s]
+  double duration() const { return total_; }     ///< [s]
 
-  double distance_at(double t) const;       ///< s(t) [m], clamped to [0, duration]
-  double speed_at(double t) const;          ///< v(t) [m/s] >= 0
-  double accel_at(double t) const;          ///< a(t) [m/s^2]
-  double jerk_at(double t) const;           ///< u(t) [m/s^3]
-  double time_at(double s) const;           ///< inverse of distance_at [s]
+  double distance_at(double t) const;  ///< s(t) [m], clamped to [0, duration]
+  double speed_at(double t) const;     ///< v(t) [m/s] >= 0
+  double accel_at(double t) const;     ///< a(t) [m/s^2]
+  double jerk_at(double t) const;      ///< u(t) [m/s^3]
+  double time_at(double s) const;      ///< inverse of distance_at [s]
 
  private:
   double length_ = 0.0, v_c_ = 0.0, T_ = 0.0, cruise_time_ = 0.0, total_ = 0.0;

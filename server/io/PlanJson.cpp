@@ -80,10 +80,10 @@ VehicleParams vehicle_from_json(const json& j, const std::string& pointer) {
 }
 
 PlanStatus plan_status_from_string(const std::string& s, const std::string& pointer) {
-  for (PlanStatus st : {PlanStatus::Solved, PlanStatus::StartInCollision,
-                        PlanStatus::GoalInCollision, PlanStatus::NoEscape, PlanStatus::NoSolution,
-                        PlanStatus::TimeBudgetSpent, PlanStatus::NotSelected,
-                        PlanStatus::InvalidInput})
+  for (PlanStatus st :
+       {PlanStatus::Solved, PlanStatus::StartInCollision, PlanStatus::GoalInCollision,
+        PlanStatus::NoEscape, PlanStatus::NoSolution, PlanStatus::TimeBudgetSpent,
+        PlanStatus::NotSelected, PlanStatus::InvalidInput})
     if (s == to_string(st)) return st;
   fail(pointer, "unknown status '" + s + "'");
 }

@@ -24,9 +24,11 @@ double drive_straight(double L, int gear, double cap, double* max_speed, double*
   for (int k = 0; k < 20000; ++k) {
     const double s = std::abs(plant.truth().x);
     const double v = std::abs(plant.speed());
-    const double v_ref = prof.speed_at(prof.time_at(s) + 0.3);  // look slightly ahead in time
-    const auto out = lc.update(v_ref, v, L - s, po.dt);
-    if (s > 0.5 && s < L - 2.0) *max_err = std::max(*max_err, std::abs(v_ref - v));
+    const double t = prof.time_at(s) + 0.1;  // look slightly ahead in time
+    const double v_ref = prof.speed_at(t);
+    const double s_decel = 0.5 * prof.cruise_speed() * prof.transition_time();
+    const auto out = lc.update(v_ref, prof.accel_at(t), v, L - s, s_decel, po.dt);
+    if (s > 0.5 && s < L - s_decel) *max_err = std::max(*max_err, std::abs(v_ref - v));
     PlantCommand cmd;
     cmd.use_accel = true;
     cmd.gear = gear;
@@ -47,7 +49,9 @@ TEST(LongitudinalController, StopsPreciselyAtTheManeuverEndForwardAndReverse) {
       const double d = drive_straight(L, gear, cap, &vmax, &err);
       EXPECT_NEAR(d, L, 0.02) << "L=" << L << " gear=" << gear;
       EXPECT_LE(vmax, cap * 1.05);
-      if (L >= 12.0) EXPECT_LT(err, 0.35) << "speed tracking";
+      if (L >= 12.0) {
+        EXPECT_LT(err, 0.15) << "speed tracking";
+      }
     }
   }
 }
@@ -55,7 +59,7 @@ TEST(LongitudinalController, StopsPreciselyAtTheManeuverEndForwardAndReverse) {
 TEST(LongitudinalController, BrakeUsesDecelerationOf516) {
   LongitudinalController lc;
   // 2 m/s, 1.0 m left: the brake control engages with a_b = v^2 / (2 s_e) = 2 m/s^2.
-  const auto out = lc.update(2.0, 2.0, 1.0, 0.01);
+  const auto out = lc.update(2.0, 0.0, 2.0, 1.0, 1.0, 0.01);
   EXPECT_TRUE(out.braking);
   EXPECT_NEAR(out.accel, -2.0, 0.05);
 }

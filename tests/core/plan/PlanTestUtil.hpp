@@ -1,5 +1,7 @@
 #pragma once
 // Builds plans from constant-curvature pieces with the kinematic model, for tests.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "model/KinematicModel.hpp"
@@ -31,6 +33,24 @@ inline Maneuver drive(const TruckAxleState& start, Direction dir, const std::vec
       arc += h;
       m.samples.push_back(make_sample(s, vp, arc, p.curvature));
     }
+  }
+  return m;
+}
+
+/// A reverse maneuver that ENDS at `end`: built by driving forward from `end` through the pieces
+/// in reverse order (the hitch is stable that way) and reversing the samples.
+inline Maneuver reverse_into(const TruckAxleState& end,
+                             const std::vector<Piece>& pieces_in_driving_order,
+                             const VehicleParams& vp, double ds = 0.1) {
+  std::vector<Piece> rev(pieces_in_driving_order.rbegin(), pieces_in_driving_order.rend());
+  Maneuver f = drive(end, Direction::Forward, rev, vp, ds);
+  Maneuver m;
+  m.direction = Direction::Reverse;
+  const double L = f.samples.back().s;
+  for (auto it = f.samples.rbegin(); it != f.samples.rend(); ++it) {
+    PlanSample s = *it;
+    s.s = L - s.s;
+    m.samples.push_back(s);
   }
   return m;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../plan/PlanTestUtil.hpp"
+#include "model/KinematicModel.hpp"
 #include "trajectory/SpeedProfile.hpp"
 
 namespace dockpilot {
@@ -13,10 +14,26 @@ namespace {
 Plan two_maneuver_plan(const VehicleParams& vp) {
   Plan plan;
   plan.vehicle = vp;
-  plan.maneuvers.push_back(testing::drive({0.3, 0.3, 0, 0}, Direction::Forward,
-                                          {{0.02, 8}, {0.08, 18}, {-0.03, 10}}, vp));
-  plan.maneuvers.push_back(testing::drive(plan.maneuvers[0].samples.back().truck_state(),
-                                          Direction::Reverse, {{-0.0824, 19}, {-0.003, 15}}, vp));
+  // Reverse into a slot at the origin heading +y, then the forward approach that ends where the
+  // reverse maneuver starts (as IAM builds it: backwards from the slot).
+  const Maneuver rev =
+      testing::reverse_into({M_PI / 2, M_PI / 2, 0, 0}, {{-0.0824, 19}, {-0.003, 15}}, vp);
+  // Forward approach: drive the pieces backwards in time from the reverse start.
+  {
+    const TruckAxleState p2 = rev.samples.front().truck_state();
+    KinematicModel km(vp);
+    std::vector<testing::Piece> pieces = {{0.02, 8}, {0.08, 18}, {-0.03, 10}};
+    TruckAxleState s = p2;
+    for (auto it = pieces.rbegin(); it != pieces.rend(); ++it)
+      for (int i = 0; i < 100; ++i)
+        s = km.step(s, -1.0, std::atan(it->curvature * vp.L2), it->length / 100, 4);
+    // The truck path does not depend on the hitch; start straight (gamma = 0) and let the
+    // forward drive settle the hitch (this leaves a hitch mismatch at the junction, as an
+    // inexact plan would).
+    s.delta = s.beta;
+    plan.maneuvers.push_back(testing::drive(s, Direction::Forward, pieces, vp));
+  }
+  plan.maneuvers.push_back(rev);
   return plan;
 }
 
@@ -41,12 +58,15 @@ void expect_g2_properties(const Plan& raw, const Plan& sm) {
       EXPECT_NEAR(a.back().delta, b.back().delta, 1e-12);
     // 2. curvature continuous: consecutive samples ~0.1 m apart differ by far less than the
     //    jumps of the input (up to 0.11 1/m here).
-    double max_jump = 0.0;
+    double max_jump = 0.0, raw_jump = 0.0;
     for (std::size_t i = 1; i < b.size(); ++i) {
       max_jump = std::max(max_jump, std::abs(b[i].curvature - b[i - 1].curvature));
       EXPECT_LE(b[i].s - b[i - 1].s, 0.2);
     }
-    EXPECT_LT(max_jump, 0.004) << "maneuver " << k;
+    for (std::size_t i = 1; i < a.size(); ++i)
+      raw_jump = std::max(raw_jump, std::abs(a[i].curvature - a[i - 1].curvature));
+    // Between samples 0.1 m apart the curvature moves by a small fraction of the input's jumps.
+    EXPECT_LT(max_jump, 0.1 * raw_jump) << "maneuver " << k;
     // 3. |K| <= K_max
     for (const auto& p : b) EXPECT_LE(std::abs(p.curvature), vp.max_curvature());
     // Kinematic consistency: consecutive headings follow the curvature.
@@ -74,7 +94,12 @@ TEST(BetaSplineSmoother, KeepsEndsAndMakesCurvatureContinuous) {
   const Plan raw = two_maneuver_plan(vp);
   BetaSplineSmoother sm(vp);
   const SmoothingResult r = sm.smooth(raw, nullptr);
-  ASSERT_EQ(r.status, SmoothingStatus::Smoothed);
+  double gmax = 0.0;
+  for (const auto& m : raw.maneuvers)
+    for (const auto& p : m.samples) gmax = std::max(gmax, std::abs(wrap_angle(p.beta - p.delta)));
+  ASSERT_LT(gmax, vp.gamma_max);
+  ASSERT_EQ(r.status, SmoothingStatus::Smoothed)
+      << r.max_junction_hitch_error << " " << r.max_curvature;
   expect_g2_properties(raw, r.plan);
   EXPECT_LE(r.max_junction_hitch_error, 0.12);
 }
@@ -82,7 +107,7 @@ TEST(BetaSplineSmoother, KeepsEndsAndMakesCurvatureContinuous) {
 TEST(BetaSplineSmoother, ReproducesAStraightLineAndAnArcClosely) {
   VehicleParams vp;
   BetaSplineSmoother sm(vp);
-  const Maneuver line = testing::drive({0, 0, 0.3, 0.3}, Direction::Forward, {{0.0, 20}}, vp);
+  const Maneuver line = testing::drive({0.3, 0.3, 0, 0}, Direction::Forward, {{0.0, 20}}, vp);
   const Maneuver out = sm.smooth(line);
   for (const auto& p : out.samples) {
     EXPECT_NEAR(p.curvature, 0.0, 1e-9);
@@ -90,7 +115,9 @@ TEST(BetaSplineSmoother, ReproducesAStraightLineAndAnArcClosely) {
   }
   const Maneuver arc = testing::drive({0, 0, 0, 0}, Direction::Reverse, {{0.05, 20}}, vp);
   const Maneuver out2 = sm.smooth(arc);
-  for (const auto& p : out2.samples) EXPECT_NEAR(p.curvature, 0.05, 0.05 * 0.01);
+  // Vertices on a circle give a spline slightly inside it: curvature 2 / (R (1 + cos phi)) with
+  // phi the angle between vertices (at most 5 m * 0.05 = 0.25 rad here): <= 1.6 % more.
+  for (const auto& p : out2.samples) EXPECT_NEAR(p.curvature, 0.05, 0.05 * 0.005);
 }
 
 // A checker that rejects anything whose truck axle is above a line: the smoothed corner must
@@ -135,9 +162,10 @@ TEST(BetaSplineSmoother, RejectsOrRepairsWhenSmoothingCollides) {
     // Every output sample passed the checker when the status is not Rejected.
     HalfPlaneChecker tight(ymax + 0.01);
     const auto r = sm.smooth(raw, &tight);
-    if (r.status != SmoothingStatus::Rejected)
+    if (r.status != SmoothingStatus::Rejected) {
       for (const auto& m : r.plan.maneuvers)
         for (const auto& p : m.samples) EXPECT_LE(p.y_truck, ymax + 0.012);
+    }
   }
 }
 

@@ -54,8 +54,8 @@ TEST(SpeedProfile, AppliedToPlanZeroAtEveryDirectionChangeAndCaps) {
   using testing::Piece;
   Plan plan;
   plan.vehicle = vp;
-  plan.maneuvers.push_back(testing::drive({0, 0, 0, 0}, Direction::Forward,
-                                          {{0.0, 10}, {0.05, 15}, {0.0, 5}}, vp));
+  plan.maneuvers.push_back(
+      testing::drive({0, 0, 0, 0}, Direction::Forward, {{0.0, 10}, {0.05, 15}, {0.0, 5}}, vp));
   plan.maneuvers.push_back(testing::drive(plan.maneuvers[0].samples.back().truck_state(),
                                           Direction::Reverse, {{-0.06, 20}, {0.0, 8}}, vp));
   plan.maneuvers.push_back(testing::drive(plan.maneuvers[1].samples.back().truck_state(),
