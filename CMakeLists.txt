@@ -21,6 +21,8 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(server)
+add_subdirectory(server/can)
+add_subdirectory(server/trucksim)
 add_subdirectory(tools)
 
 if(DOCKPILOT_BUILD_BENCH)

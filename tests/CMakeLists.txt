@@ -20,3 +20,17 @@ if(DOCKPILOT_IO_TESTS)
   add_dependencies(io_tests dockpilot)
   gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
+
+# CAN message set, transports, candump log and the simulated truck (tests/can). The process tests
+# start the real dockpilot-trucksim (DOCKPILOT_TRUCKSIM).
+if(TARGET dockpilot_can)
+  file(GLOB DOCKPILOT_CAN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/can/*Test.cpp)
+  add_executable(can_tests ${DOCKPILOT_CAN_TESTS})
+  target_link_libraries(can_tests PRIVATE dockpilot_can dockpilot_trucksim GTest::gtest
+                        GTest::gtest_main)
+  target_compile_options(can_tests PRIVATE ${DOCKPILOT_WARNINGS})
+  target_compile_definitions(can_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             DOCKPILOT_TRUCKSIM="$<TARGET_FILE:dockpilot-trucksim>")
+  add_dependencies(can_tests dockpilot-trucksim)
+  gtest_discover_tests(can_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

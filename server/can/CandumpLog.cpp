@@ -1,0 +1,173 @@
+#include "can/CandumpLog.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+namespace dockpilot::can {
+
+namespace {
+constexpr std::uint32_t kErrFlag = 0x20000000U;  // CAN_ERR_FLAG
+constexpr std::uint32_t kErrMask = 0x1FFFFFFFU;
+
+int hex(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+}  // namespace
+
+std::string format_candump(const CandumpRecord& r) {
+  char buf[96];
+  const std::int64_t sec = r.time_us / 1000000;
+  const std::int64_t usec = r.time_us % 1000000;
+  int n = std::snprintf(buf, sizeof buf, "(%010lld.%06lld) ", static_cast<long long>(sec),
+                        static_cast<long long>(usec));
+  std::string s(buf, static_cast<std::size_t>(n));
+  s += r.interface;
+  s += ' ';
+  if (r.error_frame) {
+    n = std::snprintf(buf, sizeof buf, "%08X#", kErrFlag | (r.frame.id & kErrMask));
+  } else if (r.frame.extended) {
+    n = std::snprintf(buf, sizeof buf, "%08X#", r.frame.id);
+  } else {
+    n = std::snprintf(buf, sizeof buf, "%03X#", r.frame.id);
+  }
+  s.append(buf, static_cast<std::size_t>(n));
+  if (r.frame.rtr && !r.error_frame) {
+    s += 'R';
+    if (r.frame.dlc) s += static_cast<char>('0' + r.frame.dlc);
+    return s;
+  }
+  for (unsigned i = 0; i < r.frame.dlc && i < 8; ++i) {
+    std::snprintf(buf, sizeof buf, "%02X", r.frame.data[i]);
+    s += buf;
+  }
+  return s;
+}
+
+CanResult<CandumpRecord> parse_candump(std::string_view line) {
+  using R = CanResult<CandumpRecord>;
+  auto bad = [&](const std::string& why) {
+    return R::failure(CanStatus::BadFormat, "candump line '" + std::string(line) + "': " + why);
+  };
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
+  CandumpRecord r;
+  // (seconds.microseconds)
+  if (line.size() < 3 || line[0] != '(') return bad("expected '(' timestamp");
+  const auto close = line.find(')');
+  const auto dot = line.find('.');
+  if (close == std::string_view::npos || dot == std::string_view::npos || dot > close) {
+    return bad("timestamp must be (seconds.microseconds)");
+  }
+  const auto secs = line.substr(1, dot - 1);
+  const auto usecs = line.substr(dot + 1, close - dot - 1);
+  if (secs.empty() || usecs.size() != 6) return bad("timestamp must have 6 fractional digits");
+  std::int64_t sec = 0, usec = 0;
+  for (char c : secs) {
+    if (c < '0' || c > '9') return bad("timestamp seconds not a number");
+    sec = sec * 10 + (c - '0');
+  }
+  for (char c : usecs) {
+    if (c < '0' || c > '9') return bad("timestamp microseconds not a number");
+    usec = usec * 10 + (c - '0');
+  }
+  r.time_us = sec * 1000000 + usec;
+  // interface
+  std::size_t p = close + 1;
+  if (p >= line.size() || line[p] != ' ') return bad("expected ' ' after the timestamp");
+  ++p;
+  const auto sp = line.find(' ', p);
+  if (sp == std::string_view::npos || sp == p) return bad("expected 'interface ID#DATA'");
+  r.interface = std::string(line.substr(p, sp - p));
+  auto frame = line.substr(sp + 1);
+  const auto hash = frame.find('#');
+  if (hash == std::string_view::npos) return bad("expected ID#DATA");
+  const auto id = frame.substr(0, hash);
+  if (id.size() != 3 && id.size() != 8) return bad("identifier must have 3 or 8 hex digits");
+  std::uint32_t v = 0;
+  for (char c : id) {
+    const int h = hex(c);
+    if (h < 0) return bad("identifier not hexadecimal");
+    v = (v << 4) | static_cast<std::uint32_t>(h);
+  }
+  if (id.size() == 3) {
+    if (v > 0x7FF) return bad("standard identifier above 0x7FF");
+    r.frame.id = v;
+  } else if (v & kErrFlag) {
+    r.error_frame = true;
+    r.frame.id = v & kErrMask;
+  } else {
+    if (v > kErrMask) return bad("extended identifier above 0x1FFFFFFF");
+    r.frame.extended = true;
+    r.frame.id = v;
+  }
+  auto data = frame.substr(hash + 1);
+  if (!data.empty() && data[0] == '#') return bad("CAN FD frames are not supported");
+  if (!data.empty() && (data[0] == 'R' || data[0] == 'r')) {
+    r.frame.rtr = true;
+    if (data.size() == 2 && data[1] >= '0' && data[1] <= '8') {
+      r.frame.dlc = static_cast<std::uint8_t>(data[1] - '0');
+    } else if (data.size() != 1) {
+      return bad("remote frame must be R or R<dlc>");
+    }
+    return R::success(std::move(r));
+  }
+  unsigned n = 0;
+  for (std::size_t i = 0; i < data.size();) {
+    if (data[i] == '.') {  // canplayer accepts '.' between bytes
+      ++i;
+      continue;
+    }
+    if (i + 1 >= data.size()) return bad("odd number of data hex digits");
+    const int hi = hex(data[i]), lo = hex(data[i + 1]);
+    if (hi < 0 || lo < 0) return bad("data not hexadecimal");
+    if (n >= 8) return bad("more than 8 data bytes");
+    r.frame.data[n++] = static_cast<std::uint8_t>((hi << 4) | lo);
+    i += 2;
+  }
+  r.frame.dlc = static_cast<std::uint8_t>(n);
+  return R::success(std::move(r));
+}
+
+CandumpWriter::CandumpWriter(const std::string& path) : path_(path), out_(path, std::ios::trunc) {
+  if (!out_) throw std::runtime_error("candump log '" + path + "': cannot open for writing");
+}
+
+CandumpWriter::~CandumpWriter() {
+  flush();
+}
+
+void CandumpWriter::write(const CandumpRecord& r) {
+  const std::string line = format_candump(r);
+  std::lock_guard lock(mutex_);
+  out_ << line << '\n';
+  if (++lines_ % 256 == 0) out_.flush();
+}
+
+void CandumpWriter::write(std::int64_t time_us, std::string_view interface, const CanFrame& frame) {
+  CandumpRecord r;
+  r.time_us = time_us;
+  r.interface = std::string(interface);
+  r.frame = frame;
+  write(r);
+}
+
+void CandumpWriter::flush() {
+  std::lock_guard lock(mutex_);
+  out_.flush();
+}
+
+std::uint64_t CandumpWriter::lines() const {
+  std::lock_guard lock(mutex_);
+  return lines_;
+}
+
+std::int64_t unix_time_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace dockpilot::can

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <string_view>
+
+#include "can/CanFrame.hpp"
+
+namespace dockpilot::can {
+
+/// One line of a candump log (`candump -l`), the format can-utils' canplayer replays:
+///   (1700000000.123456) vcan0 123#DEADBEEF00112233
+/// Standard ids are 3 hex digits, extended ids 8; `R` marks a remote frame; error frames carry
+/// CAN_ERR_FLAG (0x20000000) in an 8-digit id, as candump writes them.
+struct CandumpRecord {
+  std::int64_t time_us = 0;  ///< [us] since the Unix epoch
+  std::string interface;
+  CanFrame frame;
+  bool error_frame = false;  ///< frame.id holds the CAN_ERR_* class bits
+};
+
+/// Formats one record (no trailing newline).
+std::string format_candump(const CandumpRecord& r);
+
+/// Parses one line (a trailing newline is ignored); BadFormat names what is wrong.
+CanResult<CandumpRecord> parse_candump(std::string_view line);
+
+/// Appends records to a log file, one line each; thread-safe (a transport logs from its reader and
+/// its senders). Lines are flushed in blocks and on destruction / flush().
+class CandumpWriter {
+ public:
+  /// Opens (truncates) the file; throws std::runtime_error naming the path when it cannot.
+  explicit CandumpWriter(const std::string& path);
+  ~CandumpWriter();
+
+  void write(const CandumpRecord& r);
+  void write(std::int64_t time_us, std::string_view interface, const CanFrame& frame);
+  void flush();
+  std::uint64_t lines() const;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  mutable std::mutex mutex_;
+  std::uint64_t lines_ = 0;
+};
+
+/// [us] since the Unix epoch, from the system clock (a log timestamp, never a control input).
+std::int64_t unix_time_us();
+
+}  // namespace dockpilot::can
