@@ -12,10 +12,11 @@ namespace dockpilot {
 namespace {
 
 double wrap(double a) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
-  a = std::fmod(a + std::numbers::pi, two_pi);
+  constexpr double pi = std::numbers::pi, two_pi = 2.0 * std::numbers::pi;
+  if (a > -pi && a <= pi) return a;  // the common case, without fmod
+  a = std::fmod(a + pi, two_pi);
   if (a <= 0.0) a += two_pi;
-  return a - std::numbers::pi;
+  return a - pi;
 }
 
 // Interpolates between samples a and b at fraction t (headings along the shorter way round).
@@ -57,6 +58,12 @@ ReferencePath::ReferencePath(std::vector<PathSample> samples) : samples_(std::mo
                                   std::to_string(i) + ")");
     }
   }
+  segments_.reserve(samples_.size() - 1);
+  for (std::size_t i = 0; i + 1 < samples_.size(); ++i) {
+    const double ex = samples_[i + 1].x - samples_[i].x, ey = samples_[i + 1].y - samples_[i].y;
+    const double len2 = ex * ex + ey * ey;
+    segments_.push_back({ex, ey, len2 > 0.0 ? 1.0 / len2 : 0.0});
+  }
 }
 
 std::size_t ReferencePath::segment_at(double s) const {
@@ -91,10 +98,9 @@ PathProjection ReferencePath::project(double x, double y, double hint_s, double 
   const std::size_t n_seg = samples_.size() - 1;
   for (std::size_t i = first; i <= last; ++i) {
     const PathSample& a = samples_[i];
-    const PathSample& b = samples_[i + 1];
-    const double ex = b.x - a.x, ey = b.y - a.y;
-    const double len2 = ex * ex + ey * ey;
-    double t = len2 > 0.0 ? ((x - a.x) * ex + (y - a.y) * ey) / len2 : 0.0;
+    const Segment& sg = segments_[i];
+    const double ex = sg.ex, ey = sg.ey;
+    double t = ((x - a.x) * ex + (y - a.y) * ey) * sg.inv_len2;
     const double lo = i == 0 ? -std::numeric_limits<double>::infinity() : 0.0;
     const double hi = i + 1 == n_seg ? std::numeric_limits<double>::infinity() : 1.0;
     t = std::clamp(t, lo, hi);
@@ -135,7 +141,7 @@ PathSample ReferencePath::lookahead_point(double x, double y, double from_s,
                                           double lookahead) const {
   if (samples_.empty()) throw std::logic_error("ReferencePath::lookahead_point on an empty path");
   const PathSample start = at(from_s);
-  const double d0 = std::hypot(start.x - x, start.y - y);
+  const double d0 = std::sqrt((start.x - x) * (start.x - x) + (start.y - y) * (start.y - y));
   if (d0 >= lookahead) return start;  // already outside the circle: aim at the foot point
   const double L2 = lookahead * lookahead;
   // Triangle inequality: |p - q(s)| <= d0 + (s - from_s), so no point before
@@ -171,6 +177,33 @@ PathSample ReferencePath::lookahead_point(double x, double y, double from_s,
   const double along = ex * c + ey * sn;
   const double rest2 = std::max(L2 - (ex * ex + ey * ey) + along * along, 0.0);
   return extend(e, -along + std::sqrt(rest2));
+}
+
+ReferencePath ReferencePath::with_extension(double length, double ds) const {
+  if (samples_.empty()) throw std::logic_error("ReferencePath::with_extension on an empty path");
+  if (!(length > 0.0) || !(ds > 0.0)) {
+    throw std::invalid_argument("ReferencePath::with_extension: length and ds must be > 0");
+  }
+  std::vector<PathSample> v = samples_;
+  const PathSample e = samples_.back();
+  const auto n = static_cast<std::size_t>(std::ceil(length / ds - 1e-9));
+  for (std::size_t i = 1; i <= n; ++i) {
+    const double l = std::min(length, static_cast<double>(i) * ds);
+    PathSample q = e;
+    const double k = e.curvature;
+    const double h = e.heading + k * l;
+    if (std::abs(k * l) < 1e-12) {
+      q.x = e.x + l * std::cos(e.heading);
+      q.y = e.y + l * std::sin(e.heading);
+    } else {
+      q.x = e.x + (std::sin(h) - std::sin(e.heading)) / k;
+      q.y = e.y - (std::cos(h) - std::cos(e.heading)) / k;
+    }
+    q.heading = wrap(h);
+    q.s = e.s + l;
+    v.push_back(q);
+  }
+  return ReferencePath(std::move(v));
 }
 
 namespace paths {
@@ -233,20 +266,24 @@ ReferencePath arc(double x0, double y0, double heading, double radius, double le
   return ReferencePath(std::move(v));
 }
 
-ReferencePath figure_eight(double radius, double ds) {
-  if (!(radius > 0.0) || !(ds > 0.0)) {
-    throw std::invalid_argument("paths::figure_eight: radius and ds must be > 0");
+ReferencePath figure_eight(double radius, double ds, double laps) {
+  if (!(radius > 0.0) || !(ds > 0.0) || !(laps > 0.0)) {
+    throw std::invalid_argument("paths::figure_eight: radius, ds and laps must be > 0");
   }
   // Start at the touching point heading +x, a CCW lap round the upper circle, then a CW lap
-  // round the lower one. Curvature switches sign at the touching point (s = 2 pi r).
+  // round the lower one. Curvature switches sign at the touching point (every 2 pi r).
   std::vector<PathSample> v;
   double x = 0.0, y = 0.0, h = 0.0, s = 0.0;
-  const double lap = 2.0 * std::numbers::pi * radius;
-  append_arc(v, x, y, h, s, radius, lap, ds);
-  const std::size_t mid = v.size() - 1;
-  append_arc(v, x, y, h, s, -radius, lap, ds);
-  // The shared sample at the switch carries the mean curvature (0): it belongs to both circles.
-  v[mid].curvature = 0.0;
+  const double circle = 2.0 * std::numbers::pi * radius;
+  double left = laps * 2.0 * circle;
+  for (int k = 0; left > 1e-9; ++k) {
+    const double piece = std::min(circle, left);
+    const std::size_t joint = v.empty() ? 0 : v.size() - 1;
+    append_arc(v, x, y, h, s, k % 2 == 0 ? radius : -radius, piece, ds);
+    // The shared sample at a switch carries the mean curvature (0): it belongs to both circles.
+    if (k > 0) v[joint].curvature = 0.0;
+    left -= piece;
+  }
   return ReferencePath(std::move(v));
 }
 

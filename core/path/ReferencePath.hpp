@@ -40,6 +40,8 @@ class ReferencePath {
   explicit ReferencePath(std::vector<PathSample> samples);
 
   const std::vector<PathSample>& samples() const { return samples_; }
+  /// Index i of the segment [i, i+1] holding arc length s (clamped to the path).
+  std::size_t segment_index(double s) const { return segment_at(s); }
   double length() const { return samples_.empty() ? 0.0 : samples_.back().s; }
   bool empty() const { return samples_.empty(); }
 
@@ -52,6 +54,11 @@ class ReferencePath {
   PathProjection project(double x, double y, double hint_s, double window,
                          double back_window = 1.0) const;
 
+  /// A copy extended at its end by `length` [m] along the circle (or line) of the final sample's
+  /// curvature, sampled every ds: the reference beyond the end of a measured run (closed
+  /// circuits, look-ahead past a lap end) without a curvature change at the end.
+  ReferencePath with_extension(double length, double ds = 0.05) const;
+
   /// Global projection (whole path). Use only without a previous projection (first call).
   PathProjection project_global(double x, double y) const;
 
@@ -62,7 +69,11 @@ class ReferencePath {
 
  private:
   std::size_t segment_at(double s) const;
+  struct Segment {
+    double ex, ey, inv_len2;  // chord to the next sample and 1 / |chord|^2 (0 if degenerate)
+  };
   std::vector<PathSample> samples_;
+  std::vector<Segment> segments_;
 };
 
 /// Builders for reference paths used by benchmarks and tests.
@@ -75,8 +86,9 @@ ReferencePath arc(double x0, double y0, double heading, double radius, double le
 /// Figure eight: two circles of radius r touching at the origin, one full lap.
 /// Starts at the origin heading +x, a CCW lap round the upper circle (centre (0, r)), then a CW
 /// lap round the lower one (centre (0, -r)); length 4 pi r. The curvature switches from +1/r to
-/// -1/r at s = 2 pi r, where the path passes through its own start point again.
-ReferencePath figure_eight(double radius, double ds = 0.05);
+/// -1/r at s = 2 pi r, where the path passes through its own start point again. `laps` > 1
+/// repeats it (a fraction allowed), e.g. to give a closed-loop run look-ahead past one lap.
+ReferencePath figure_eight(double radius, double ds = 0.05, double laps = 1.0);
 /// S shape: `lead_in` of straight line from the origin along +x, a left arc of `radius` and
 /// `arc_length`, the same arc to the right, then `lead_out` of straight line.
 ReferencePath s_shape(double lead_in, double radius, double arc_length, double lead_out,

@@ -1,10 +1,25 @@
 #include "Commands.hpp"
 
+#include <cstdio>
+
 namespace dockpilot::cli {
+
+namespace {
+// `dockpilot bench <name> ...`: one benchmark per source file (BenchControl.cpp, ...).
+int run_bench(const std::vector<std::string>& args) {
+  if (!args.empty() && args[0] == "control") {
+    return run_bench_control(std::vector<std::string>(args.begin() + 1, args.end()));
+  }
+  std::fprintf(stderr, "dockpilot bench: unknown benchmark '%s' (available: control)\n",
+               args.empty() ? "" : args[0].c_str());
+  return 2;
+}
+}  // namespace
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"render", "draw a scenario as SVG (workspace, obstacles, slots, vehicle)", run_render},
+      {"bench", "run a benchmark: bench control [--json PATH] [--svg PATH] [--quick]", run_bench},
   };
   return table;
 }

@@ -18,4 +18,8 @@ const std::vector<Command>& commands();
 // Subcommand entry points (one source file each) are declared here.
 int run_render(const std::vector<std::string>& args);  // Render.cpp
 
+/// `dockpilot bench control [--json PATH] [--svg PATH] [--quick]` (BenchControl.cpp); args
+/// after "control".
+int run_bench_control(const std::vector<std::string>& args);
+
 }  // namespace dockpilot::cli

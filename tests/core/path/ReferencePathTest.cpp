@@ -172,5 +172,32 @@ TEST(ReferencePath, SShapeIsContinuousAndReversesCurvature) {
   }
 }
 
+TEST(ReferencePath, ExtensionContinuesTheFinalCircle) {
+  const double r = 15.0;
+  const ReferencePath base = paths::arc(0.0, 0.0, 0.0, r, 20.0);
+  const ReferencePath ext = base.with_extension(10.0);
+  EXPECT_NEAR(ext.length(), 30.0, 1e-9);
+  const ReferencePath full = paths::arc(0.0, 0.0, 0.0, r, 30.0);
+  for (const double s : {22.0, 25.5, 30.0}) {
+    const PathSample a = ext.at(s), b = full.at(s);
+    EXPECT_NEAR(a.x, b.x, 1e-4);
+    EXPECT_NEAR(a.y, b.y, 1e-4);
+    EXPECT_NEAR(a.curvature, 1.0 / r, 1e-12);
+  }
+  const ReferencePath line = paths::straight(0, 0, 0.5, 5.0).with_extension(5.0);
+  EXPECT_NEAR(line.at(10.0).x, 10.0 * std::cos(0.5), 1e-9);
+}
+
+TEST(ReferencePath, FigureEightLapsRepeatTheCircuit) {
+  const double r = 10.0;
+  const ReferencePath two = paths::figure_eight(r, 0.05, 2.0);
+  EXPECT_NEAR(two.length(), 8 * kPi * r, 1e-6);
+  const PathSample a = two.at(kPi * r), b = two.at(5 * kPi * r);
+  EXPECT_NEAR(a.x, b.x, 1e-4);
+  EXPECT_NEAR(a.y, b.y, 1e-4);
+  EXPECT_NEAR(b.curvature, 1.0 / r, 1e-12);
+  EXPECT_NEAR(two.at(7 * kPi * r).curvature, -1.0 / r, 1e-12);
+}
+
 }  // namespace
 }  // namespace dockpilot
