@@ -12,16 +12,17 @@ namespace dockpilot {
 namespace {
 
 using testing_scenes::aligned;
-using testing_scenes::BoxChecker;
-using testing_scenes::DockScene;
+using testing_scenes::box;
+using testing_scenes::dock_scene;
 
-ClRrtProblem dock_problem(const DockScene& sc, const TrailerAxleState& start) {
-  ClRrtProblem p;
-  p.start = start;
-  p.slot = sc.slot;
-  p.workspace = sc.ws;
-  return p;
-}
+// Scene and its checker together (the problem points into the scene).
+struct Case {
+  Scenario scene;
+  TwoLevelCollisionChecker checker;
+  ClRrtProblem problem;
+  explicit Case(Scenario s)
+      : scene(std::move(s)), checker(scene), problem(make_clrrt_problem(scene)) {}
+};
 
 // Every pose collision-free, steering and its rate within the limits, hitch within the bound,
 // each step reproduced by the model (3.1) driven in the plan's direction, the last pose exactly
@@ -81,19 +82,16 @@ void expect_plan_invariants(const ClRrtResult& r, const ClRrtPlanner& planner,
 }
 
 TEST(ClRrtPlanner, DockingPlansSatisfyInvariants) {
-  DockScene sc;
-  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
-  ClRrtPlanner planner(sc.vp);
-  const TrailerAxleState starts[] = {
-      aligned(20.0, 35.0, 0.0), aligned(70.0, 38.0, std::numbers::pi), aligned(30.0, 42.0, 0.3)};
+  ClRrtPlanner planner(VehicleParams{});
   int solved = 0;
-  for (const auto& st : starts) {
-    const ClRrtProblem pb = dock_problem(sc, st);
+  for (const auto& st : {aligned(20.0, 35.0, 0.0), aligned(70.0, 38.0, std::numbers::pi),
+                         aligned(30.0, 42.0, 0.3)}) {
+    const Case c(dock_scene(st));
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-      const ClRrtResult r = planner.solve(pb, checker, seed);
+      const ClRrtResult r = planner.solve(c.problem, c.checker, seed);
       if (!r.solved()) continue;
       ++solved;
-      expect_plan_invariants(r, planner, checker, pb);
+      expect_plan_invariants(r, planner, c.checker, c.problem);
     }
   }
   EXPECT_GE(solved, 11);
@@ -101,26 +99,22 @@ TEST(ClRrtPlanner, DockingPlansSatisfyInvariants) {
 
 TEST(ClRrtPlanner, SuccessRateOverSeeds) {
   // Statistical: 40 seeds from two starts; the planner must solve at least 90 %.
-  DockScene sc;
-  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
-  ClRrtPlanner planner(sc.vp);
+  ClRrtPlanner planner(VehicleParams{});
   int solved = 0, runs = 0;
   for (const auto& st : {aligned(20.0, 35.0, 0.0), aligned(60.0, 30.0, std::numbers::pi / 2)}) {
-    const ClRrtProblem pb = dock_problem(sc, st);
+    const Case c(dock_scene(st));
     for (std::uint64_t seed = 100; seed < 120; ++seed, ++runs)
-      solved += planner.solve(pb, checker, seed).solved() ? 1 : 0;
+      solved += planner.solve(c.problem, c.checker, seed).solved() ? 1 : 0;
   }
   EXPECT_GE(solved, runs * 9 / 10) << solved << " of " << runs;
 }
 
 TEST(ClRrtPlanner, DeterministicForASeed) {
-  DockScene sc;
-  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
-  ClRrtPlanner planner(sc.vp);
-  const ClRrtProblem pb = dock_problem(sc, aligned(20.0, 35.0, 0.0));
-  const ClRrtResult a = planner.solve(pb, checker, 7);
-  const ClRrtResult b = planner.solve(pb, checker, 7);
-  const ClRrtResult c = planner.solve(pb, checker, 8);
+  ClRrtPlanner planner(VehicleParams{});
+  const Case c(dock_scene());
+  const ClRrtResult a = planner.solve(c.problem, c.checker, 7);
+  const ClRrtResult b = planner.solve(c.problem, c.checker, 7);
+  const ClRrtResult d = planner.solve(c.problem, c.checker, 8);
   ASSERT_TRUE(a.solved());
   EXPECT_EQ(a.stats.iterations, b.stats.iterations);
   EXPECT_EQ(a.stats.nodes, b.stats.nodes);
@@ -133,47 +127,46 @@ TEST(ClRrtPlanner, DeterministicForASeed) {
       EXPECT_EQ(a.maneuvers[m].states[i].delta, b.maneuvers[m].states[i].delta);
     }
   }
-  EXPECT_TRUE(c.stats.nodes != a.stats.nodes || c.stats.cost != a.stats.cost);
+  EXPECT_TRUE(d.stats.nodes != a.stats.nodes || d.stats.cost != a.stats.cost);
 }
 
 TEST(ClRrtPlanner, StatusInvalidStartGoalCancelledNoSolution) {
-  DockScene sc;
-  ClRrtPlanner planner(sc.vp);
+  ClRrtPlanner planner(VehicleParams{});
   {
-    BoxChecker checker(sc.vp, sc.ws, sc.boxes);
     // Start overlapping the parked trailer on the left.
-    const auto r =
-        planner.solve(dock_problem(sc, aligned(40.8, 8.0, std::numbers::pi / 2)), checker, 1);
-    EXPECT_EQ(r.status, ClRrtStatus::InvalidStart);
+    const Case c(dock_scene(aligned(41.0, 8.0, std::numbers::pi / 2)));
+    EXPECT_EQ(planner.solve(c.problem, c.checker, 1).status, ClRrtStatus::InvalidStart);
+  }
+  {
     // Start folded beyond the hitch bound.
     TrailerAxleState folded = aligned(20.0, 35.0, 0.0);
     folded.beta = 1.0;
-    EXPECT_EQ(planner.solve(dock_problem(sc, folded), checker, 1).status,
-              ClRrtStatus::InvalidStart);
-    // Cancelled before any solution.
-    const auto c =
-        planner.solve(dock_problem(sc, aligned(20.0, 35.0, 0.0)), checker, 1, [] { return true; });
-    EXPECT_EQ(c.status, ClRrtStatus::Cancelled);
-    EXPECT_TRUE(c.maneuvers.empty());
+    const Case c(dock_scene(folded));
+    EXPECT_EQ(planner.solve(c.problem, c.checker, 1).status, ClRrtStatus::InvalidStart);
   }
   {
-    // A box in the slot.
-    auto boxes = sc.boxes;
-    boxes.push_back({45.0, 10.0, 0.0, 2.0, 2.0});
-    BoxChecker checker(sc.vp, sc.ws, boxes);
-    EXPECT_EQ(planner.solve(dock_problem(sc, aligned(20.0, 35.0, 0.0)), checker, 1).status,
-              ClRrtStatus::InvalidGoal);
+    // Cancelled before any solution.
+    const Case c(dock_scene());
+    const auto r = planner.solve(c.problem, c.checker, 1, [] { return true; });
+    EXPECT_EQ(r.status, ClRrtStatus::Cancelled);
+    EXPECT_TRUE(r.maneuvers.empty());
+  }
+  {
+    // A pallet in the slot.
+    Scenario s = dock_scene();
+    s.obstacles.push_back(box("pallet", ObstacleType::Generic, 45.0, 10.0, 0.0, 1.2, 1.2));
+    const Case c(std::move(s));
+    EXPECT_EQ(planner.solve(c.problem, c.checker, 1).status, ClRrtStatus::InvalidGoal);
   }
   {
     // A wall across the yard: the start is unreachable; small budget -> NoSolution.
-    auto boxes = sc.boxes;
-    boxes.push_back({45.0, 28.0, 0.0, 90.0, 1.0});
-    BoxChecker checker(sc.vp, sc.ws, boxes);
+    Scenario s = dock_scene(aligned(20.0, 40.0, 0.0));
+    s.obstacles.push_back(box("wall", ObstacleType::Generic, 45.0, 28.0, 0.0, 90.0, 1.0));
+    const Case c(std::move(s));
     ClRrtParams p;
     p.iterations_per_tree = 150;
     p.max_trees = 2;
-    const auto r =
-        ClRrtPlanner(sc.vp, p).solve(dock_problem(sc, aligned(20.0, 40.0, 0.0)), checker, 1);
+    const auto r = ClRrtPlanner(VehicleParams{}, p).solve(c.problem, c.checker, 1);
     EXPECT_EQ(r.status, ClRrtStatus::NoSolution);
     EXPECT_EQ(r.stats.trees, 2);
     EXPECT_EQ(r.stats.iterations, 300);
@@ -181,31 +174,28 @@ TEST(ClRrtPlanner, StatusInvalidStartGoalCancelledNoSolution) {
 }
 
 TEST(ClRrtPlanner, CancelAfterASolutionReturnsIt) {
-  DockScene sc;
-  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
-  ClRrtPlanner planner(sc.vp);
-  const ClRrtProblem pb = dock_problem(sc, aligned(20.0, 35.0, 0.0));
-  const ClRrtResult full = planner.solve(pb, checker, 3);
+  ClRrtPlanner planner(VehicleParams{});
+  const Case c(dock_scene());
+  const ClRrtResult full = planner.solve(c.problem, c.checker, 3);
   ASSERT_TRUE(full.solved());
-  // Stop as soon as iterations pass a point where the full run had a solution: the cancelled
-  // run returns a solved plan (the best so far) that satisfies the invariants.
+  // Stop once the iterations reach the full run's count, by which it had a solution: the
+  // cancelled run returns a solved plan (the best so far) that satisfies the invariants.
   int polls = 0;
   const int limit = full.stats.iterations;
-  const ClRrtResult r = planner.solve(pb, checker, 3, [&] { return ++polls > limit; });
-  expect_plan_invariants(r, planner, checker, pb);
+  const ClRrtResult r = planner.solve(c.problem, c.checker, 3, [&] { return ++polls > limit; });
+  expect_plan_invariants(r, planner, c.checker, c.problem);
 }
 
 TEST(ClRrtPlanner, SamplingModesAllSolveOpenDock) {
-  DockScene sc;
-  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
+  const Case c(dock_scene());
   for (ClRrtSampling mode :
        {ClRrtSampling::Standard, ClRrtSampling::Maze, ClRrtSampling::MidpointOnly}) {
     ClRrtParams p;
     p.sampling = mode;
-    ClRrtPlanner planner(sc.vp, p);
+    ClRrtPlanner planner(VehicleParams{}, p);
     int solved = 0;
     for (std::uint64_t seed = 1; seed <= 5; ++seed)
-      solved += planner.solve(dock_problem(sc, aligned(20.0, 35.0, 0.0)), checker, seed).solved();
+      solved += planner.solve(c.problem, c.checker, seed).solved() ? 1 : 0;
     EXPECT_GE(solved, 4) << static_cast<int>(mode);
   }
 }

@@ -8,19 +8,16 @@ namespace dockpilot {
 namespace {
 
 using testing_scenes::aligned;
-using testing_scenes::BoxChecker;
-using testing_scenes::DockScene;
+using testing_scenes::box;
+using testing_scenes::dock_scene;
 
 TEST(ParallelClRrt, SameResultForAnyThreadCountAndKeepsTheCheapest) {
-  DockScene sc;
-  BoxChecker checker(sc.vp, sc.ws, sc.boxes);
+  const Scenario scene = dock_scene();
+  const TwoLevelCollisionChecker checker(scene);
   ClRrtParams p;
   p.iterations_per_tree = 400;
-  ClRrtPlanner planner(sc.vp, p);
-  ClRrtProblem pb;
-  pb.start = aligned(20.0, 35.0, 0.0);
-  pb.slot = sc.slot;
-  pb.workspace = sc.ws;
+  ClRrtPlanner planner(VehicleParams{}, p);
+  const ClRrtProblem pb = make_clrrt_problem(scene);
   const ClRrtResult one = ParallelClRrt(planner, 3, 1).solve(pb, checker, 9);
   const ClRrtResult two = ParallelClRrt(planner, 3, 2).solve(pb, checker, 9);
   ASSERT_TRUE(one.solved());
@@ -43,18 +40,14 @@ TEST(ParallelClRrt, SameResultForAnyThreadCountAndKeepsTheCheapest) {
 }
 
 TEST(ParallelClRrt, StatusWhenNoTreeSolves) {
-  DockScene sc;
-  auto boxes = sc.boxes;
-  boxes.push_back({45.0, 28.0, 0.0, 90.0, 1.0});  // wall across the yard
-  BoxChecker checker(sc.vp, sc.ws, boxes);
+  Scenario scene = dock_scene(aligned(20.0, 40.0, 0.0));
+  scene.obstacles.push_back(box("wall", ObstacleType::Generic, 45.0, 28.0, 0.0, 90.0, 1.0));
+  const TwoLevelCollisionChecker checker(scene);
   ClRrtParams p;
   p.iterations_per_tree = 60;
   p.max_trees = 1;
-  ClRrtPlanner planner(sc.vp, p);
-  ClRrtProblem pb;
-  pb.start = aligned(20.0, 40.0, 0.0);
-  pb.slot = sc.slot;
-  pb.workspace = sc.ws;
+  ClRrtPlanner planner(VehicleParams{}, p);
+  const ClRrtProblem pb = make_clrrt_problem(scene);
   EXPECT_EQ(ParallelClRrt(planner, 2, 2).solve(pb, checker, 1).status, ClRrtStatus::NoSolution);
   EXPECT_EQ(ParallelClRrt(planner, 2, 2).solve(pb, checker, 1, [] { return true; }).status,
             ClRrtStatus::Cancelled);
