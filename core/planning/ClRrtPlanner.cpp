@@ -664,18 +664,26 @@ const char* to_string(ClRrtStatus s) {
   return "unknown";
 }
 
+std::optional<ClRrtProblem> make_clrrt_problem(const Scenario& scenario,
+                                               const TrailerAxleState& start,
+                                               const std::string& slot_id) {
+  for (const ParkingSlot& slot : scenario.slots) {
+    if (slot.id != slot_id) continue;
+    ClRrtProblem p;
+    p.start = start;
+    p.slot = {slot.pose.yaw, slot.pose.yaw, slot.pose.x, slot.pose.y};
+    p.workspace = scenario.workspace;
+    p.grid = scenario.grid ? &*scenario.grid : nullptr;
+    return p;
+  }
+  return std::nullopt;
+}
+
 ClRrtProblem make_clrrt_problem(const Scenario& scenario) {
-  const ParkingSlot* slot = nullptr;
-  for (const ParkingSlot& s : scenario.slots)
-    if (s.id == scenario.target_slot) slot = &s;
-  if (slot == nullptr)
+  auto p = make_clrrt_problem(scenario, scenario.initial, scenario.target_slot);
+  if (!p)
     throw std::invalid_argument("/target_slot: no slot with id '" + scenario.target_slot + "'");
-  ClRrtProblem p;
-  p.start = scenario.initial;
-  p.slot = {slot->pose.yaw, slot->pose.yaw, slot->pose.x, slot->pose.y};
-  p.workspace = scenario.workspace;
-  p.grid = scenario.grid ? &*scenario.grid : nullptr;
-  return p;
+  return *p;
 }
 
 ClRrtPlanner::ClRrtPlanner(const VehicleParams& vehicle, const ClRrtParams& params)

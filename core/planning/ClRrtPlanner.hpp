@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "collision/StateValidityChecker.hpp"
@@ -101,6 +103,10 @@ struct ClRrtProblem {
 /// Builds the problem of a scene: start = scenario.initial, root = the target slot's pose
 /// (trailer axle, beta = delta = slot yaw). Throws std::invalid_argument for an unknown slot.
 ClRrtProblem make_clrrt_problem(const Scenario& scenario);
+/// The same for another start and slot id; nullopt when no slot has that id.
+std::optional<ClRrtProblem> make_clrrt_problem(const Scenario& scenario,
+                                               const TrailerAxleState& start,
+                                               const std::string& slot_id);
 
 enum class ClRrtStatus {
   Solved,        ///< a plan was found (possibly before should_stop fired)
