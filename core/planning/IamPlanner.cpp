@@ -5,9 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#ifdef IAM_DEBUG
-#include <cstdio>
-#endif
 
 #include "model/KinematicModel.hpp"
 
@@ -17,7 +14,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-double sinc(double x) { return std::abs(x) < 1e-6 ? 1.0 - x * x / 6.0 : std::sin(x) / x; }
+double sinc(double x) {
+  return std::abs(x) < 1e-6 ? 1.0 - x * x / 6.0 : std::sin(x) / x;
+}
 
 // Exact constant-curvature step of the truck-axle form over signed distance ds.
 TruckAxleState arc_step(const TruckAxleState& s, double K, double ds, const HitchAngleSolution& h) {
@@ -81,7 +80,8 @@ IamPlanner::IamPlanner(const VehicleParams& vehicle, IamParams params)
 }
 
 double IamPlanner::k4_max(double w_park, double w_truck, double h_park) {
-  return std::abs((w_park - w_truck) / (0.25 * (w_park * w_park - w_truck * w_truck) + h_park * h_park));
+  return std::abs((w_park - w_truck) /
+                  (0.25 * (w_park * w_park - w_truck * w_truck) + h_park * h_park));
 }
 
 double IamPlanner::escape_length(double K) const {
@@ -92,7 +92,9 @@ double IamPlanner::escape_length(double K) const {
   return a >= 1.0 ? kPi / (2.0 * k) : std::asin(a) / k;
 }
 
-double IamPlanner::k3_max() const { return std::tan(alpha_plan_) / vehicle_.L2; }
+double IamPlanner::k3_max() const {
+  return std::tan(alpha_plan_) / vehicle_.L2;
+}
 
 std::vector<IamPlanner::TwoArcSolution> IamPlanner::solve_two_arcs(const TruckAxleState& from,
                                                                    const TruckAxleState& to,
@@ -130,6 +132,9 @@ std::vector<IamPlanner::TwoArcSolution> IamPlanner::solve_two_arcs(const TruckAx
       e.pen += 1.0 + (1e-6 - along) / D;
       return e;
     }
+    // No loops: each arc turns by at most pi (a driver never circles to reach P2).
+    if (std::abs(th1) > kPi) e.pen += (std::abs(th1) - kPi) / kPi;
+    if (std::abs(th2) > kPi) e.pen += (std::abs(th2) - kPi) / kPi;
     e.s2 = along / sinc(0.5 * th2);
     e.K2 = th2 / e.s2;
     if (std::abs(e.K2) > kmax) e.pen += (std::abs(e.K2) - kmax) / kmax;
@@ -146,10 +151,12 @@ std::vector<IamPlanner::TwoArcSolution> IamPlanner::solve_two_arcs(const TruckAx
   };
 
   std::vector<TwoArcSolution> out;
-  const std::array<double, 5> k_starts{-0.9, -0.45, 0.0, 0.45, 0.9};
-  const std::array<double, 3> s_starts{0.2, 0.5, 0.8};
+  const std::array<double, 3> k_starts{0.0, -0.6, 0.6};
+  const std::array<double, 3> s_starts{0.5, 0.2, 0.8};
   for (double ks : k_starts) {
+    if (static_cast<int>(out.size()) >= params_.max_solutions_tried) break;
     for (double ss : s_starts) {
+      if (static_cast<int>(out.size()) >= params_.max_solutions_tried) break;
       // Nelder-Mead in normalised coordinates u = (K1 / kmax, s1 / D).
       std::array<std::array<double, 2>, 3> x{{{ks, ss}, {ks + 0.2, ss}, {ks, ss + 0.15}}};
       std::array<double, 3> f{};
@@ -213,9 +220,6 @@ std::vector<IamPlanner::TwoArcSolution> IamPlanner::solve_two_arcs(const TruckAx
         if (f[i] < f[best]) best = i;
       double K1 = x[best][0] * kmax, s1 = x[best][1] * D;
       Eval e = eval(K1, s1);
-#ifdef IAM_DEBUG
-      std::fprintf(stderr, "start %g %g -> K1 %g s1 %g f %g perp %g eg %g pen %g n %d\n", ks, ss, K1, s1, f[best], e.perp, e.eg, e.pen, n);
-#endif
       if (e.pen > 0.0 || std::abs(e.perp) > 0.5 || std::abs(e.eg) > 0.2) continue;
       // Newton polish on r = (perp, eg) with a forward-difference Jacobian.
       for (int it = 0; it < params_.newton_iterations; ++it) {
@@ -317,7 +321,8 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
         break;
       }
       const double K4 =
-          sigma * k4max * (params_.k4_levels > 1 ? 1.0 - static_cast<double>(i4) / (params_.k4_levels - 1) : 1.0);
+          sigma * k4max *
+          (params_.k4_levels > 1 ? 1.0 - static_cast<double>(i4) / (params_.k4_levels - 1) : 1.0);
       // M4: forward out of the slot until the trailer bumper has crossed the entrance.
       Trace m4;
       m4.states.push_back(goal);
@@ -337,11 +342,14 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
       (void)len_min;  // (4.6) is only a lower bound here, see the class comment
       if (crossed_at < 0.0 || !chk.ok(m4, params_.check_ds)) continue;
       any_escape = true;
+      // As in Figure 4.3, the first collision-free escape is kept: K3 (not K4) is the fallback.
+      side_done = true;
       const TruckAxleState p3 = m4.states.back();
       const double turn = sigma * wrap_angle(beta2 - p3.beta);
       if (turn <= 0.0) continue;
       // M3 levels.
       double K3 = k3max;
+      bool found = false;
       for (int i3 = 0; i3 < params_.k3_max_levels; ++i3, K3 *= params_.k3_factor) {
         if (req.stop_requested()) {
           stopped = true;
@@ -356,9 +364,6 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
         if (!chk.ok(rev, params_.check_ds, m3_from)) continue;
         const TruckAxleState p2 = rev.states.back();
         const auto sols = solve_two_arcs(start, p2, &st.evaluations);
-#ifdef IAM_DEBUG
-        std::fprintf(stderr, "sigma %g K4 %g K3 %g P2 (%g %g b %g g %g) sols %zu\n", sigma, K4, K3, p2.x, p2.y, p2.beta, p2.beta - p2.delta, sols.size());
-#endif
         int tried = 0;
         for (const auto& s : sols) {
           if (tried++ >= params_.max_solutions_tried) break;
@@ -377,10 +382,10 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
             best.fwd = fwd;
             best.err = std::hypot(s.e_pos, s.e_gamma);
           }
-          side_done = true;
+          found = true;
           break;
         }
-        if (side_done) break;
+        if (found) break;
       }
       if (stopped) break;
     }

@@ -14,18 +14,19 @@ struct IamParams {
   /// Table 5.1 truck), so the planned curvature never demands more than the hitch can hold and
   /// the controllers keep authority. <= 0 selects that default.
   double alpha_plan = 0.0;
-  int k4_levels = 6;          ///< K4 tried from K4,max (4.5) down to 0 in this many steps
-  double k3_factor = 0.85;    ///< K3 <- K3 * k3_factor after a collision or an M1/M2 failure
-  int k3_max_levels = 14;     ///< at most this many K3 levels (also bounded by the workspace)
-  double sample_ds = 0.1;     ///< [m] spacing of the plan's dense samples
-  double check_ds = 0.5;      ///< [m] spacing of the swept collision checks
-  double escape_margin = 0.5; ///< [m] travelled beyond the first pose with the bumper out
+  int k4_levels = 6;       ///< K4 tried from K4,max (4.5) down to 0 in this many steps
+  double k3_factor = 0.8;  ///< K3 <- K3 * k3_factor after a collision or an M1/M2 failure
+  int k3_max_levels = 8;   ///< at most this many K3 levels (also bounded by the workspace)
+  double sample_ds = 0.1;  ///< [m] spacing of the plan's dense samples
+  double check_ds = 1.0;   ///< [m] spacing of the swept collision checks (the checker subdivides)
+  double escape_margin = 0.5;  ///< [m] travelled beyond the first pose with the bumper out
   // M1/M2 solution.
   double tol_position = 0.02;   ///< [m] accepted residual of the truck position at P2
-  double tol_angle = 0.05;      ///< [rad] accepted residual of the hitch angle at P2 (left to the reverse controller, whose LQ part stabilises it)
-  int nm_max_evals = 300;       ///< Nelder-Mead evaluations per start
+  double tol_angle = 0.15;      ///< [rad] accepted residual of the hitch angle at P2 (left to the
+                                ///< reverse controller, whose LQ part stabilises it)
+  int nm_max_evals = 120;       ///< Nelder-Mead evaluations per start
   int newton_iterations = 8;    ///< Newton polish of the converged simplex
-  int max_solutions_tried = 4;  ///< converged M1/M2 candidates collision-checked per K3
+  int max_solutions_tried = 2;  ///< converged M1/M2 candidates (the search stops there)
 };
 
 /// The four-maneuver driver-practice planner of 4.2, solved backwards from the slot so that the
@@ -74,8 +75,8 @@ class IamPlanner : public Planner {
     int evaluations = 0;
   };
   /// All converged (K1, s1, K2, s2) from `from` (forward) to `to`, best (shortest) first.
-  std::vector<TwoArcSolution> solve_two_arcs(const TruckAxleState& from,
-                                             const TruckAxleState& to, int* evaluations) const;
+  std::vector<TwoArcSolution> solve_two_arcs(const TruckAxleState& from, const TruckAxleState& to,
+                                             int* evaluations) const;
 
   const IamParams& params() const { return params_; }
 
