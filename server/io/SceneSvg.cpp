@@ -113,8 +113,8 @@ std::string scene_svg(const Scenario& s, const SceneSvgOptions& opt) {
     doc.polygon(view, vec(c),
                 target ? svg::Style::filled("#d8f5d0", "#1a9e1a", 3.0)
                        : svg::Style{"#888888", 1.2, "none", 1.0, "6 4", ""});
-    // Id at the entrance, on the centre line.
-    const double d = sl.depth - sl.back_offset - 1.8;
+    // Id just outside the entrance, on the centre line (parked vehicles fill the slot).
+    const double d = sl.depth - sl.back_offset + 1.6;
     const Vec2 at = view.to_screen(
         {sl.pose.x + d * std::cos(sl.pose.yaw), sl.pose.y + d * std::sin(sl.pose.yaw)});
     svg::TextStyle ts;

@@ -20,6 +20,8 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"render", "draw a scenario as SVG (workspace, obstacles, slots, vehicle)", run_render},
       {"bench", "run a benchmark: bench control [--json PATH] [--svg PATH] [--quick]", run_bench},
+      {"generate", "generate parking test cases (docking, construction, maze, standard set)",
+       run_generate},
   };
   return table;
 }
