@@ -24,18 +24,17 @@ struct BranchGuide {
   double length() const;
 };
 
-/// Tuning of the closed-loop branch simulation. Speeds and gains follow section 5.2 / Table 5.2
-/// in spirit; the step is the planner's, coarser than the 100 Hz of the real controller.
+/// Tuning of the closed-loop branch simulation: speeds of section 5.2, a planner step coarser
+/// than the 100 Hz of the real controller (the controllers' gains are the product's defaults).
 struct BranchSimulatorParams {
-  double speed_forward = 2.78;       ///< [m/s] forward speed (5.2)
-  double speed_reverse = -1.39;      ///< [m/s] reverse speed (5.2)
-  double dt_forward = 0.1;           ///< [s] simulation step forward (0.28 m of travel)
-  double dt_reverse = 0.2;           ///< [s] simulation step in reverse (0.28 m of travel)
-  double lookahead_forward = 6.0;    ///< [m] pure-pursuit look-ahead on the truck rear axle
-  double lookahead_reverse = 9.0;    ///< [m] reverse pure-pursuit look-ahead on the trailer axle
-  double hitch_gain = 1.2;           ///< [rad/rad] hitch stabiliser gain (reverse inner loop)
-  double max_hitch_reference = 0.6;  ///< [rad] bound on the reference hitch angle (< gamma_max)
-  double guide_sample_step = 0.25;   ///< [m] sampling of the guide polyline
+  double speed_forward = 2.78;   ///< [m/s] forward speed (5.2)
+  double speed_reverse = -1.39;  ///< [m/s] reverse speed (5.2)
+  double dt_forward = 0.1;       ///< [s] simulation step forward (0.28 m of travel)
+  double dt_reverse = 0.2;       ///< [s] simulation step in reverse (0.28 m of travel)
+  /// [rad] hitch angle bounding the trailer curvature a reverse pure-pursuit arc may ask for
+  /// (the arc pre-check rejects sharper arcs); below gamma_max.
+  double max_hitch_reference = 0.6;
+  double guide_sample_step = 0.25;  ///< [m] sampling of the guide polyline
 };
 
 /// Outcome of one closed-loop branch simulation.
@@ -54,14 +53,12 @@ struct BranchOutcome {
   double time = 0.0;                   ///< [s] simulated time
 };
 
-/// Closed-loop simulation of the kinematic model (3.1) along a BranchGuide: forward, a pure
-/// pursuit on the truck rear axle; reverse, a pure pursuit on the trailer axle that gives a
-/// reference hitch angle (parameters.md slip 3: from the steady state of (3.1)) cascaded with a
-/// proportional hitch stabiliser around the equilibrium steering (5.14). Steering angle and rate
-/// are saturated at alpha_max and alpha_rate_max, so every simulated branch is drivable.
-///
-/// This is the planner's own light-weight closed loop (coarse step, no scheduling); the executed
-/// plan is tracked by the full controllers of core/control.
+/// Closed-loop simulation of the kinematic model (3.1) along a BranchGuide under the product's
+/// path-following controllers: forward, the adaptive pure pursuit on the truck rear axle
+/// (ForwardPurePursuit, (5.2)-(5.5)); reverse, the reverse pure pursuit on the trailer axle
+/// cascaded with the LQ hitch stabiliser (ReversePurePursuitLq). The controllers saturate the
+/// steering angle and rate, so every simulated branch is drivable; a hitch angle beyond
+/// gamma_max ends the run as a jackknife.
 class BranchSimulator {
  public:
   /// Called for each new step (from, to); returning false ends the simulation as Rejected.
