@@ -20,6 +20,8 @@ const EnvironmentCheckParams& validated(const EnvironmentCheckParams& p) {
     throw std::invalid_argument("circle_spacing: must be finite and > 0");
   if (p.rects_per_circle < 1 || p.rects_per_circle > 64)
     throw std::invalid_argument("rects_per_circle: must be in [1, 64]");
+  if (p.end_pieces < 1 || p.end_pieces > 64)
+    throw std::invalid_argument("end_pieces: must be in [1, 64]");
   return p;
 }
 
@@ -32,10 +34,9 @@ EnvironmentChecker::EnvironmentChecker(const Workspace& workspace,
     : workspace_(validated(workspace)),
       params_(validated(params)),
       image_(grid ? IntegralImage(*grid) : IntegralImage()),
-      truck_cover_(vehicle.truck, CircleCover::circles_for(vehicle.truck, params.circle_spacing),
+      truck_cover_(vehicle.truck, params.circle_spacing, params.end_pieces,
                    params.rects_per_circle),
-      trailer_cover_(vehicle.trailer,
-                     CircleCover::circles_for(vehicle.trailer, params.circle_spacing),
+      trailer_cover_(vehicle.trailer, params.circle_spacing, params.end_pieces,
                      params.rects_per_circle) {}
 
 bool EnvironmentChecker::outside_workspace(const BodyRects& bodies, double inflation) const {
@@ -58,21 +59,31 @@ bool EnvironmentChecker::body_collides(const OrientedRect& body, const CircleCov
     const Aabb b = body.aabb().grown(inflation);
     if (image_.count_world(b.min_x, b.min_y, b.max_x, b.max_y) == 0) return false;
   }
-  const double r = cover.radius() + inflation;
-  // Bounding box of one footprint segment (the part of the footprint inscribed in a circle),
-  // grown by the inflation: the same half extents for every segment of a body. The segment lies
-  // in its circle and in this box, so each cover rectangle may be clipped to the box; this
-  // removes most of the rectangles' overshoot when the body is near axis-aligned.
-  const double ac = std::abs(body.cos_yaw), as = std::abs(body.sin_yaw);
-  const double seg_half = cover.segment_half_length(), hw = body.half_width;
-  const double ex = seg_half * ac + hw * as + inflation;
-  const double ey = seg_half * as + hw * ac + inflation;
-  for (const double off : cover.offsets()) {
-    const double cx = body.center.x + off * body.cos_yaw;
-    const double cy = body.center.y + off * body.sin_yaw;
-    for (const UnitRect& u : cover.unit_rects()) {
-      const double hx = std::min(r * u.half_x, ex), hy = std::min(r * u.half_y, ey);
-      if (image_.count_world(cx - hx, cy - hy, cx + hx, cy + hy) != 0) return true;
+  // Each piece lies in its circle and in its own bounding box, so each cover rectangle may be
+  // clipped to that box (grown by the inflation like the circle): this removes most of the
+  // rectangles' overshoot when the body is near axis-aligned.
+  const double c = body.cos_yaw, s = body.sin_yaw, ac = std::abs(c), as = std::abs(s);
+  const auto& pieces = cover.pieces();
+  for (const CoverChunk& ch : cover.chunks()) {
+    // The box around a run of pieces (a full-width slice of the footprint, grown): nothing
+    // there, nothing on those pieces.
+    const double mid = 0.5 * (ch.along_min + ch.along_max),
+                 half = 0.5 * (ch.along_max - ch.along_min);
+    const double mx = body.center.x + mid * c, my = body.center.y + mid * s;
+    const double bx = half * ac + body.half_width * as + inflation;
+    const double by = half * as + body.half_width * ac + inflation;
+    if (image_.count_world(mx - bx, my - by, mx + bx, my + by) == 0) continue;
+    for (int i = ch.first; i < ch.last; ++i) {
+      const CoverPiece& p = pieces[i];
+      const double cx = body.center.x + p.along * c - p.across * s;
+      const double cy = body.center.y + p.along * s + p.across * c;
+      const double r = p.radius + inflation;
+      const double ex = p.half_length * ac + p.half_width * as + inflation;
+      const double ey = p.half_length * as + p.half_width * ac + inflation;
+      for (const UnitRect& u : cover.unit_rects()) {
+        const double hx = std::min(r * u.half_x, ex), hy = std::min(r * u.half_y, ey);
+        if (image_.count_world(cx - hx, cy - hy, cx + hx, cy + hy) != 0) return true;
+      }
     }
   }
   return false;

@@ -11,11 +11,11 @@ namespace dockpilot {
 
 /// Parameters of level 1.
 struct EnvironmentCheckParams {
-  /// [m] longest footprint segment one circle covers; the circle count of a body is
-  /// ceil(length / circle_spacing). Smaller = tighter cover (fewer false positives), more
-  /// look-ups. 1.0 m: 6 truck + 14 trailer circles of r = 1.37 m, i.e. the circles stick out at
-  /// most r - W/2 = 0.095 m beside a W = 2.55 m body.
-  double circle_spacing = 1.0;
+  /// [m] longest footprint segment one middle circle covers (CircleCover). Smaller = tighter
+  /// cover beside the body (fewer false positives), more look-ups.
+  double circle_spacing = 0.5;
+  /// Circles across the width in each end slab (CircleCover); 1 = no end slabs.
+  int end_pieces = 4;
   /// Axis-aligned rectangles per circle (CircleCover); 1 = bounding square.
   int rects_per_circle = 3;
   /// Ask the integral image about each body's bounding box first and skip its circles when the

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -69,6 +70,69 @@ bool shape_hits(const OrientedRect& body, const std::vector<Point2>& shape, bool
                 : geometry::polygons_within(c, shape, margin);
 }
 
+/// Exact "distance(body, convex shape) <= margin" with the shape's axes precomputed: separating
+/// axes first (the rectangle's two, projected in O(1), and the shape's), then, for disjoint
+/// shapes closer than the margin on every axis, the exact vertex-edge distance.
+bool rect_hits_convex(const OrientedRect& r, const std::vector<Point2>& v,
+                      const std::vector<Point2>& axes, const std::vector<double>& amin,
+                      const std::vector<double>& amax, double margin) {
+  double max_gap = -std::numeric_limits<double>::infinity();
+  const double ux = r.cos_yaw, uy = r.sin_yaw;
+  for (int a = 0; a < 2; ++a) {
+    const double nx = a == 0 ? ux : -uy, ny = a == 0 ? uy : ux;
+    const double half = a == 0 ? r.half_length : r.half_width;
+    const double rc = r.center.x * nx + r.center.y * ny;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Point2& p : v) {
+      const double d = p.x * nx + p.y * ny;
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    const double gap = std::max(lo - (rc + half), (rc - half) - hi);
+    if (gap > margin) return false;
+    max_gap = std::max(max_gap, gap);
+  }
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    const double nx = axes[k].x, ny = axes[k].y;
+    const double rc = r.center.x * nx + r.center.y * ny;
+    const double rh =
+        r.half_length * std::abs(ux * nx + uy * ny) + r.half_width * std::abs(-uy * nx + ux * ny);
+    const double gap = std::max(amin[k] - (rc + rh), (rc - rh) - amax[k]);
+    if (gap > margin) return false;
+    max_gap = std::max(max_gap, gap);
+  }
+  if (max_gap <= 0.0) return true;
+  const std::array<Point2, 4> c = r.corners();
+  const double m_sq = margin * margin;
+  const std::size_t n = v.size();
+  for (const Point2& p : c)
+    for (std::size_t i = 0; i < n; ++i)
+      if (geometry::point_segment_distance_sq(p, v[i], v[(i + 1) % n]) <= m_sq) return true;
+  for (const Point2& p : v)
+    for (std::size_t i = 0; i < 4; ++i)
+      if (geometry::point_segment_distance_sq(p, c[i], c[(i + 1) % 4]) <= m_sq) return true;
+  return false;
+}
+
+/// Convex hull, counter-clockwise (Andrew's monotone chain).
+std::vector<Point2> convex_hull(std::vector<Point2> p) {
+  std::sort(p.begin(), p.end(), [](const Point2& a, const Point2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
+  std::vector<Point2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && geometry::cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && geometry::cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
 }  // namespace
 
 ObstacleChecker::ObstacleChecker(const std::vector<StaticObstacle>& obstacles,
@@ -84,6 +148,35 @@ ObstacleChecker::ObstacleChecker(const std::vector<StaticObstacle>& obstacles,
     s.vertices = vertices_of(obstacles[i].shape, ptr);
     s.convex = geometry::polygon_is_convex(s.vertices);
     s.margin = safety.margin(obstacles[i].type);
+    s.hull = s.convex ? s.vertices : convex_hull(s.vertices);
+    {
+      const std::size_t n = s.hull.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const Point2& a = s.hull[k];
+        const Point2& b = s.hull[(k + 1) % n];
+        const double len = std::hypot(b.x - a.x, b.y - a.y);
+        if (len == 0.0) continue;
+        const Point2 axis{-(b.y - a.y) / len, (b.x - a.x) / len};
+        bool seen = false;
+        for (const Point2& q : s.axes) seen = seen || std::abs(q.x * axis.y - q.y * axis.x) < 1e-12;
+        if (seen) continue;
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const Point2& p : s.hull) {
+          lo = std::min(lo, p.x * axis.x + p.y * axis.y);
+          hi = std::max(hi, p.x * axis.x + p.y * axis.y);
+        }
+        s.axes.push_back(axis);
+        s.axis_min.push_back(lo);
+        s.axis_max.push_back(hi);
+      }
+    }
+    {
+      const Aabb b = aabb_of(s.vertices.data(), static_cast<int>(s.vertices.size()));
+      s.centre = {0.5 * (b.min_x + b.max_x), 0.5 * (b.min_y + b.max_y)};
+      for (const Point2& p : s.vertices)
+        s.radius = std::max(s.radius, std::hypot(p.x - s.centre.x, p.y - s.centre.y));
+      s.radius += s.margin;
+    }
     static_boxes_.push_back(
         aabb_of(s.vertices.data(), static_cast<int>(s.vertices.size())).grown(s.margin));
     static_.push_back(std::move(s));
@@ -128,8 +221,23 @@ bool ObstacleChecker::static_collides(const BodyRects& bodies, double inflation)
     if (!t_hit && !r_hit) continue;
     const StaticShape& s = static_[i];
     const double m = s.margin + inflation;
-    if (t_hit && shape_hits(bodies.truck, s.vertices, s.convex, m)) return true;
-    if (r_hit && shape_hits(bodies.trailer, s.vertices, s.convex, m)) return true;
+    // Cheap necessary test: the grown bounding circle against each body's own axes (the
+    // bodies' boxes are loose when they lie diagonally).
+    auto circle_near = [&](const OrientedRect& r) {
+      const double dx = s.centre.x - r.center.x, dy = s.centre.y - r.center.y;
+      const double reach = s.radius + inflation;
+      return std::abs(dx * r.cos_yaw + dy * r.sin_yaw) <= r.half_length + reach &&
+             std::abs(-dx * r.sin_yaw + dy * r.cos_yaw) <= r.half_width + reach;
+    };
+    const bool t_near = t_hit && circle_near(bodies.truck);
+    const bool r_near = r_hit && circle_near(bodies.trailer);
+    // Convex: the hull test is exact. Non-convex: it is necessary; the exact test follows.
+    if (t_near && rect_hits_convex(bodies.truck, s.hull, s.axes, s.axis_min, s.axis_max, m) &&
+        (s.convex || shape_hits(bodies.truck, s.vertices, false, m)))
+      return true;
+    if (r_near && rect_hits_convex(bodies.trailer, s.hull, s.axes, s.axis_min, s.axis_max, m) &&
+        (s.convex || shape_hits(bodies.trailer, s.vertices, false, m)))
+      return true;
   }
   return false;
 }

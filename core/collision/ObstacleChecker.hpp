@@ -43,6 +43,13 @@ class ObstacleChecker {
     std::vector<Point2> vertices;  // world frame, counter-clockwise
     bool convex = true;
     double margin = 0.0;
+    // Convex hull (the shape itself when convex), its unit edge normals (parallel ones once)
+    // and its extent along each: the exact test for a convex shape, a necessary one otherwise.
+    std::vector<Point2> hull;
+    Point2 centre;        // of the bounding box
+    double radius = 0.0;  // [m] bounding circle about centre, grown by the margin
+    std::vector<Point2> axes;
+    std::vector<double> axis_min, axis_max;
   };
   struct MovingShape {
     std::size_t source = 0;     // index into dynamic_source_
