@@ -10,7 +10,10 @@ int run_bench(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "control") {
     return run_bench_control(std::vector<std::string>(args.begin() + 1, args.end()));
   }
-  std::fprintf(stderr, "dockpilot bench: unknown benchmark '%s' (available: control)\n",
+  if (!args.empty() && args[0] == "collision") {
+    return run_bench_collision(std::vector<std::string>(args.begin() + 1, args.end()));
+  }
+  std::fprintf(stderr, "dockpilot bench: unknown benchmark '%s' (available: control, collision)\n",
                args.empty() ? "" : args[0].c_str());
   return 2;
 }
@@ -19,7 +22,10 @@ int run_bench(const std::vector<std::string>& args) {
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"render", "draw a scenario as SVG (workspace, obstacles, slots, vehicle)", run_render},
-      {"bench", "run a benchmark: bench control [--json PATH] [--svg PATH] [--quick]", run_bench},
+      {"bench",
+       "run a benchmark: bench control [--json PATH] [--svg PATH] [--quick]; bench collision "
+       "[--json PATH]",
+       run_bench},
       {"generate", "generate parking test cases (docking, construction, maze, standard set)",
        run_generate},
   };

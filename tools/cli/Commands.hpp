@@ -23,4 +23,8 @@ int run_generate(const std::vector<std::string>& args);  // Generate.cpp
 /// after "control".
 int run_bench_control(const std::vector<std::string>& args);
 
+/// `dockpilot bench collision [--json PATH] [--poses N] [--seconds S]` (BenchCollision.cpp);
+/// args after "collision".
+int run_bench_collision(const std::vector<std::string>& args);
+
 }  // namespace dockpilot::cli
