@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "collision/TwoLevelCollisionChecker.hpp"
 #include "planning/PortableRandom.hpp"
 #include "scene/SceneGeometry.hpp"
 
@@ -244,6 +245,15 @@ class Builder {
       bool ok = footprint_clear(s, P, p_.start_clearance);
       for (std::size_t c : pool)
         ok = ok && footprint_clear(s, parked_state(s.slots[c]), p_.goal_clearance);
+      // And for the planners' own checker (its level-1 cover is conservative): a case it calls
+      // blocked at the start or in the slot would be unsolvable for them.
+      if (ok) {
+        const TwoLevelCollisionChecker checker(s);
+        ok = checker.is_valid(to_truck_axle(P, s.vehicle));
+        for (std::size_t c : pool) {
+          ok = ok && checker.is_valid(to_truck_axle(parked_state(s.slots[c]), s.vehicle));
+        }
+      }
       if (ok) return s;
     }
     throw std::logic_error("ScenarioGenerator: no valid environment found");

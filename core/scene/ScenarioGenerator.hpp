@@ -86,7 +86,8 @@ struct GeneratedCase {
 /// pose and environment from its own sub-seed, so case k is the same whatever count is asked
 /// for. No scene is trivially blocked: obstacles keep out of the initial footprints, of a
 /// funnel in front of every candidate slot and of a driving corridor; every case's initial pose
-/// and the final pose in its target slot are checked free (footprint_clear, exact geometry).
+/// and the final pose in its target slot are checked free (footprint_clear, exact geometry, and
+/// the planners' TwoLevelCollisionChecker).
 class ScenarioGenerator {
  public:
   explicit ScenarioGenerator(ScenarioGeneratorParams p = {});

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "collision/TwoLevelCollisionChecker.hpp"
 #include "scene/SceneGeometry.hpp"
 
 namespace dockpilot {
@@ -176,6 +177,37 @@ TEST(ScenarioGenerator, RejectsBadParameters) {
   p.envs_max = 2;  // < envs_min
   EXPECT_THROW(ScenarioGenerator{p}, std::invalid_argument);
   EXPECT_THROW(ScenarioGenerator().generate(Layout::Custom, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dockpilot
+
+namespace dockpilot {
+namespace {
+
+TEST(ScenarioGenerator, StandardSetStartAndGoalAreValidForTheTwoLevelChecker) {
+  int start_bad = 0, goal_bad = 0;
+  for (const auto& c : ScenarioGenerator::standard_set(1)) {
+    const Scenario& s = c.scenario;
+    const TwoLevelCollisionChecker checker(s);
+    if (!checker.is_valid(to_truck_axle(s.initial, s.vehicle))) {
+      ++start_bad;
+      ADD_FAILURE() << c.name << ": initial pose invalid (level1 "
+                    << checker.level1_collides(to_truck_axle(s.initial, s.vehicle)) << ")";
+    }
+    for (const auto& sl : s.slots) {
+      if (sl.id != s.target_slot) continue;
+      const TrailerAxleState fin{sl.pose.yaw, sl.pose.yaw, sl.pose.x, sl.pose.y};
+      if (!checker.is_valid(to_truck_axle(fin, s.vehicle))) {
+        ++goal_bad;
+        ADD_FAILURE() << c.name << ": final pose invalid (level1 "
+                      << checker.level1_collides(to_truck_axle(fin, s.vehicle)) << ", level2 "
+                      << checker.level2_collides(to_truck_axle(fin, s.vehicle)) << ")";
+      }
+    }
+  }
+  EXPECT_EQ(start_bad, 0);
+  EXPECT_EQ(goal_bad, 0);
 }
 
 }  // namespace
