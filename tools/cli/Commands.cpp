@@ -13,7 +13,11 @@ int run_bench(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "collision") {
     return run_bench_collision(std::vector<std::string>(args.begin() + 1, args.end()));
   }
-  std::fprintf(stderr, "dockpilot bench: unknown benchmark '%s' (available: control, collision)\n",
+  if (!args.empty() && args[0] == "clrrt") {
+    return run_bench_clrrt(std::vector<std::string>(args.begin() + 1, args.end()));
+  }
+  std::fprintf(stderr,
+               "dockpilot bench: unknown benchmark '%s' (available: control, collision, clrrt)\n",
                args.empty() ? "" : args[0].c_str());
   return 2;
 }

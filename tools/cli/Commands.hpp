@@ -22,6 +22,9 @@ int run_generate(const std::vector<std::string>& args);  // Generate.cpp
 /// `dockpilot bench control [--json PATH] [--svg PATH] [--quick]` (BenchControl.cpp); args
 /// after "control".
 int run_bench_control(const std::vector<std::string>& args);
+/// `dockpilot bench clrrt [--planners LIST] [--runs N] [--budget-ms MS] [--cases GLOB]
+/// [--json PATH]` (BenchPlanPeers.cpp): CL-RRT and OMPL rows over the standard set.
+int run_bench_clrrt(const std::vector<std::string>& args);
 
 /// `dockpilot bench collision [--json PATH] [--poses N] [--seconds S]` (BenchCollision.cpp);
 /// args after "collision".
