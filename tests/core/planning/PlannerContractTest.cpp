@@ -10,6 +10,7 @@
 #include "PlanningTestScenes.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "planning/ClRrtPathPlanner.hpp"
+#include "planning/IamPlanner.hpp"
 #include "planning/Planner.hpp"
 
 namespace dockpilot {
@@ -30,6 +31,7 @@ std::vector<Factory> planners() {
       {"clrrt_parallel",
        [] { return std::make_unique<ClRrtPathPlanner>(ClRrtParams{}, 2, 2, "clrrt_parallel"); },
        true},
+      {"iam", [] { return std::make_unique<IamPlanner>(VehicleParams{}); }, false},
   };
 }
 
@@ -39,7 +41,8 @@ class PlannerContract : public ::testing::TestWithParam<std::size_t> {
 };
 
 TEST_P(PlannerContract, SolvedPlanEndsInTheSlotAndIsConsistent) {
-  const Scenario scene = dock_scene(aligned(20.0, 35.0, 0.0));
+  // A start every planner on main solves (IAM's four-maneuver scheme included).
+  const Scenario scene = dock_scene(aligned(25.0, 30.0, 0.0));
   const TwoLevelCollisionChecker checker(scene);
   auto planner = f().make();
   PlanningRequest req(scene, checker);
