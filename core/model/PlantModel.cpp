@@ -68,7 +68,14 @@ void PlantModel::step(const PlantCommand& cmd) {
   }
 
   // Integrate with the mid-step values so that ramps are captured to second order.
-  state_ = model_.step(state_, 0.5 * (v_old + speed_), 0.5 * (alpha_old + steering_), dt);
+  const double v_mid = 0.5 * (v_old + speed_);
+  double alpha_mid = 0.5 * (alpha_old + steering_);
+  if (options_.understeer_gradient > 0.0) {
+    // Slip: the effective road-wheel angle of the understeering truck, tan(alpha_eff) / L2 = K.
+    alpha_mid = std::atan(std::tan(alpha_mid) * params_.L2 /
+                          (params_.L2 + options_.understeer_gradient * v_mid * v_mid));
+  }
+  state_ = model_.step(state_, v_mid * (1.0 - options_.wheel_slip), alpha_mid, dt);
   time_ += dt;
   measure();
 }

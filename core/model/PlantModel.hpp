@@ -22,6 +22,12 @@ struct PlantOptions {
   double pose_noise_std = 0.0;      ///< [m] std. dev. of measured position noise
   double heading_noise_std = 0.0;   ///< [rad] std. dev. of measured beta / delta noise
   std::uint64_t seed = 1;           ///< seed of the measurement-noise generator
+  /// [s^2/m] lateral slip as an understeer term: the truck follows curvature
+  /// K = tan(alpha) / (L2 + understeer_gradient v^2) instead of tan(alpha) / L2 (3.1); 0 = none.
+  double understeer_gradient = 0.0;
+  /// [-] longitudinal wheel slip s in [0, 1): the ground speed is (1 - s) times speed(), the wheel
+  /// speed the truck reports; 0 = none.
+  double wheel_slip = 0.0;
 
   /// The "lagged" plant of the benchmarks: 0.2 s steering lag, 0.1 s dead time, 0.3 s speed lag.
   static PlantOptions lagged();

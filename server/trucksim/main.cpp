@@ -40,7 +40,8 @@ const char* kUsage = R"(usage: dockpilot-trucksim [options]
   --vehicle K=V,...                VehicleParams: L1, L2, H [m], alpha_max [rad],
                                    alpha_rate_max [rad/s], gamma_max [rad] (defaults Table 5.1)
   --plant lagged|K=V,...           PlantOptions: steering_lag_tau, dead_time [s],
-                                   pose_noise_std [m], heading_noise_std [rad]
+                                   pose_noise_std [m], heading_noise_std [rad],
+                                   understeer_gradient [s^2/m], wheel_slip [-] (slip)
   --seed N                         seed of the measurement noise (default 1)
   --heartbeat-timeout S            brake when no heartbeat for longer (default 0.1 s)
   --command-timeout S              brake when no command for longer (default 0.1 s)
@@ -162,12 +163,17 @@ Options parse(int argc, char** argv) {
         o.plant = PlantOptions::lagged();
         o.plant.seed = seed;
       } else {
-        auto kv = key_values(
-            a, v, {"steering_lag_tau", "dead_time", "pose_noise_std", "heading_noise_std"});
+        auto kv = key_values(a, v,
+                             {"steering_lag_tau", "dead_time", "pose_noise_std",
+                              "heading_noise_std", "understeer_gradient", "wheel_slip"});
         if (kv.count("steering_lag_tau")) o.plant.steering_lag_tau = kv["steering_lag_tau"];
         if (kv.count("dead_time")) o.plant.dead_time = kv["dead_time"];
         if (kv.count("pose_noise_std")) o.plant.pose_noise_std = kv["pose_noise_std"];
         if (kv.count("heading_noise_std")) o.plant.heading_noise_std = kv["heading_noise_std"];
+        if (kv.count("understeer_gradient")) {
+          o.plant.understeer_gradient = kv["understeer_gradient"];
+        }
+        if (kv.count("wheel_slip")) o.plant.wheel_slip = kv["wheel_slip"];
       }
     } else if (a == "--seed") {
       const double s = number(a, v);
@@ -224,6 +230,9 @@ Options parse(int argc, char** argv) {
           "--plant dead_time: must be in [0, 1] s");
   require(o.plant.pose_noise_std >= 0, "--plant pose_noise_std: must be >= 0");
   require(o.plant.heading_noise_std >= 0, "--plant heading_noise_std: must be >= 0");
+  require(o.plant.understeer_gradient >= 0, "--plant understeer_gradient: must be >= 0");
+  require(o.plant.wheel_slip >= 0 && o.plant.wheel_slip < 1,
+          "--plant wheel_slip: must be in [0, 1)");
   require(o.sim.heartbeat_timeout > 0, "--heartbeat-timeout: must be > 0");
   require(o.sim.command_timeout > 0, "--command-timeout: must be > 0");
   require(o.sim.safety_decel > 0 && o.sim.safety_decel <= 10, "--safety-decel: must be in (0, 10]");

@@ -542,6 +542,8 @@ TEST(TruckSimProcess, BadCommandLinesExitNonZeroNamingTheField) {
   EXPECT_NE(slurp(out).find("--vehicle L1: must be > 0"), std::string::npos) << slurp(out);
   EXPECT_EQ(run_to_end({exe, "--bus-socket", dir / "t", "--vehicle", "L9=1"}, out), 2);
   EXPECT_NE(slurp(out).find("--vehicle L9: unknown key"), std::string::npos) << slurp(out);
+  EXPECT_EQ(run_to_end({exe, "--bus-socket", dir / "t", "--plant", "wheel_slip=1"}, out), 2);
+  EXPECT_NE(slurp(out).find("--plant wheel_slip: must be in [0, 1)"), std::string::npos);
   EXPECT_EQ(run_to_end({exe, "--bus-socket", dir / "t", "--fault", "explode@1"}, out), 2);
   EXPECT_NE(slurp(out).find("--fault: unknown kind 'explode'"), std::string::npos);
   EXPECT_EQ(run_to_end({exe, "--transport", "datagram"}, out), 2);
