@@ -410,7 +410,10 @@ ViewTransform PlotPanel::draw(SvgDocument& doc) const {
   for (const auto& h : hlines) {
     const Vec2 a = view.to_screen({vis.x_min, h.y}), c = view.to_screen({vis.x_max, h.y});
     doc.line(a, c, Style::line(h.colour, 1.0, "5 4"));
-    if (!h.label.empty()) doc.text({c.x - 4, a.y - 3}, h.label, {9.0, h.colour, Anchor::End});
+    // Labelled at the left end: the legend sits top-right.
+    // Above the line, or below it when the line runs along the top of the area.
+    const double ly = a.y - plot.y < 14.0 ? a.y + 11.0 : a.y - 3.0;
+    if (!h.label.empty()) doc.text({a.x + 4, ly}, h.label, {9.0, h.colour, Anchor::Start});
   }
   for (const auto& s : series) {
     if (s.markers) {

@@ -32,6 +32,7 @@ const std::vector<Command>& commands() {
        run_bench},
       {"generate", "generate parking test cases (docking, construction, maze, standard set)",
        run_generate},
+      {"simulate", "closed-loop path-following run from a JSON description", run_simulate},
   };
   return table;
 }
