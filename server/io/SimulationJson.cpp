@@ -620,6 +620,7 @@ json simulation_output_json(const SimulationInput& in, const SimulationResult& r
                     {"iae_lat", m.iae_lat},
                     {"mae_lat_m", m.mae_lat},
                     {"mo_lat_m", m.mo_lat},
+                    {"mo_lat_after_rise_m", m.mo_lat_after_rise},
                     {"ef_lat_m", m.ef_lat},
                     {"ef_beta_rad", m.ef_beta},
                     {"ef_delta_rad", m.ef_delta},
