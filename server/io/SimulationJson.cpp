@@ -420,6 +420,9 @@ PlantOptions parse_plant(const json* j) {
   o.heading_noise_std =
       r.number_or("heading_noise_std", o.heading_noise_std, NumberRange::non_negative(1.0, "rad"));
   o.seed = r.uint_or("seed", o.seed);
+  o.understeer_gradient = r.number_or("understeer_gradient", o.understeer_gradient,
+                                      NumberRange::non_negative(1.0, "s^2/m"));
+  o.wheel_slip = r.number_or("wheel_slip", o.wheel_slip, {0.0, 0.5, false, false, ""});
   r.finish();
   return o;
 }
@@ -606,7 +609,9 @@ json simulation_output_json(const SimulationInput& in, const SimulationResult& r
                     {"speed_lag_tau_s", in.plant.speed_lag_tau},
                     {"pose_noise_std_m", in.plant.pose_noise_std},
                     {"heading_noise_std_rad", in.plant.heading_noise_std},
-                    {"seed", in.plant.seed}}}};
+                    {"seed", in.plant.seed},
+                    {"understeer_gradient_s2_m", in.plant.understeer_gradient},
+                    {"wheel_slip", in.plant.wheel_slip}}}};
   const VehicleParams& v = in.vehicle;
   out["vehicle"] = {{"L1", v.L1},
                     {"L2", v.L2},

@@ -67,7 +67,8 @@ TEST(SimulationJson, ForwardErrorsPlaceTheTruckAxle) {
 TEST(SimulationJson, AbsoluteStatesAndPlantPreset) {
   json j = reverse_doc();
   j["initial_state"] = json::parse(R"({"P": [0.1, 0.0, 5.0, -2.0], "steering": 0.2})");
-  j["plant"] = json::parse(R"({"preset": "lagged", "dead_time": 0.05, "seed": 7})");
+  j["plant"] = json::parse(
+      R"({"preset": "lagged", "dead_time": 0.05, "seed": 7, "understeer_gradient": 0.01})");
   j["gains"] = nullptr;
   j.erase("gains");
   SimulationInput in = parse_simulation_input(j);
@@ -77,6 +78,7 @@ TEST(SimulationJson, AbsoluteStatesAndPlantPreset) {
   EXPECT_DOUBLE_EQ(in.plant.steering_lag_tau, 0.2);  // from the preset
   EXPECT_DOUBLE_EQ(in.plant.dead_time, 0.05);        // overridden
   EXPECT_EQ(in.plant.seed, 7u);
+  EXPECT_DOUBLE_EQ(in.plant.understeer_gradient, 0.01);
 
   j["initial_state"] = json::parse(R"({"truck_axle": [0.0, 0.0, 10.0, 0.0]})");
   in = parse_simulation_input(j);
@@ -186,6 +188,8 @@ TEST(SimulationJson, BadInputNamesTheFieldAndWhy) {
       {"negative lag", "/plant", json::parse(R"({"steering_lag_tau": -0.1})"), false,
        "/plant/steering_lag_tau", "must be >= 0"},
       {"bad seed", "/plant", json::parse(R"({"seed": -1})"), false, "/plant/seed", ">= 0"},
+      {"slip too large", "/plant", json::parse(R"({"wheel_slip": 0.9})"), false,
+       "/plant/wheel_slip", "must be in [0, 0.5]"},
       {"bad preset", "/plant", json::parse(R"({"preset": "truckmaker"})"), false, "/plant/preset",
        "unknown value"},
       {"top-level typo", "/sped", -1.0, false, "/sped", "unknown field"},
