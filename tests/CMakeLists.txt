@@ -34,3 +34,5 @@ if(TARGET dockpilot_can)
   add_dependencies(can_tests dockpilot-trucksim)
   gtest_discover_tests(can_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+
+add_subdirectory(server)

@@ -1,0 +1,329 @@
+openapi: 3.0.3
+info:
+  title: DockPilot daemon API (dockpilotd)
+  version: 0.1.0
+  description: |
+    REST and WebSocket API of dockpilotd. All bodies are JSON (UTF-8). Authentication: bearer
+    tokens from the daemon's configuration file (`Authorization: Bearer <token>`); none are
+    built in. A viewer token may read and watch; an operator token may also write scenarios,
+    set the vehicle, plan, start and stop runs and push dynamic objects. The emergency stop is
+    accepted from any valid token. Missing or invalid token: 401; wrong role: 403.
+
+    Errors use `error.schema.json`: malformed JSON 400; body over the limit 413; schema
+    violations and non-finite numbers 422 naming the field as a JSON pointer (`pointer`) and
+    why (`message`); unknown ids 404; a second active run 409.
+
+    The telemetry WebSocket (`GET /api/v1/telemetry` with an upgrade) checks the token too, taken
+    from the `Authorization` header, or the `token` query parameter (browsers), or a
+    `bearer.<token>` entry of `Sec-WebSocket-Protocol`. Without a subprotocol, or with
+    `dockpilot.telemetry.v1`, the server sends JSON text messages (telemetry_state.schema.json at
+    the configured rate, default 20 Hz, and telemetry_event.schema.json as they happen). With
+    `foxglove.websocket.v1` it speaks the Foxglove WebSocket protocol: serverInfo, advertise
+    (channels /dockpilot/state and /dockpilot/events, JSON encoding with JSON schemas),
+    subscribe / unsubscribe, binary message data. A slow client loses its oldest messages
+    (counted in /metrics as dockpilot_telemetry_dropped_total).
+servers:
+  - url: http://127.0.0.1:8080
+security:
+  - bearer: []
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+  parameters:
+    id:
+      name: id
+      in: path
+      required: true
+      schema: {type: string}
+    limit:
+      name: limit
+      in: query
+      required: false
+      schema: {type: integer, minimum: 1, maximum: 1000}
+  responses:
+    BadRequest:
+      description: malformed JSON or request
+      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+    Unauthorized:
+      description: missing or invalid bearer token
+      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+    Forbidden:
+      description: the token's role may not do this
+      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+    NotFound:
+      description: unknown id
+      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+    Conflict:
+      description: conflicts with the current state (a run is active, the plan is not solved, ...)
+      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+    TooLarge:
+      description: request body over the configured limit
+      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+    Invalid:
+      description: schema violation or non-finite number; `pointer` names the field
+      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+  schemas:
+    ScenarioEntry:
+      type: object
+      required: [id, name, created_at, updated_at]
+      properties:
+        id: {type: string}
+        name: {type: string}
+        created_at: {type: string, format: date-time}
+        updated_at: {type: string, format: date-time}
+        scenario: {type: object, description: the scenario document (scenario.schema.json)}
+    PlanView:
+      type: object
+      required: [id, status]
+      properties:
+        id: {type: string}
+        status: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
+        planner: {type: string, nullable: true}
+        scenario_id: {type: string, nullable: true}
+        outcome: {type: string, nullable: true, description: "the planner's own status word (solved, no_plan, planner_unavailable, ...)"}
+        reason: {type: string, nullable: true, description: why no plan, in words}
+        stats: {type: object, nullable: true}
+        plan: {type: object, nullable: true, description: the plan (plan format of issue 4)}
+        tree: {type: object, nullable: true, description: "only with ?tree=true: {nodes, edges}"}
+        created_at: {type: string}
+        finished_at: {type: string, nullable: true}
+    Run:
+      type: object
+      required: [id, plan_id, status, started_at]
+      properties:
+        id: {type: string}
+        plan_id: {type: string}
+        status: {type: string, enum: [active, parked, failed, stopped, emergency_stopped, aborted]}
+        reason: {type: string, nullable: true}
+        metrics:
+          type: object
+          nullable: true
+          description: metrics of thesis 5.1 when the run ended
+          properties:
+            ef_lat_m: {type: number}
+            ef_beta_deg: {type: number}
+            ef_delta_deg: {type: number}
+            mo_lat_m: {type: number}
+            mae_lat_m: {type: number}
+            iae_lat: {type: number}
+            success: {type: boolean}
+        started_at: {type: string}
+        ended_at: {type: string, nullable: true}
+        live: {type: object, nullable: true}
+        telemetry_samples: {type: integer}
+paths:
+  /api/v1/health:
+    get:
+      summary: Liveness and version
+      security: []
+      responses:
+        '200':
+          description: ok
+          content: {application/json: {schema: {type: object}}}
+  /metrics:
+    get:
+      summary: Prometheus metrics (text format 0.0.4)
+      description: requests, planning jobs and times, control-loop period and deadline misses, WebSocket clients, dropped telemetry
+      responses:
+        '200':
+          description: metrics
+          content: {text/plain: {schema: {type: string}}}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+  /api/v1/scenarios:
+    get:
+      summary: List scenarios
+      responses:
+        '200':
+          description: the scenarios (without bodies)
+          content: {application/json: {schema: {type: object, properties: {scenarios: {type: array, items: {$ref: '#/components/schemas/ScenarioEntry'}}}}}}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+    post:
+      summary: Create a scenario (operator)
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: 'schemas/scenario.schema.json'}}}
+      responses:
+        '201':
+          description: created
+          content: {application/json: {schema: {$ref: '#/components/schemas/ScenarioEntry'}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '422': {$ref: '#/components/responses/Invalid'}
+  /api/v1/scenarios/{id}:
+    parameters: [{$ref: '#/components/parameters/id'}]
+    get:
+      summary: Get a scenario
+      responses:
+        '200':
+          description: the scenario
+          content: {application/json: {schema: {$ref: '#/components/schemas/ScenarioEntry'}}}
+        '404': {$ref: '#/components/responses/NotFound'}
+    put:
+      summary: Replace a scenario (operator)
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: 'schemas/scenario.schema.json'}}}
+      responses:
+        '200':
+          description: replaced
+          content: {application/json: {schema: {$ref: '#/components/schemas/ScenarioEntry'}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '422': {$ref: '#/components/responses/Invalid'}
+    delete:
+      summary: Delete a scenario (operator)
+      responses:
+        '204': {description: deleted}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /api/v1/vehicle:
+    get:
+      summary: The vehicle parameters in use
+      responses:
+        '200':
+          description: vehicle
+          content: {application/json: {schema: {$ref: 'schemas/vehicle.schema.json'}}}
+    put:
+      summary: Set the vehicle parameters (operator; not while a run is active; not persisted across restarts)
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: 'schemas/vehicle.schema.json'}}}
+      responses:
+        '200':
+          description: the new parameters
+          content: {application/json: {schema: {$ref: 'schemas/vehicle.schema.json'}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '422': {$ref: '#/components/responses/Invalid'}
+  /api/v1/plans:
+    get:
+      summary: List plans (newest first, at most 200)
+      responses:
+        '200':
+          description: plans
+          content: {application/json: {schema: {type: object}}}
+    post:
+      summary: Submit a planning job (operator); answers at once, the job runs on the planner pool
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: 'schemas/plan_request.schema.json'}}}
+      responses:
+        '202':
+          description: accepted; poll GET /api/v1/plans/{id}
+          content: {application/json: {schema: {type: object, required: [id, status], properties: {id: {type: string}, status: {type: string}, planner: {type: string}}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '422': {$ref: '#/components/responses/Invalid'}
+  /api/v1/plans/{id}:
+    parameters:
+      - {$ref: '#/components/parameters/id'}
+      - {name: tree, in: query, required: false, schema: {type: boolean}, description: include the search tree}
+    get:
+      summary: Status, plan, statistics and (on request) the search tree
+      responses:
+        '200':
+          description: the plan job
+          content: {application/json: {schema: {$ref: '#/components/schemas/PlanView'}}}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      summary: Cancel a queued or running planning job (operator)
+      responses:
+        '202': {description: cancelling}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+  /api/v1/runs:
+    get:
+      summary: List runs (newest first)
+      parameters: [{$ref: '#/components/parameters/limit'}]
+      responses:
+        '200':
+          description: runs
+          content: {application/json: {schema: {type: object, properties: {runs: {type: array, items: {$ref: '#/components/schemas/Run'}}}}}}
+    post:
+      summary: Start executing a solved plan (operator)
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: 'schemas/run_request.schema.json'}}}
+      responses:
+        '201':
+          description: the run started
+          content: {application/json: {schema: {$ref: '#/components/schemas/Run'}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '422': {$ref: '#/components/responses/Invalid'}
+  /api/v1/runs/{id}:
+    parameters: [{$ref: '#/components/parameters/id'}]
+    get:
+      summary: A run with its state and the metrics of 5.1
+      responses:
+        '200':
+          description: the run
+          content: {application/json: {schema: {$ref: '#/components/schemas/Run'}}}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /api/v1/runs/{id}/telemetry:
+    parameters:
+      - {$ref: '#/components/parameters/id'}
+      - {name: from_seq, in: query, required: false, schema: {type: integer, minimum: 0}}
+      - {name: limit, in: query, required: false, schema: {type: integer, minimum: 1, maximum: 10000}}
+    get:
+      summary: Stored control-loop samples of a run (every period), paged by seq
+      responses:
+        '200':
+          description: samples (fields of telemetry_state.schema.json#/properties/state)
+          content: {application/json: {schema: {type: object}}}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '422': {$ref: '#/components/responses/Invalid'}
+  /api/v1/runs/{id}/stop:
+    parameters: [{$ref: '#/components/parameters/id'}]
+    post:
+      summary: Controlled stop of the active run (operator)
+      responses:
+        '202': {description: stopping}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+  /api/v1/emergency-stop:
+    post:
+      summary: Emergency stop (any valid token); zero speed on the next control period
+      responses:
+        '202': {description: stopping}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+  /api/v1/dynamic-objects:
+    get:
+      summary: The moving objects last pushed
+      responses:
+        '200': {description: objects, content: {application/json: {schema: {type: object}}}}
+    post:
+      summary: Replace the moving objects with predicted trajectories (operator)
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: 'schemas/dynamic_objects.schema.json'}}}
+      responses:
+        '202': {description: accepted, content: {application/json: {schema: {type: object}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '422': {$ref: '#/components/responses/Invalid'}
+  /api/v1/events:
+    get:
+      summary: The event log, newest first
+      parameters: [{$ref: '#/components/parameters/limit'}]
+      responses:
+        '200': {description: events, content: {application/json: {schema: {type: object}}}}
+  /api/v1/telemetry:
+    get:
+      summary: Live telemetry WebSocket (upgrade); see the description at the top
+      parameters:
+        - {name: token, in: query, required: false, schema: {type: string}, description: bearer token for browsers}
+      responses:
+        '101': {description: switching to WebSocket}
+        '401': {$ref: '#/components/responses/Unauthorized'}

@@ -1,0 +1,172 @@
+// Routes: /api/v1/plans (submit -> 202, list, get with status/plan/stats/tree, cancel).
+#include "daemon/App.hpp"
+#include "daemon/JsonUtil.hpp"
+#include "daemon/ScenarioView.hpp"
+#include "daemon/VehicleJson.hpp"
+
+namespace dockpilot::server {
+
+using nlohmann::json;
+
+static json parse_or_null(const std::string& s) {
+  return s.empty() ? json(nullptr) : json::parse(s);
+}
+
+void App::on_plan_done(const PlanJob& job) {
+  const auto snap = job.snapshot();
+  PlanRow row;
+  row.id = job.id;
+  row.status = snap.status;
+  row.planner = job.request.planner;
+  json stats = snap.outcome.stats;
+  stats["elapsed_ms"] = snap.elapsed_ms;
+  stats["outcome"] = snap.outcome.status;
+  row.stats = stats.dump();
+  row.reason = snap.outcome.reason;
+  if (snap.outcome.solved) row.result = snap.outcome.plan.dump();
+  if (!snap.outcome.tree.is_null()) row.tree = snap.outcome.tree.dump();
+  row.finished_at = Store::now_iso();
+  store_->update_plan(row);
+  queue_event({{"type", "event"},
+               {"kind", "plan_finished"},
+               {"plan_id", job.id},
+               {"status", snap.status},
+               {"outcome", snap.outcome.status}});
+}
+
+json App::plan_view(const std::string& id, bool with_tree) {
+  // Prefer the live job (it may still be queued or running), else the stored row.
+  auto row = store_->get_plan(id);
+  if (!row) throw ApiError{404, "not_found", "no plan " + id, ""};
+  json j{{"id", row->id},
+         {"scenario_id", row->scenario_id.empty() ? json(nullptr) : json(row->scenario_id)},
+         {"created_at", row->created_at},
+         {"planner", row->planner.empty() ? json(nullptr) : json(row->planner)}};
+  auto job = planners_->find(id);
+  if (job && row->finished_at.empty()) {
+    // A finished job is reported once its result is stored (the store is what runs read).
+    const auto snap = job->snapshot();
+    j["status"] = snap.status == "queued" ? "queued" : "running";
+    j["finished_at"] = nullptr;
+    j["outcome"] = nullptr;
+    j["reason"] = nullptr;
+    j["stats"] = nullptr;
+    j["plan"] = nullptr;
+    if (with_tree) j["tree"] = nullptr;
+    return j;
+  }
+  j["status"] = row->status;
+  j["finished_at"] = row->finished_at.empty() ? json(nullptr) : json(row->finished_at);
+  json stats = parse_or_null(row->stats);
+  j["outcome"] = stats.is_object() && stats.contains("outcome") ? stats["outcome"] : json(nullptr);
+  j["reason"] = row->reason.empty() ? json(nullptr) : json(row->reason);
+  j["stats"] = stats;
+  j["plan"] = parse_or_null(row->result);
+  if (with_tree) j["tree"] = parse_or_null(row->tree);
+  return j;
+}
+
+void App::register_plan_routes() {
+  router_.add(
+      "POST", "/api/v1/plans", Role::Operator,
+      [this](const Request& req, const PathParams&, const Principal&) {
+        json body = parse_json_body(req.body);
+        validate("plan_request", body);
+        json scenario;
+        std::string scenario_id;
+        if (body.contains("scenario_id")) {
+          scenario_id = body["scenario_id"].get<std::string>();
+          auto row = store_->get_scenario(scenario_id);
+          if (!row) throw ApiError{404, "not_found", "no scenario " + scenario_id, "/scenario_id"};
+          scenario = json::parse(row->body);
+        } else {
+          scenario = body.at("scenario");
+          if (schemas_->has("scenario")) {
+            try {
+              validate("scenario", scenario);
+            } catch (ApiError& e) {
+              e.pointer = "/scenario" + (e.pointer == "/" ? "" : e.pointer);
+              throw;
+            }
+          }
+        }
+        ScenarioView view = scenario_view(scenario, control_->vehicle(),
+                                          body.contains("scenario") ? "/scenario" : "");
+        PlanRequest pr;
+        pr.scenario = scenario;
+        pr.vehicle = view.vehicle;
+        pr.start = body.contains("start")
+                       ? trailer_state_from_json(body["start"], "/start", view.vehicle)
+                       : view.initial;
+        const std::string slot_id = body.value("slot", view.target_slot);
+        const ParkingSlot* slot = view.slot(slot_id);
+        if (!slot) throw_invalid("/slot", "names no slot of the scenario");
+        pr.slot = *slot;
+        pr.planner = body.value("planner", std::string("cascade"));
+        pr.budget_s = body.value("budget_s", config_.planner_default_budget_s);
+        if (pr.budget_s > config_.planner_max_budget_s)
+          throw_invalid("/budget_s",
+                        "must be <= " + std::to_string(config_.planner_max_budget_s) + " s");
+        pr.seed = body.value("seed", std::uint64_t{1});
+        pr.want_tree = body.value("tree", false);
+        pr.forward_speed = config_.forward_speed;
+        pr.reverse_speed = config_.reverse_speed;
+        if (!planners_->knows(pr.planner)) throw_invalid("/planner", "unknown planner");
+
+        auto job = std::make_shared<PlanJob>();
+        job->id = new_id("pl-");
+        job->request = std::move(pr);
+        PlanRow row;
+        row.id = job->id;
+        row.scenario_id = scenario_id;
+        row.request = body.dump();
+        row.status = "queued";
+        row.planner = job->request.planner;
+        row.created_at = Store::now_iso();
+        store_->insert_plan(row);
+        planners_->submit(job);
+        Response r =
+            json_response(202, {{"id", job->id}, {"status", "queued"}, {"planner", row.planner}});
+        r.headers.emplace_back("Location", "/api/v1/plans/" + job->id);
+        return r;
+      });
+
+  router_.add("GET", "/api/v1/plans", Role::Viewer,
+              [this](const Request&, const PathParams&, const Principal&) {
+                json out = json::array();
+                for (const auto& r : store_->list_plans(200)) {
+                  std::string status = r.status;
+                  if (r.finished_at.empty())
+                    if (auto job = planners_->find(r.id))
+                      status = job->snapshot().status == "queued" ? "queued" : "running";
+                  out.push_back({{"id", r.id},
+                                 {"status", status},
+                                 {"planner", r.planner},
+                                 {"created_at", r.created_at},
+                                 {"scenario_id",
+                                  r.scenario_id.empty() ? json(nullptr) : json(r.scenario_id)}});
+                }
+                return json_response(200, {{"plans", out}});
+              });
+
+  router_.add("GET", "/api/v1/plans/{id}", Role::Viewer,
+              [this](const Request& req, const PathParams& p, const Principal&) {
+                const std::string tree = req.query_or("tree", "false");
+                if (tree != "true" && tree != "false")
+                  throw_invalid("/query/tree", "must be true or false");
+                return json_response(200, plan_view(p.at("id"), tree == "true"));
+              });
+
+  router_.add("DELETE", "/api/v1/plans/{id}", Role::Operator,
+              [this](const Request&, const PathParams& p, const Principal&) {
+                auto row = store_->get_plan(p.at("id"));
+                if (!row) throw ApiError{404, "not_found", "no plan " + p.at("id"), ""};
+                if (!planners_->cancel(p.at("id")))
+                  throw ApiError{
+                      409, "finished",
+                      "plan " + p.at("id") + " has already finished (" + row->status + ")", ""};
+                return json_response(202, {{"id", p.at("id")}, {"status", "cancelling"}});
+              });
+}
+
+}  // namespace dockpilot::server

@@ -1,0 +1,77 @@
+// Routes: /api/v1/scenarios (create, list, get, replace, delete).
+#include "daemon/App.hpp"
+#include "daemon/JsonUtil.hpp"
+#include "daemon/ScenarioView.hpp"
+
+namespace dockpilot::server {
+
+using nlohmann::json;
+
+static json scenario_json(const ScenarioRow& r, bool with_body) {
+  json j{
+      {"id", r.id}, {"name", r.name}, {"created_at", r.created_at}, {"updated_at", r.updated_at}};
+  if (with_body) j["scenario"] = json::parse(r.body);
+  return j;
+}
+
+void App::register_scenario_routes() {
+  // Validation: the scenes schema when present, then the fields the daemon itself relies on.
+  auto check = [this](const json& body) {
+    if (schemas_->has("scenario")) validate("scenario", body);
+    check_scenario_fields(body, control_->vehicle());
+  };
+
+  router_.add("GET", "/api/v1/scenarios", Role::Viewer,
+              [this](const Request&, const PathParams&, const Principal&) {
+                json out = json::array();
+                for (const auto& r : store_->list_scenarios())
+                  out.push_back(scenario_json(r, false));
+                return json_response(200, {{"scenarios", out}});
+              });
+
+  router_.add("POST", "/api/v1/scenarios", Role::Operator,
+              [this, check](const Request& req, const PathParams&, const Principal&) {
+                json body = parse_json_body(req.body);
+                check(body);
+                ScenarioRow row;
+                row.id = new_id("sc-");
+                row.name = body.at("name").get<std::string>();
+                row.body = body.dump();
+                row.created_at = row.updated_at = Store::now_iso();
+                store_->insert_scenario(row);
+                Response r = json_response(201, scenario_json(row, true));
+                r.headers.emplace_back("Location", "/api/v1/scenarios/" + row.id);
+                return r;
+              });
+
+  router_.add("GET", "/api/v1/scenarios/{id}", Role::Viewer,
+              [this](const Request&, const PathParams& p, const Principal&) {
+                auto row = store_->get_scenario(p.at("id"));
+                if (!row) throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
+                return json_response(200, scenario_json(*row, true));
+              });
+
+  router_.add(
+      "PUT", "/api/v1/scenarios/{id}", Role::Operator,
+      [this, check](const Request& req, const PathParams& p, const Principal&) {
+        if (!store_->get_scenario(p.at("id")))
+          throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
+        json body = parse_json_body(req.body);
+        check(body);
+        if (!store_->replace_scenario(p.at("id"), body.at("name").get<std::string>(), body.dump()))
+          throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
+        return json_response(200, scenario_json(*store_->get_scenario(p.at("id")), true));
+      });
+
+  router_.add("DELETE", "/api/v1/scenarios/{id}", Role::Operator,
+              [this](const Request&, const PathParams& p, const Principal&) {
+                if (!store_->delete_scenario(p.at("id")))
+                  throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
+                Response r;
+                r.status = 204;
+                r.content_type = "application/json";
+                return r;
+              });
+}
+
+}  // namespace dockpilot::server

@@ -1,0 +1,147 @@
+#include "daemon/App.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "daemon/Foxglove.hpp"
+
+namespace dockpilot::server {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+static std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error("cannot read " + p.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+App::App(const Config& config)
+    : config_(config), auth_(config.tokens), router_(auth_), id_rng_(std::random_device{}()) {
+  started_ = std::chrono::steady_clock::now();
+  schemas_ = std::make_unique<SchemaValidator>(config_.schemas_dir);
+  for (const char* required : {"plan_request", "run_request", "vehicle", "dynamic_objects",
+                               "telemetry_state", "telemetry_event"}) {
+    if (!schemas_->has(required))
+      throw std::runtime_error(std::string("paths/schemas: ") + required +
+                               ".schema.json is missing in " + config_.schemas_dir);
+  }
+  if (!schemas_->has("scenario"))
+    spdlog::warn(
+        "api/schemas/scenario.schema.json not found: scenarios get only the daemon's minimal "
+        "checks");
+  foxglove_advertise_ =
+      foxglove::advertise(read_text(fs::path(config_.schemas_dir) / "telemetry_state.schema.json"),
+                          read_text(fs::path(config_.schemas_dir) / "telemetry_event.schema.json"));
+
+  store_ = std::make_unique<Store>(config_.db_path, load_migrations(config_.migrations_dir));
+  recovered_runs_ = store_->abort_active_runs("the daemon stopped while the run was active");
+  for (const auto& id : recovered_runs_)
+    spdlog::warn("run {} was active when the daemon died: marked aborted", id);
+
+  writer_ = std::make_unique<TelemetryWriter>(config_.db_path, config_.store_flush_interval_s);
+  metrics_.extra.push_back([this](std::string& out) {
+    out +=
+        "# HELP dockpilot_store_telemetry_rows_total telemetry samples committed to SQLite\n"
+        "# TYPE dockpilot_store_telemetry_rows_total "
+        "counter\ndockpilot_store_telemetry_rows_total " +
+        std::to_string(writer_->written()) + "\n";
+    out +=
+        "# HELP dockpilot_store_telemetry_dropped_total telemetry samples dropped before the store "
+        "(queue full)\n"
+        "# TYPE dockpilot_store_telemetry_dropped_total "
+        "counter\ndockpilot_store_telemetry_dropped_total " +
+        std::to_string(writer_->dropped()) + "\n";
+    out +=
+        "# HELP dockpilot_store_batch_errors_total telemetry batches that failed to commit\n"
+        "# TYPE dockpilot_store_batch_errors_total counter\ndockpilot_store_batch_errors_total " +
+        std::to_string(writer_->errors()) + "\n";
+  });
+
+  ControlLoop::Params cp{config_.control_period_s, config_.forward_speed, config_.reverse_speed,
+                         config_.decel};
+  control_ = std::make_unique<ControlLoop>(cp, config_.vehicle, config_.plant, config_.sim_initial,
+                                           metrics_, *writer_,
+                                           [this](json e) { queue_event(std::move(e)); });
+
+  std::map<std::string, std::shared_ptr<Planner>> planners;
+  planners["direct"] = std::make_shared<DirectPlanner>();
+  for (const char* name : {"cascade", "iam", "clrrt"})
+    planners[name] = std::make_shared<UnavailablePlanner>(name);
+  planners_ = std::make_unique<PlannerPool>(config_.planner_threads, std::move(planners), metrics_,
+                                            [this](const PlanJob& j) { on_plan_done(j); });
+
+  register_misc_routes();
+  register_scenario_routes();
+  register_plan_routes();
+  register_run_routes();
+}
+
+App::~App() {
+  shutdown("daemon stopped");
+}
+
+void App::start() {
+  control_->start();
+}
+
+void App::shutdown(const std::string& reason) {
+  std::lock_guard lock(shutdown_mutex_);
+  if (shut_down_) return;
+  shut_down_ = true;
+  // The truck first, then planning, then the store.
+  if (control_) control_->shutdown(reason);
+  if (planners_) planners_->shutdown();
+  if (writer_) writer_->stop();
+  spdlog::info("shutdown complete ({} telemetry rows written)", writer_ ? writer_->written() : 0);
+}
+
+std::string App::new_id(const std::string& prefix) {
+  std::lock_guard lock(id_mutex_);
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(id_rng_()));
+  return prefix + buf;
+}
+
+void App::validate(const std::string& schema, const json& doc) const {
+  schemas_->validate(schema, doc);
+}
+
+void App::queue_event(json event) {
+  std::lock_guard lock(events_mutex_);
+  if (events_.size() < 1000) events_.push_back(std::move(event));
+}
+
+std::vector<TelemetryItem> App::telemetry_items() {
+  std::vector<TelemetryItem> out;
+  const auto stamp =
+      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count());
+  std::vector<json> events;
+  {
+    std::lock_guard lock(events_mutex_);
+    events.swap(events_);
+  }
+  for (auto& e : events) {
+    auto text = std::make_shared<const std::string>(e.dump());
+    out.push_back(TelemetryItem{Channel::Events, stamp, text, text});
+  }
+  const TelemetrySample s = control_->latest();
+  const auto view = control_->run_view();
+  json j{{"type", "telemetry"},
+         {"run_id", view ? json(view->run_id) : json(nullptr)},
+         {"run_status", view ? "active" : "idle"},
+         {"maneuvers", view ? view->maneuvers : 0},
+         {"state", s}};
+  auto text = std::make_shared<const std::string>(j.dump());
+  out.push_back(TelemetryItem{Channel::State, stamp, text, text});
+  return out;
+}
+
+}  // namespace dockpilot::server

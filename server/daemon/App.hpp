@@ -1,0 +1,96 @@
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "daemon/Auth.hpp"
+#include "daemon/Config.hpp"
+#include "daemon/ControlLoop.hpp"
+#include "daemon/Metrics.hpp"
+#include "daemon/PlannerPool.hpp"
+#include "daemon/Router.hpp"
+#include "daemon/SchemaValidator.hpp"
+#include "daemon/Store.hpp"
+#include "daemon/TelemetryHub.hpp"
+#include "daemon/TelemetryWriter.hpp"
+
+namespace dockpilot::server {
+
+/// Everything of dockpilotd except the network: store, planner pool, control loop, the API
+/// routes. Tests drive it through router().handle() without a socket; the network layer
+/// (Server.cpp) serves the same router.
+class App {
+ public:
+  /// Opens and migrates the store, marks runs left active as aborted, builds the services and
+  /// registers every route. Throws std::runtime_error on start-up failures.
+  explicit App(const Config& config);
+  ~App();
+
+  /// Starts the control loop thread.
+  void start();
+  /// Stops the truck and ends an active run (aborted), cancels planning, flushes the store.
+  /// Idempotent.
+  void shutdown(const std::string& reason);
+
+  const Router& router() const { return router_; }
+  const Auth& auth() const { return auth_; }
+  Metrics& metrics() { return metrics_; }
+  TelemetryHub& hub() { return hub_; }
+  Store& store() { return *store_; }
+  TelemetryWriter& writer() { return *writer_; }
+  ControlLoop& control() { return *control_; }
+  const Config& config() const { return config_; }
+  const std::vector<std::string>& recovered_runs() const { return recovered_runs_; }
+
+  /// The state message plus queued events, built once for all WebSocket clients.
+  std::vector<TelemetryItem> telemetry_items();
+  /// The Foxglove advertise message (channel schemas from api/schemas).
+  const std::string& foxglove_advertise() const { return foxglove_advertise_; }
+
+ private:
+  void register_misc_routes();
+  void register_scenario_routes();
+  void register_plan_routes();
+  void register_run_routes();
+
+  std::string new_id(const std::string& prefix);
+  void validate(const std::string& schema, const nlohmann::json& doc) const;
+  void on_plan_done(const PlanJob& job);
+  void queue_event(nlohmann::json event);
+  nlohmann::json plan_view(const std::string& id, bool with_tree);
+
+  Config config_;
+  Auth auth_;
+  Router router_;
+  Metrics metrics_;
+  TelemetryHub hub_;
+  std::unique_ptr<SchemaValidator> schemas_;
+  std::unique_ptr<Store> store_;
+  std::unique_ptr<TelemetryWriter> writer_;
+  std::unique_ptr<ControlLoop> control_;
+  std::unique_ptr<PlannerPool> planners_;
+  std::vector<std::string> recovered_runs_;
+  std::string foxglove_advertise_;
+  std::chrono::steady_clock::time_point started_;
+
+  std::mutex id_mutex_;
+  std::mt19937_64 id_rng_;
+
+  std::mutex events_mutex_;
+  std::vector<nlohmann::json> events_;
+
+  std::mutex dyn_mutex_;
+  nlohmann::json dynamic_objects_ = nlohmann::json::array();
+  std::string dynamic_updated_at_;
+
+  bool shut_down_ = false;
+  std::mutex shutdown_mutex_;
+};
+
+}  // namespace dockpilot::server

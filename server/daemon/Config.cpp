@@ -1,0 +1,224 @@
+#include "daemon/Config.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "daemon/JsonUtil.hpp"
+#include "daemon/VehicleJson.hpp"
+
+namespace dockpilot::server {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string usage() {
+  return "usage: dockpilotd --config FILE [--listen HOST:PORT] [--db PATH] [--log-level LEVEL]\n"
+         "                  [--port-file PATH]\n"
+         "  --config FILE      JSON configuration (tokens, vehicle, CAN transport, ...)\n"
+         "  --listen HOST:PORT address to serve on (default 127.0.0.1:8080; port 0 = any)\n"
+         "  --db PATH          SQLite database (overrides \"db\" in the file)\n"
+         "  --log-level LEVEL  trace|debug|info|warn|error (default info)\n"
+         "  --port-file PATH   write the bound TCP port to PATH once listening\n";
+}
+
+static void parse_listen(const std::string& s, const std::string& what, Config& c) {
+  auto colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 >= s.size())
+    throw ConfigError(what + ": expected HOST:PORT, got '" + s + "'");
+  std::string port = s.substr(colon + 1);
+  for (char ch : port)
+    if (ch < '0' || ch > '9')
+      throw ConfigError(what + ": port must be a number, got '" + port + "'");
+  unsigned long p = std::stoul(port);
+  if (p > 65535) throw ConfigError(what + ": port must be <= 65535");
+  c.listen_host = s.substr(0, colon);
+  c.listen_port = static_cast<unsigned short>(p);
+}
+
+static std::string resolve(const fs::path& base, const std::string& p) {
+  fs::path path(p);
+  if (path.is_relative()) path = base / path;
+  return path.lexically_normal().string();
+}
+
+static void check_keys(const json& obj, const std::string& ptr, std::set<std::string> allowed) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    if (!allowed.count(it.key())) throw_invalid(pointer_child(ptr, it.key()), "unknown setting");
+  }
+}
+
+static void read_file_settings(const json& j, const fs::path& base, Config& c) {
+  if (!j.is_object()) throw_invalid("", "the configuration must be a JSON object");
+  check_keys(j, "",
+             {"listen", "db", "log_level", "paths", "http", "telemetry", "planner", "control",
+              "vehicle", "sim", "tokens", "can"});
+  if (j.contains("listen")) {
+    try {
+      parse_listen(get_string(j, "listen", ""), "/listen", c);
+    } catch (const ConfigError& e) {
+      throw_invalid("/listen", e.what());
+    }
+  }
+  if (j.contains("db")) c.db_path = resolve(base, get_string(j, "db", ""));
+  c.log_level = get_string_or(j, "log_level", "", c.log_level);
+
+  const json& paths = get_object(j, "paths", "");
+  check_keys(paths, "/paths", {"schemas", "migrations", "web"});
+  c.schemas_dir = resolve(base, get_string(paths, "schemas", "/paths"));
+  c.migrations_dir = resolve(base, get_string(paths, "migrations", "/paths"));
+  if (paths.contains("web")) c.web_dir = resolve(base, get_string(paths, "web", "/paths"));
+  if (!fs::is_directory(c.schemas_dir))
+    throw_invalid("/paths/schemas", "not a directory: " + c.schemas_dir);
+  if (!fs::is_directory(c.migrations_dir))
+    throw_invalid("/paths/migrations", "not a directory: " + c.migrations_dir);
+  if (!c.web_dir.empty() && !fs::is_directory(c.web_dir))
+    throw_invalid("/paths/web", "not a directory: " + c.web_dir);
+
+  auto positive = [](const json& o, const std::string& ptr, const char* key, double fallback) {
+    double v = get_number_or(o, key, ptr, fallback);
+    if (!(v > 0)) throw_invalid(pointer_child(ptr, key), "must be > 0");
+    return v;
+  };
+  auto count = [&](const json& o, const std::string& ptr, const char* key, double fallback,
+                   double min) {
+    double v = get_number_or(o, key, ptr, fallback);
+    if (v != std::floor(v) || v < min || v > 1e9)
+      throw_invalid(pointer_child(ptr, key), "must be an integer >= " + std::to_string(int(min)));
+    return v;
+  };
+
+  if (j.contains("http")) {
+    const json& h = get_object(j, "http", "");
+    check_keys(h, "/http", {"body_limit_bytes", "timeout_s", "io_threads"});
+    c.body_limit =
+        static_cast<std::size_t>(count(h, "/http", "body_limit_bytes", double(c.body_limit), 1));
+    c.http_timeout_s = positive(h, "/http", "timeout_s", c.http_timeout_s);
+    c.io_threads = static_cast<int>(count(h, "/http", "io_threads", c.io_threads, 1));
+  }
+  if (j.contains("telemetry")) {
+    const json& t = get_object(j, "telemetry", "");
+    check_keys(t, "/telemetry", {"rate_hz", "ws_queue_limit", "store_flush_interval_s"});
+    c.telemetry_rate_hz = positive(t, "/telemetry", "rate_hz", c.telemetry_rate_hz);
+    if (c.telemetry_rate_hz > 100) throw_invalid("/telemetry/rate_hz", "must be <= 100");
+    c.ws_queue_limit = static_cast<std::size_t>(
+        count(t, "/telemetry", "ws_queue_limit", double(c.ws_queue_limit), 1));
+    c.store_flush_interval_s =
+        positive(t, "/telemetry", "store_flush_interval_s", c.store_flush_interval_s);
+  }
+  if (j.contains("planner")) {
+    const json& p = get_object(j, "planner", "");
+    check_keys(p, "/planner", {"threads", "default_budget_s", "max_budget_s"});
+    c.planner_threads = static_cast<int>(count(p, "/planner", "threads", c.planner_threads, 0));
+    c.planner_default_budget_s =
+        positive(p, "/planner", "default_budget_s", c.planner_default_budget_s);
+    c.planner_max_budget_s = positive(p, "/planner", "max_budget_s", c.planner_max_budget_s);
+  }
+  if (j.contains("control")) {
+    const json& k = get_object(j, "control", "");
+    check_keys(k, "/control", {"period_s", "forward_speed", "reverse_speed", "decel"});
+    c.control_period_s = positive(k, "/control", "period_s", c.control_period_s);
+    if (c.control_period_s > 0.1) throw_invalid("/control/period_s", "must be <= 0.1 s");
+    c.forward_speed = positive(k, "/control", "forward_speed", c.forward_speed);
+    c.reverse_speed = positive(k, "/control", "reverse_speed", c.reverse_speed);
+    c.decel = positive(k, "/control", "decel", c.decel);
+  }
+
+  if (!j.contains("vehicle")) throw_invalid("/vehicle", "is required");
+  c.vehicle = vehicle_from_json(j.at("vehicle"), "/vehicle");
+
+  if (j.contains("sim")) {
+    const json& s = get_object(j, "sim", "");
+    check_keys(s, "/sim", {"plant", "initial"});
+    if (s.contains("plant")) c.plant = plant_options_from_json(s.at("plant"), "/sim/plant");
+    if (s.contains("initial"))
+      c.sim_initial = trailer_state_from_json(s.at("initial"), "/sim/initial", c.vehicle);
+  }
+  c.plant.dt = c.control_period_s;
+
+  if (!j.contains("tokens")) throw_invalid("/tokens", "is required (no token is built in)");
+  const json& toks = j.at("tokens");
+  if (!toks.is_array() || toks.empty()) throw_invalid("/tokens", "must be a non-empty array");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < toks.size(); ++i) {
+    std::string p = pointer_child("/tokens", i);
+    ApiToken t;
+    t.name = get_string(toks[i], "name", p);
+    t.token = get_string(toks[i], "token", p);
+    if (t.token.size() < 16)
+      throw_invalid(pointer_child(p, "token"), "must be at least 16 characters");
+    if (!seen.insert(t.token).second) throw_invalid(pointer_child(p, "token"), "duplicate token");
+    auto role = parse_role(get_string(toks[i], "role", p));
+    if (!role) throw_invalid(pointer_child(p, "role"), "must be \"viewer\" or \"operator\"");
+    t.role = *role;
+    c.tokens.push_back(std::move(t));
+  }
+
+  if (!j.contains("can")) throw_invalid("/can", "is required");
+  const json& can = get_object(j, "can", "");
+  check_keys(can, "/can", {"transport", "interface", "local", "remote"});
+  c.can.transport = get_string(can, "transport", "/can");
+  c.can.interface = get_string_or(can, "interface", "/can", "");
+  c.can.local = get_string_or(can, "local", "/can", "");
+  c.can.remote = get_string_or(can, "remote", "/can", "");
+  if (c.can.transport == "udp" || c.can.transport == "socketcan")
+    throw_invalid("/can/transport",
+                  "'" + c.can.transport + "' is not available in this build yet; use \"sim\"");
+  if (c.can.transport != "sim")
+    throw_invalid("/can/transport", "must be \"sim\", \"udp\" or \"socketcan\"");
+}
+
+Config load_config(const std::vector<std::string>& args) {
+  Config c;
+  std::string listen_flag, db_flag, log_flag;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw ConfigError(a + ": needs a value");
+      return args[++i];
+    };
+    if (a == "--config")
+      c.config_path = value();
+    else if (a == "--listen")
+      listen_flag = value();
+    else if (a == "--db")
+      db_flag = value();
+    else if (a == "--log-level")
+      log_flag = value();
+    else if (a == "--port-file")
+      c.port_file = value();
+    else
+      throw ConfigError("unknown argument '" + a + "'\n" + usage());
+  }
+  if (c.config_path.empty())
+    throw ConfigError("--config: required (tokens and vehicle come from the file)");
+  std::ifstream in(c.config_path);
+  if (!in) throw ConfigError("--config: cannot read '" + c.config_path + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  fs::path base = fs::absolute(c.config_path).parent_path();
+  try {
+    json j = parse_json_body(ss.str());
+    read_file_settings(j, base, c);
+  } catch (const ApiError& e) {
+    throw ConfigError(c.config_path + ": " + (e.pointer.empty() ? "" : e.pointer + ": ") +
+                      e.message);
+  }
+  if (!listen_flag.empty()) parse_listen(listen_flag, "--listen", c);
+  if (!db_flag.empty()) c.db_path = db_flag;
+  if (!log_flag.empty()) c.log_level = log_flag;
+  static const std::set<std::string> levels{"trace", "debug", "info", "warn", "error"};
+  if (!levels.count(c.log_level))
+    throw ConfigError("log level: must be trace|debug|info|warn|error, got '" + c.log_level + "'");
+  if (c.db_path.empty()) throw ConfigError("--db: required (or \"db\" in the config file)");
+  if (c.planner_threads == 0) c.planner_threads = std::max(1u, std::thread::hardware_concurrency());
+  if (c.planner_default_budget_s > c.planner_max_budget_s)
+    throw ConfigError(c.config_path + ": /planner/default_budget_s: must be <= max_budget_s");
+  return c;
+}
+
+}  // namespace dockpilot::server

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "daemon/Auth.hpp"
+#include "model/PlantModel.hpp"
+#include "model/TruckTrailerState.hpp"
+#include "model/VehicleParams.hpp"
+
+namespace dockpilot::server {
+
+/// A start-up configuration error; what() names the setting and why.
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// CAN transport settings ("can" in the file). Only "sim" (the in-process simulated truck) is
+/// implemented in this build; "udp" and "socketcan" are recognised and refused at start-up.
+struct CanConfig {
+  std::string transport;  ///< "sim" | "udp" | "socketcan" (required)
+  std::string interface;  ///< socketcan: interface name (vcan0, can0)
+  std::string local;      ///< udp: local HOST:PORT
+  std::string remote;     ///< udp: trucksim HOST:PORT
+};
+
+/// Everything dockpilotd needs. Required in the file: "tokens", "vehicle", "can"; the rest have
+/// the defaults written here (documented in config/dockpilotd.example.json).
+struct Config {
+  std::string config_path;  ///< --config FILE (required)
+  std::string listen_host = "127.0.0.1";
+  unsigned short listen_port = 8080;  ///< --listen HOST:PORT; port 0 picks a free port
+  std::string db_path;                ///< --db PATH or "db" in the file (required, one of them)
+  std::string port_file;              ///< --port-file PATH: write the bound port there (tests)
+  std::string log_level = "info";     ///< --log-level or "log_level": trace|debug|info|warn|error
+
+  // Paths, relative ones resolved against the config file's directory.
+  std::string schemas_dir;     ///< "paths/schemas" (required): the api/schemas directory
+  std::string migrations_dir;  ///< "paths/migrations" (required): the migrations directory
+  std::string web_dir;         ///< "paths/web": HMI files served at /, empty = none
+
+  // HTTP ("http").
+  std::size_t body_limit = 1 << 20;  ///< [bytes] larger request bodies get 413
+  double http_timeout_s = 30.0;      ///< [s] read/write timeout of an HTTP exchange
+  int io_threads = 2;                ///< threads running the network io_context
+
+  // Telemetry ("telemetry").
+  double telemetry_rate_hz = 20.0;      ///< WebSocket state rate
+  std::size_t ws_queue_limit = 64;      ///< messages queued per client before the oldest drop
+  double store_flush_interval_s = 0.2;  ///< [s] telemetry batch period of the store writer
+
+  // Planner ("planner").
+  int planner_threads = 0;                ///< 0: the core count
+  double planner_default_budget_s = 5.0;  ///< [s] budget when a request names none
+  double planner_max_budget_s = 60.0;     ///< [s] largest accepted budget
+
+  // Control loop ("control").
+  double control_period_s = 0.01;  ///< [s] 100 Hz
+  double forward_speed = 1.0;      ///< [m/s] cruise speed of forward maneuvers
+  double reverse_speed = 0.6;      ///< [m/s] cruise speed (magnitude) of reverse maneuvers
+  double decel = 0.5;              ///< [m/s^2] controlled-stop deceleration
+
+  VehicleParams vehicle;         ///< "vehicle" (required, every field)
+  PlantOptions plant;            ///< "sim/plant" options of the simulated truck
+  TrailerAxleState sim_initial;  ///< "sim/initial": where the simulated truck starts
+  std::vector<ApiToken> tokens;  ///< "tokens" (required, at least one)
+  CanConfig can;                 ///< "can" (required)
+};
+
+/// Reads flags and the config file. Throws ConfigError naming the flag or the JSON pointer of
+/// the setting. `--help` is handled by the caller (see usage()).
+Config load_config(const std::vector<std::string>& args);
+std::string usage();
+
+}  // namespace dockpilot::server

@@ -1,0 +1,204 @@
+#include "daemon/HttpSession.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "daemon/Foxglove.hpp"
+#include "daemon/WebSocketSession.hpp"
+
+namespace dockpilot::server {
+
+static constexpr const char* kTelemetryPath = "/api/v1/telemetry";
+static constexpr const char* kPlainSubprotocol = "dockpilot.telemetry.v1";
+
+HttpSession::HttpSession(tcp::socket&& socket, ServerContext& ctx)
+    : stream_(std::move(socket)), ctx_(ctx) {
+  beast::error_code ec;
+  auto ep = stream_.socket().remote_endpoint(ec);
+  if (!ec) remote_ = ep.address().to_string() + ":" + std::to_string(ep.port());
+}
+
+void HttpSession::run() {
+  net::dispatch(stream_.get_executor(),
+                beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+}
+
+void HttpSession::do_read() {
+  parser_.emplace();
+  parser_->body_limit(ctx_.body_limit);
+  parser_->header_limit(16 * 1024);
+  stream_.expires_after(std::chrono::milliseconds(static_cast<long long>(ctx_.timeout_s * 1000)));
+  http::async_read(stream_, buffer_, *parser_,
+                   beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+}
+
+static http::response<http::string_body> to_beast(const Response& r, unsigned version,
+                                                  bool keep_alive) {
+  http::response<http::string_body> res{static_cast<http::status>(r.status), version};
+  res.set(http::field::server, "dockpilotd");
+  res.set(http::field::content_type, r.content_type);
+  for (const auto& [k, v] : r.headers) res.set(k, v);
+  res.keep_alive(keep_alive);
+  res.body() = r.body;
+  res.prepare_payload();
+  return res;
+}
+
+void HttpSession::log(const std::string& method, const std::string& target, int status,
+                      std::size_t bytes) {
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count();
+  ctx_.metrics->http_seconds.observe(ms / 1000.0);
+  const int cls = status / 100;
+  ctx_.metrics->http_by_class[cls >= 1 && cls <= 5 ? cls : 0].fetch_add(1,
+                                                                        std::memory_order_relaxed);
+  spdlog::info("{} {} {} {} {}B {:.2f}ms", remote_, method, redact_target(target), status, bytes,
+               ms);
+}
+
+void HttpSession::on_read(beast::error_code ec, std::size_t) {
+  t0_ = std::chrono::steady_clock::now();
+  if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
+      ec == net::error::operation_aborted || ec == net::error::connection_reset ||
+      ec == net::error::eof) {
+    return do_close();
+  }
+  if (ec == http::error::body_limit) {
+    auto r = error_response(413, "payload_too_large",
+                            "request body exceeds " + std::to_string(ctx_.body_limit) + " bytes");
+    log("-", "-", 413, r.body.size());
+    return send(to_beast(r, 11, false), true);
+  }
+  if (ec) {
+    auto r = error_response(400, "bad_request", "cannot parse the HTTP request: " + ec.message());
+    log("-", "-", 400, r.body.size());
+    return send(to_beast(r, 11, false), true);
+  }
+  http::request<http::string_body> req = parser_->release();
+  if (websocket::is_upgrade(req)) return upgrade(std::move(req));
+
+  Request r;
+  r.method = std::string(req.method_string());
+  r.target = std::string(req.target());
+  r.authorization = std::string(req[http::field::authorization]);
+  r.content_type = std::string(req[http::field::content_type]);
+  r.body = std::move(req.body());
+  r.remote = remote_;
+  Response out;
+  if (!parse_target(r.target, r.path, r.query)) {
+    out = error_response(400, "bad_request", "malformed request target");
+  } else {
+    out = ctx_.router->handle(r);
+  }
+  log(r.method, r.target, out.status, out.body.size());
+  const bool keep = req.keep_alive();
+  auto res = to_beast(out, req.version(), keep);
+  if (r.method == "HEAD") res.body().clear();
+  send(std::move(res), !keep);
+}
+
+void HttpSession::upgrade(http::request<http::string_body>&& req) {
+  Request r;
+  r.method = "GET";
+  r.target = std::string(req.target());
+  std::string protocols(req[http::field::sec_websocket_protocol]);
+  if (!parse_target(r.target, r.path, r.query) || r.path != kTelemetryPath) {
+    auto res =
+        error_response(404, "not_found", "WebSocket endpoint is " + std::string(kTelemetryPath));
+    log("WS", r.target, 404, res.body.size());
+    return send(to_beast(res, req.version(), false), true);
+  }
+  // Token: Authorization header, ?token= (browsers), or a "bearer.<token>" subprotocol.
+  std::optional<Principal> who;
+  std::string header(req[http::field::authorization]);
+  std::string query_token = r.query_or("token", "");
+  std::string proto_token = token_from_subprotocols(protocols);
+  if (!header.empty())
+    who = ctx_.auth->authenticate_header(header);
+  else if (!query_token.empty())
+    who = ctx_.auth->authenticate_token(query_token);
+  else if (!proto_token.empty())
+    who = ctx_.auth->authenticate_token(proto_token);
+  if (!who) {
+    const bool missing = header.empty() && query_token.empty() && proto_token.empty();
+    auto res = error_response(401, "unauthorized",
+                              missing ? "missing bearer token" : "invalid bearer token");
+    res.headers.emplace_back("WWW-Authenticate", "Bearer");
+    log("WS", r.target, 401, res.body.size());
+    return send(to_beast(res, req.version(), false), true);
+  }
+  std::string selected;
+  if (offers_subprotocol(protocols, foxglove::kSubprotocol))
+    selected = foxglove::kSubprotocol;
+  else if (offers_subprotocol(protocols, kPlainSubprotocol))
+    selected = kPlainSubprotocol;
+  log("WS", r.target, 101, 0);
+  std::make_shared<WebSocketSession>(stream_.release_socket(), ctx_, selected)->run(std::move(req));
+}
+
+void HttpSession::send(http::response<http::string_body>&& res, bool close) {
+  res_ = std::make_shared<http::response<http::string_body>>(std::move(res));
+  stream_.expires_after(std::chrono::milliseconds(static_cast<long long>(ctx_.timeout_s * 1000)));
+  http::async_write(stream_, *res_,
+                    beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
+}
+
+void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
+  res_.reset();
+  if (ec) return do_close();
+  if (close) return do_close();
+  do_read();
+}
+
+void HttpSession::do_close() {
+  beast::error_code ec;
+  stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+}
+
+Listener::Listener(net::io_context& ioc, const tcp::endpoint& endpoint, ServerContext& ctx)
+    : ioc_(ioc), acceptor_(net::make_strand(ioc)), ctx_(ctx) {
+  beast::error_code ec;
+  auto fail = [&](const char* what) {
+    throw std::runtime_error(std::string("listen on ") + endpoint.address().to_string() + ":" +
+                             std::to_string(endpoint.port()) + ": " + what + ": " + ec.message());
+  };
+  acceptor_.open(endpoint.protocol(), ec);
+  if (ec) fail("open");
+  acceptor_.set_option(net::socket_base::reuse_address(true), ec);
+  if (ec) fail("set_option");
+  acceptor_.bind(endpoint, ec);
+  if (ec) fail("bind");
+  acceptor_.listen(net::socket_base::max_listen_connections, ec);
+  if (ec) fail("listen");
+}
+
+unsigned short Listener::port() const {
+  return acceptor_.local_endpoint().port();
+}
+
+void Listener::run() {
+  do_accept();
+}
+
+void Listener::stop() {
+  net::post(acceptor_.get_executor(), [self = shared_from_this()] {
+    beast::error_code ec;
+    self->acceptor_.close(ec);
+  });
+}
+
+void Listener::do_accept() {
+  acceptor_.async_accept(net::make_strand(ioc_),
+                         beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
+}
+
+void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
+  if (ec == net::error::operation_aborted) return;
+  if (ec) {
+    spdlog::warn("accept: {}", ec.message());
+  } else {
+    std::make_shared<HttpSession>(std::move(socket), ctx_)->run();
+  }
+  if (acceptor_.is_open()) do_accept();
+}
+
+}  // namespace dockpilot::server

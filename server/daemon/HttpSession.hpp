@@ -1,0 +1,56 @@
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "daemon/Net.hpp"
+#include "daemon/ServerContext.hpp"
+
+namespace dockpilot::server {
+
+/// One HTTP/1.1 connection (advanced-server pattern): reads a request with a body limit and a
+/// timeout, answers it through the Router, keeps the connection alive when asked, and hands a
+/// WebSocket upgrade of /api/v1/telemetry to a WebSocketSession after checking the token.
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket&& socket, ServerContext& ctx);
+  void run();
+
+ private:
+  void do_read();
+  void on_read(beast::error_code ec, std::size_t n);
+  void upgrade(http::request<http::string_body>&& req);
+  void send(http::response<http::string_body>&& res, bool close);
+  void on_write(bool close, beast::error_code ec, std::size_t n);
+  void do_close();
+  void log(const std::string& method, const std::string& target, int status, std::size_t bytes);
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  ServerContext& ctx_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  std::shared_ptr<http::response<http::string_body>> res_;
+  std::chrono::steady_clock::time_point t0_;
+  std::string remote_;
+};
+
+/// Accepts connections and starts an HttpSession for each (each on its own strand).
+class Listener : public std::enable_shared_from_this<Listener> {
+ public:
+  /// Binds and listens; throws std::runtime_error saying what failed.
+  Listener(net::io_context& ioc, const tcp::endpoint& endpoint, ServerContext& ctx);
+  void run();
+  void stop();
+  unsigned short port() const;
+
+ private:
+  void do_accept();
+  void on_accept(beast::error_code ec, tcp::socket socket);
+
+  net::io_context& ioc_;
+  tcp::acceptor acceptor_;
+  ServerContext& ctx_;
+};
+
+}  // namespace dockpilot::server

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace dockpilot::server {
+
+/// Cumulative histogram with fixed upper bounds (Prometheus semantics), lock-free to observe.
+class Histogram {
+ public:
+  explicit Histogram(std::vector<double> bounds);
+  void observe(double v);
+  /// Appends the _bucket/_sum/_count lines of `name` (with optional extra labels).
+  void render(std::string& out, const std::string& name, const std::string& help) const;
+  std::uint64_t count() const { return count_.load(); }
+
+ private:
+  std::vector<double> bounds_;
+  std::vector<std::atomic<std::uint64_t>> buckets_;
+  std::atomic<std::uint64_t> count_{0};
+  std::atomic<std::uint64_t> sum_micro_{0};  // sum in millionths, for an atomic add
+};
+
+/// The daemon's Prometheus metrics. Counters are atomics so every thread (HTTP, planner,
+/// control loop) records without locks.
+struct Metrics {
+  Metrics();
+
+  // HTTP
+  std::array<std::atomic<std::uint64_t>, 6> http_by_class{};  ///< index status / 100 (0: other)
+  Histogram http_seconds;
+
+  // Planning
+  std::atomic<std::uint64_t> plans_submitted{0}, plans_succeeded{0}, plans_failed{0},
+      plans_cancelled{0};
+  std::atomic<int> plans_running{0}, plans_queued{0};
+  Histogram plan_seconds;
+
+  // Control loop
+  std::atomic<std::uint64_t> control_ticks{0}, control_deadline_misses{0};
+  Histogram control_period_seconds;  ///< measured start-to-start period
+  std::atomic<std::uint64_t> control_max_period_ns{0};
+  std::atomic<std::uint64_t> runs_started{0}, runs_finished{0};
+
+  // Telemetry
+  std::atomic<int> ws_clients{0};
+  std::atomic<std::uint64_t> ws_messages_sent{0}, ws_messages_dropped{0};
+
+  /// Extra gauges rendered by whoever owns the value (e.g. store writer counters).
+  std::vector<std::function<void(std::string&)>> extra;
+
+  std::string render() const;
+};
+
+}  // namespace dockpilot::server

@@ -1,0 +1,89 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "scene/Scenario.hpp"
+
+namespace dockpilot::server {
+
+/// What a planning job asks for. The scenario is kept as JSON (the scenes format) so a planner
+/// adapter can decode whatever it needs; start, slot and vehicle are already decoded and checked.
+struct PlanRequest {
+  nlohmann::json scenario;     ///< the scenario document
+  VehicleParams vehicle;       ///< vehicle the plan is for
+  TrailerAxleState start;      ///< start configuration P (trailer axle)
+  ParkingSlot slot;            ///< target slot
+  std::string planner;         ///< "cascade" | "iam" | "clrrt" | "direct"
+  double budget_s = 5.0;       ///< [s] wall-time budget
+  std::uint64_t seed = 1;      ///< seed of any randomised planner
+  bool want_tree = false;      ///< keep the search tree for display
+  double forward_speed = 1.0;  ///< [m/s] cruise speed used for the samples' v and t
+  double reverse_speed = 0.6;  ///< [m/s] magnitude
+};
+
+/// A planner's answer. `status` is the planner's own outcome word ("solved", "no_plan",
+/// "start_in_collision", "planner_unavailable", "budget_spent", "cancelled", ...); `plan` uses
+/// the plan format of issue 4 (status, planner, stats, vehicle, maneuvers[].direction,
+/// maneuvers[].samples[] with s, t, x_truck, y_truck, x_trailer, y_trailer, beta, delta,
+/// curvature, steering, v) and is null unless solved.
+struct PlanOutcome {
+  bool solved = false;
+  std::string status;
+  std::string reason;  ///< why not, in words, when not solved
+  nlohmann::json plan;
+  nlohmann::json stats = nlohmann::json::object();
+  nlohmann::json tree;  ///< {"nodes": [...], "edges": [...]} or null
+};
+
+/// Polled by a planner between iterations: true once the job is cancelled or its budget spent.
+/// The daemon reads the clock here so planners in core never have to.
+using StopCheck = std::function<bool()>;
+
+/// The seam where the real planners (IAM, cascade, CL-RRT from core/) plug in: one adapter
+/// class per planner, registered by name in the PlannerPool.
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) = 0;
+};
+
+/// Placeholder for planners that are not built into this daemon yet: always answers
+/// "planner_unavailable" with a reason, never a fake plan.
+class UnavailablePlanner : public Planner {
+ public:
+  explicit UnavailablePlanner(std::string name) : name_(std::move(name)) {}
+  PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) override;
+
+ private:
+  std::string name_;
+};
+
+/// Deterministic single-maneuver planner for starts already lined up with the slot: a straight
+/// reverse of the trailer axle from the start into the slot pose. Refuses (status "no_plan")
+/// whenever the trailer heading, hitch angle or the start's lateral offset from the slot axis
+/// would need more than one straight maneuver. Exists so the daemon, its API and the control
+/// loop can be exercised end to end before the IAM planner (issue 4) lands; it is not a parking
+/// planner.
+class DirectPlanner : public Planner {
+ public:
+  struct Params {
+    double max_heading_error = 0.035;  ///< [rad] trailer heading vs. slot axis (2 deg)
+    double max_hitch = 0.035;          ///< [rad] |beta - delta| at the start
+    double max_offset = 0.3;           ///< [m] lateral offset of the trailer axle from the axis
+    double min_length = 0.5;           ///< [m] shortest maneuver
+    double ds = 0.1;                   ///< [m] sample spacing
+    double accel = 0.5;                ///< [m/s^2] ramp of the speed profile
+  };
+  DirectPlanner() = default;
+  explicit DirectPlanner(Params p) : params_(p) {}
+  PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) override;
+
+ private:
+  Params params_;
+};
+
+}  // namespace dockpilot::server

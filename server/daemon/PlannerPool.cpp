@@ -1,0 +1,129 @@
+#include "daemon/PlannerPool.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace dockpilot::server {
+
+PlannerPool::PlannerPool(int threads, std::map<std::string, std::shared_ptr<Planner>> planners,
+                         Metrics& metrics, Done on_done)
+    : planners_(std::move(planners)), metrics_(metrics), on_done_(std::move(on_done)) {
+  for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { worker(); });
+}
+
+PlannerPool::~PlannerPool() {
+  shutdown();
+}
+
+void PlannerPool::submit(std::shared_ptr<PlanJob> job) {
+  {
+    std::lock_guard lock(mutex_);
+    jobs_[job->id] = job;
+    queue_.push_back(std::move(job));
+  }
+  metrics_.plans_submitted.fetch_add(1);
+  metrics_.plans_queued.fetch_add(1);
+  wake_.notify_one();
+}
+
+std::shared_ptr<PlanJob> PlannerPool::find(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  auto it = jobs_.find(id);
+  return it == jobs_.end() ? nullptr : it->second;
+}
+
+bool PlannerPool::cancel(const std::string& id) {
+  auto job = find(id);
+  if (!job) return false;
+  auto snap = job->snapshot();
+  if (snap.status != "queued" && snap.status != "running") return false;
+  job->cancel.store(true);
+  return true;
+}
+
+void PlannerPool::shutdown() {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_ && threads_.empty()) return;
+    stopping_ = true;
+    for (auto& [id, job] : jobs_) job->cancel.store(true);
+  }
+  wake_.notify_all();
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
+  threads_.clear();
+}
+
+void PlannerPool::worker() {
+  for (;;) {
+    std::shared_ptr<PlanJob> job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopping; queued jobs are cancelled below by the drain
+      job = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    metrics_.plans_queued.fetch_sub(1);
+    run(*job);
+  }
+}
+
+void PlannerPool::run(PlanJob& job) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const auto deadline = t0 + std::chrono::duration_cast<clock::duration>(
+                                 std::chrono::duration<double>(job.request.budget_s));
+  PlanOutcome out;
+  std::string status;
+  if (job.cancel.load()) {
+    out.status = "cancelled";
+    out.reason = "cancelled before it started";
+    status = "cancelled";
+  } else {
+    {
+      std::lock_guard lock(job.mutex);
+      job.state.status = "running";
+    }
+    metrics_.plans_running.fetch_add(1);
+    StopCheck stop = [&job, deadline] { return job.cancel.load() || clock::now() >= deadline; };
+    try {
+      out = planners_.at(job.request.planner)->plan(job.request, stop);
+    } catch (const std::exception& e) {
+      out = PlanOutcome{};
+      out.status = "error";
+      out.reason = std::string("planner failed: ") + e.what();
+      spdlog::error("plan {}: {}", job.id, out.reason);
+    }
+    metrics_.plans_running.fetch_sub(1);
+    if (job.cancel.load() && !out.solved) {
+      status = "cancelled";
+      if (out.status.empty() || out.status == "budget_spent") out.status = "cancelled";
+    } else {
+      status = out.solved ? "succeeded" : "failed";
+    }
+  }
+  const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  metrics_.plan_seconds.observe(ms / 1000.0);
+  if (status == "succeeded")
+    metrics_.plans_succeeded.fetch_add(1);
+  else if (status == "cancelled")
+    metrics_.plans_cancelled.fetch_add(1);
+  else
+    metrics_.plans_failed.fetch_add(1);
+  {
+    std::lock_guard lock(job.mutex);
+    job.state.status = status;
+    job.state.outcome = std::move(out);
+    job.state.elapsed_ms = ms;
+  }
+  spdlog::info("plan {} {} ({}) in {:.2f} ms", job.id, status, job.snapshot().outcome.status, ms);
+  if (on_done_) {
+    try {
+      on_done_(job);
+    } catch (const std::exception& e) {
+      spdlog::error("plan {}: storing the result failed: {}", job.id, e.what());
+    }
+  }
+}
+
+}  // namespace dockpilot::server

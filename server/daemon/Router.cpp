@@ -1,0 +1,106 @@
+#include "daemon/Router.hpp"
+
+#include <optional>
+
+#include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
+
+namespace dockpilot::server {
+
+void Router::add(std::string method, std::string pattern, Role required, Handler handler) {
+  routes_.push_back(Route{std::move(method), std::move(pattern), required, std::move(handler)});
+}
+
+void Router::add_listed(std::string method, std::string pattern, Role required) {
+  routes_.push_back(Route{std::move(method), std::move(pattern), required, nullptr});
+}
+
+static std::vector<std::string> split_path(const std::string& p) {
+  std::vector<std::string> out;
+  std::size_t pos = 1;
+  while (pos <= p.size()) {
+    auto next = p.find('/', pos);
+    out.push_back(p.substr(pos, next == std::string::npos ? std::string::npos : next - pos));
+    if (next == std::string::npos) break;
+    pos = next + 1;
+  }
+  return out;
+}
+
+bool Router::match(const std::string& pattern, const std::string& path, PathParams& params) {
+  auto ps = split_path(pattern);
+  auto xs = split_path(path);
+  if (ps.size() != xs.size()) return false;
+  PathParams captured;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const auto& p = ps[i];
+    if (p.size() > 2 && p.front() == '{' && p.back() == '}') {
+      if (xs[i].empty()) return false;
+      captured[p.substr(1, p.size() - 2)] = xs[i];
+    } else if (p != xs[i]) {
+      return false;
+    }
+  }
+  params = std::move(captured);
+  return true;
+}
+
+Response Router::handle(const Request& req) const {
+  std::string allowed;
+  for (const auto& r : routes_) {
+    PathParams params;
+    if (!match(r.pattern, req.path, params)) continue;
+    if (r.method != req.method) {
+      allowed += (allowed.empty() ? "" : ", ") + r.method;
+      continue;
+    }
+    Principal who;
+    if (r.required != Role::None) {
+      if (req.authorization.empty()) {
+        auto res = error_response(401, "unauthorized", "missing bearer token");
+        res.headers.emplace_back("WWW-Authenticate", "Bearer");
+        return res;
+      }
+      auto p = auth_.authenticate_header(req.authorization);
+      if (!p) {
+        auto res = error_response(401, "unauthorized", "invalid bearer token");
+        res.headers.emplace_back("WWW-Authenticate", "Bearer error=\"invalid_token\"");
+        return res;
+      }
+      if (static_cast<int>(p->role) < static_cast<int>(r.required)) {
+        return error_response(403, "forbidden",
+                              std::string("this needs the ") + role_name(r.required) +
+                                  " role; the token has " + role_name(p->role));
+      }
+      who = *p;
+    }
+    if (!r.handler) {
+      return error_response(400, "upgrade_required", "this endpoint needs a WebSocket upgrade");
+    }
+    try {
+      return r.handler(req, params, who);
+    } catch (const ApiError& e) {
+      return error_response(e.status, e.code, e.message, e.pointer);
+    } catch (const std::exception& e) {
+      spdlog::error("handler {} {} failed: {}", req.method, req.path, e.what());
+      return error_response(500, "internal", "internal error");
+    }
+  }
+  if (!allowed.empty()) {
+    auto res = error_response(405, "method_not_allowed", "allowed: " + allowed);
+    res.headers.emplace_back("Allow", allowed);
+    return res;
+  }
+  if (fallback_ && (req.method == "GET" || req.method == "HEAD")) {
+    if (auto r = fallback_(req)) return *r;
+  }
+  return error_response(404, "not_found", "no such resource: " + req.path);
+}
+
+std::vector<std::pair<std::string, std::string>> Router::routes() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& r : routes_) out.emplace_back(r.method, r.pattern);
+  return out;
+}
+
+}  // namespace dockpilot::server

@@ -1,0 +1,92 @@
+#include "daemon/Server.hpp"
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "daemon/App.hpp"
+#include "daemon/HttpSession.hpp"
+
+namespace dockpilot::server {
+
+static void write_port_file(const std::string& path, unsigned short port) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << port << "\n";
+    if (!out) throw std::runtime_error("--port-file: cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+int run_daemon(const Config& config) {
+  App app(config);
+  net::io_context ioc{config.io_threads};
+
+  ServerContext ctx;
+  ctx.router = &app.router();
+  ctx.auth = &app.auth();
+  ctx.metrics = &app.metrics();
+  ctx.hub = &app.hub();
+  ctx.body_limit = config.body_limit;
+  ctx.timeout_s = config.http_timeout_s;
+  ctx.ws_queue_limit = config.ws_queue_limit;
+  ctx.foxglove_advertise = app.foxglove_advertise();
+
+  boost::system::error_code ec;
+  std::string host = config.listen_host == "localhost" ? "127.0.0.1" : config.listen_host;
+  auto address = net::ip::make_address(host, ec);
+  if (ec) throw std::runtime_error("--listen: '" + config.listen_host + "' is not an IP address");
+  auto listener = std::make_shared<Listener>(ioc, tcp::endpoint{address, config.listen_port}, ctx);
+  listener->run();
+  const unsigned short port = listener->port();
+  if (!config.port_file.empty()) write_port_file(config.port_file, port);
+
+  app.start();
+  spdlog::info("dockpilotd listening on {}:{} (db {}, schema v{}, {} planner threads, truck: {})",
+               host, port, config.db_path, app.store().schema_version(), config.planner_threads,
+               config.can.transport);
+
+  // Telemetry broadcast at the configured rate, on the io threads (never the control thread).
+  net::steady_timer timer(ioc);
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / config.telemetry_rate_hz));
+  auto next = std::chrono::steady_clock::now();
+  std::function<void(boost::system::error_code)> on_timer = [&](boost::system::error_code e) {
+    if (e) return;
+    if (app.hub().size() > 0)
+      for (const auto& item : app.telemetry_items()) app.hub().broadcast(item);
+    next += period;
+    if (next < std::chrono::steady_clock::now()) next = std::chrono::steady_clock::now() + period;
+    timer.expires_at(next);
+    timer.async_wait(on_timer);
+  };
+  timer.expires_at(next);
+  timer.async_wait(on_timer);
+
+  net::signal_set signals(ioc, SIGINT, SIGTERM);
+  signals.async_wait([&](boost::system::error_code e, int sig) {
+    if (e) return;
+    spdlog::info("signal {}: stopping the truck, then the daemon", sig);
+    listener->stop();
+    timer.cancel();
+    app.shutdown(std::string("daemon received signal ") + std::to_string(sig));
+    ioc.stop();
+  });
+
+  std::vector<std::thread> threads;
+  for (int i = 1; i < config.io_threads; ++i) threads.emplace_back([&ioc] { ioc.run(); });
+  ioc.run();
+  for (auto& t : threads) t.join();
+  app.shutdown("daemon stopped");
+  spdlog::info("dockpilotd exited cleanly");
+  return 0;
+}
+
+}  // namespace dockpilot::server

@@ -1,0 +1,334 @@
+#include "daemon/Store.hpp"
+
+#include <chrono>
+#include <ctime>
+
+#include <SQLiteCpp/SQLiteCpp.h>
+
+namespace dockpilot::server {
+
+std::unique_ptr<SQLite::Database> open_database(const std::string& path) {
+  auto db = std::make_unique<SQLite::Database>(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+  db->setBusyTimeout(5000);
+  db->exec("PRAGMA journal_mode = WAL");
+  db->exec("PRAGMA synchronous = NORMAL");
+  db->exec("PRAGMA foreign_keys = ON");
+  return db;
+}
+
+std::string Store::now_iso() {
+  using namespace std::chrono;
+  auto now = system_clock::now();
+  auto ms = duration_cast<milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::time_t t = system_clock::to_time_t(now);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[40];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  char out[48];
+  std::snprintf(out, sizeof out, "%s.%03dZ", buf, static_cast<int>(ms));
+  return out;
+}
+
+Store::Store(const std::string& path, const std::vector<Migration>& migrations) : path_(path) {
+  db_ = open_database(path);
+  apply_migrations(*db_, migrations);
+}
+
+Store::~Store() = default;
+
+int Store::schema_version() {
+  std::lock_guard lock(mutex_);
+  return server::schema_version(*db_);
+}
+
+static std::string col_text(SQLite::Statement& q, int i) {
+  auto c = q.getColumn(i);
+  return c.isNull() ? std::string() : c.getString();
+}
+
+static void bind_text_or_null(SQLite::Statement& q, int i, const std::string& s) {
+  if (s.empty())
+    q.bind(i);
+  else
+    q.bind(i, s);
+}
+
+std::vector<std::string> Store::abort_active_runs(const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> ids;
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(*db_, "SELECT id FROM runs WHERE status = 'active'");
+  while (q.executeStep()) ids.push_back(q.getColumn(0).getString());
+  SQLite::Statement u(*db_,
+                      "UPDATE runs SET status = 'aborted', reason = ?, ended_at = ? WHERE id = ?");
+  SQLite::Statement ev(
+      *db_, "INSERT INTO events(at, run_id, kind, message) VALUES(?, ?, 'run_aborted', ?)");
+  for (const auto& id : ids) {
+    u.bind(1, reason);
+    u.bind(2, now_iso());
+    u.bind(3, id);
+    u.exec();
+    u.reset();
+    ev.bind(1, now_iso());
+    ev.bind(2, id);
+    ev.bind(3, reason);
+    ev.exec();
+    ev.reset();
+  }
+  tx.commit();
+  return ids;
+}
+
+void Store::insert_scenario(const ScenarioRow& row) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(
+      *db_, "INSERT INTO scenarios(id, name, body, created_at, updated_at) VALUES(?, ?, ?, ?, ?)");
+  q.bind(1, row.id);
+  q.bind(2, row.name);
+  q.bind(3, row.body);
+  q.bind(4, row.created_at);
+  q.bind(5, row.updated_at);
+  q.exec();
+  tx.commit();
+}
+
+bool Store::replace_scenario(const std::string& id, const std::string& name,
+                             const std::string& body) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(*db_, "UPDATE scenarios SET name = ?, body = ?, updated_at = ? WHERE id = ?");
+  q.bind(1, name);
+  q.bind(2, body);
+  q.bind(3, now_iso());
+  q.bind(4, id);
+  int n = q.exec();
+  tx.commit();
+  return n > 0;
+}
+
+bool Store::delete_scenario(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(*db_, "DELETE FROM scenarios WHERE id = ?");
+  q.bind(1, id);
+  int n = q.exec();
+  tx.commit();
+  return n > 0;
+}
+
+static ScenarioRow read_scenario(SQLite::Statement& q) {
+  return ScenarioRow{col_text(q, 0), col_text(q, 1), col_text(q, 2), col_text(q, 3),
+                     col_text(q, 4)};
+}
+
+std::optional<ScenarioRow> Store::get_scenario(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_,
+                      "SELECT id, name, body, created_at, updated_at FROM scenarios WHERE id = ?");
+  q.bind(1, id);
+  if (!q.executeStep()) return std::nullopt;
+  return read_scenario(q);
+}
+
+std::vector<ScenarioRow> Store::list_scenarios() {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(
+      *db_, "SELECT id, name, body, created_at, updated_at FROM scenarios ORDER BY created_at, id");
+  std::vector<ScenarioRow> out;
+  while (q.executeStep()) out.push_back(read_scenario(q));
+  return out;
+}
+
+void Store::insert_plan(const PlanRow& r) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(*db_,
+                      "INSERT INTO plans(id, scenario_id, request, status, planner, created_at) "
+                      "VALUES(?, ?, ?, ?, ?, ?)");
+  q.bind(1, r.id);
+  bind_text_or_null(q, 2, r.scenario_id);
+  q.bind(3, r.request);
+  q.bind(4, r.status);
+  bind_text_or_null(q, 5, r.planner);
+  q.bind(6, r.created_at);
+  q.exec();
+  tx.commit();
+}
+
+void Store::update_plan(const PlanRow& r) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(*db_,
+                      "UPDATE plans SET status = ?, planner = ?, result = ?, stats = ?, reason = "
+                      "?, tree = ?, finished_at = ? WHERE id = ?");
+  q.bind(1, r.status);
+  bind_text_or_null(q, 2, r.planner);
+  bind_text_or_null(q, 3, r.result);
+  bind_text_or_null(q, 4, r.stats);
+  bind_text_or_null(q, 5, r.reason);
+  bind_text_or_null(q, 6, r.tree);
+  bind_text_or_null(q, 7, r.finished_at);
+  q.bind(8, r.id);
+  q.exec();
+  tx.commit();
+}
+
+static const char* kPlanCols =
+    "SELECT id, scenario_id, request, status, planner, result, stats, reason, tree, created_at, "
+    "finished_at FROM plans";
+
+static PlanRow read_plan(SQLite::Statement& q) {
+  PlanRow r;
+  r.id = col_text(q, 0);
+  r.scenario_id = col_text(q, 1);
+  r.request = col_text(q, 2);
+  r.status = col_text(q, 3);
+  r.planner = col_text(q, 4);
+  r.result = col_text(q, 5);
+  r.stats = col_text(q, 6);
+  r.reason = col_text(q, 7);
+  r.tree = col_text(q, 8);
+  r.created_at = col_text(q, 9);
+  r.finished_at = col_text(q, 10);
+  return r;
+}
+
+std::optional<PlanRow> Store::get_plan(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_, std::string(kPlanCols) + " WHERE id = ?");
+  q.bind(1, id);
+  if (!q.executeStep()) return std::nullopt;
+  return read_plan(q);
+}
+
+std::vector<PlanRow> Store::list_plans(int limit) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_, std::string(kPlanCols) + " ORDER BY created_at DESC, id LIMIT ?");
+  q.bind(1, limit);
+  std::vector<PlanRow> out;
+  while (q.executeStep()) out.push_back(read_plan(q));
+  return out;
+}
+
+void Store::insert_run(const RunRow& r) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(*db_, "INSERT INTO runs(id, plan_id, status, started_at) VALUES(?, ?, ?, ?)");
+  q.bind(1, r.id);
+  q.bind(2, r.plan_id);
+  q.bind(3, r.status);
+  q.bind(4, r.started_at);
+  q.exec();
+  tx.commit();
+}
+
+void Store::end_run(const std::string& id, const std::string& status, const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(*db_, "UPDATE runs SET status = ?, reason = ?, ended_at = ? WHERE id = ?");
+  q.bind(1, status);
+  q.bind(2, reason);
+  q.bind(3, now_iso());
+  q.bind(4, id);
+  q.exec();
+  tx.commit();
+}
+
+static RunRow read_run(SQLite::Statement& q) {
+  return RunRow{col_text(q, 0), col_text(q, 1), col_text(q, 2), col_text(q, 3),
+                col_text(q, 4), col_text(q, 5), col_text(q, 6)};
+}
+
+std::optional<RunRow> Store::get_run(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(
+      *db_,
+      "SELECT id, plan_id, status, reason, metrics, started_at, ended_at FROM runs WHERE id = ?");
+  q.bind(1, id);
+  if (!q.executeStep()) return std::nullopt;
+  return read_run(q);
+}
+
+std::vector<RunRow> Store::list_runs(int limit) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_,
+                      "SELECT id, plan_id, status, reason, metrics, started_at, ended_at FROM runs "
+                      "ORDER BY started_at DESC, id LIMIT ?");
+  q.bind(1, limit);
+  std::vector<RunRow> out;
+  while (q.executeStep()) out.push_back(read_run(q));
+  return out;
+}
+
+std::vector<TelemetrySample> Store::telemetry(const std::string& run_id, std::int64_t from_seq,
+                                              int limit) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_,
+                      "SELECT seq, t, x_truck, y_truck, x_trailer, y_trailer, beta, delta, "
+                      "steering, steering_cmd, v, v_cmd, maneuver, state, e_lat "
+                      "FROM run_telemetry WHERE run_id = ? AND seq >= ? ORDER BY seq LIMIT ?");
+  q.bind(1, run_id);
+  q.bind(2, static_cast<std::int64_t>(from_seq));
+  q.bind(3, limit);
+  std::vector<TelemetrySample> out;
+  while (q.executeStep()) {
+    TelemetrySample s;
+    s.seq = q.getColumn(0).getInt64();
+    s.t = q.getColumn(1).getDouble();
+    s.truck.x = q.getColumn(2).getDouble();
+    s.truck.y = q.getColumn(3).getDouble();
+    s.trailer.x = q.getColumn(4).getDouble();
+    s.trailer.y = q.getColumn(5).getDouble();
+    s.truck.beta = s.trailer.beta = q.getColumn(6).getDouble();
+    s.truck.delta = s.trailer.delta = q.getColumn(7).getDouble();
+    s.steering = q.getColumn(8).getDouble();
+    s.steering_cmd = q.getColumn(9).getDouble();
+    s.v = q.getColumn(10).getDouble();
+    s.v_cmd = q.getColumn(11).getDouble();
+    s.maneuver = q.getColumn(12).getInt();
+    std::string st = q.getColumn(13).getString();
+    for (auto p : {RunPhase::Idle, RunPhase::Driving, RunPhase::Braking,
+                   RunPhase::SteeringAtStandstill, RunPhase::Stopping, RunPhase::Done})
+      if (st == phase_name(p)) s.phase = p;
+    s.e_lat = q.getColumn(14).getDouble();
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::int64_t Store::telemetry_count(const std::string& run_id) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_, "SELECT COUNT(*) FROM run_telemetry WHERE run_id = ?");
+  q.bind(1, run_id);
+  q.executeStep();
+  return q.getColumn(0).getInt64();
+}
+
+void Store::add_event(const std::string& run_id, const std::string& kind,
+                      const std::string& message) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(*db_, "INSERT INTO events(at, run_id, kind, message) VALUES(?, ?, ?, ?)");
+  q.bind(1, now_iso());
+  bind_text_or_null(q, 2, run_id);
+  q.bind(3, kind);
+  q.bind(4, message);
+  q.exec();
+  tx.commit();
+}
+
+std::vector<EventRow> Store::list_events(int limit) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_,
+                      "SELECT id, at, run_id, kind, message FROM events ORDER BY id DESC LIMIT ?");
+  q.bind(1, limit);
+  std::vector<EventRow> out;
+  while (q.executeStep())
+    out.push_back(EventRow{q.getColumn(0).getInt64(), col_text(q, 1), col_text(q, 2),
+                           col_text(q, 3), col_text(q, 4)});
+  return out;
+}
+
+}  // namespace dockpilot::server

@@ -1,0 +1,87 @@
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "daemon/Migrations.hpp"
+#include "daemon/TelemetrySample.hpp"
+
+namespace SQLite {
+class Database;
+}
+
+namespace dockpilot::server {
+
+struct ScenarioRow {
+  std::string id, name, body, created_at, updated_at;
+};
+
+struct PlanRow {
+  std::string id, scenario_id, request, status, planner, result, stats, reason, tree, created_at,
+      finished_at;
+};
+
+struct RunRow {
+  std::string id, plan_id, status, reason, metrics, started_at, ended_at;
+};
+
+struct EventRow {
+  std::int64_t id = 0;
+  std::string at, run_id, kind, message;
+};
+
+/// Opens a connection the way every daemon connection is opened: WAL, busy timeout, foreign
+/// keys on.
+std::unique_ptr<SQLite::Database> open_database(const std::string& path);
+
+/// The daemon's SQLite store for API requests (one connection, serialised by a mutex). The
+/// control loop never calls it: telemetry goes through TelemetryWriter on its own connection.
+/// Every write runs in BEGIN IMMEDIATE so it takes the write lock up front instead of failing
+/// half-way on a busy database.
+class Store {
+ public:
+  /// Opens (creating if needed) and migrates the database. Throws std::runtime_error.
+  Store(const std::string& path, const std::vector<Migration>& migrations);
+  ~Store();
+
+  int schema_version();
+  const std::string& path() const { return path_; }
+
+  /// Marks runs left 'active' by a daemon that died as 'aborted'; returns their ids.
+  std::vector<std::string> abort_active_runs(const std::string& reason);
+
+  void insert_scenario(const ScenarioRow& row);
+  bool replace_scenario(const std::string& id, const std::string& name, const std::string& body);
+  bool delete_scenario(const std::string& id);
+  std::optional<ScenarioRow> get_scenario(const std::string& id);
+  std::vector<ScenarioRow> list_scenarios();
+
+  void insert_plan(const PlanRow& row);
+  void update_plan(const PlanRow& row);  ///< status, planner, result, stats, reason, tree
+  std::optional<PlanRow> get_plan(const std::string& id);
+  std::vector<PlanRow> list_plans(int limit);
+
+  void insert_run(const RunRow& row);
+  void end_run(const std::string& id, const std::string& status, const std::string& reason);
+  std::optional<RunRow> get_run(const std::string& id);
+  std::vector<RunRow> list_runs(int limit);
+
+  std::vector<TelemetrySample> telemetry(const std::string& run_id, std::int64_t from_seq,
+                                         int limit);
+  std::int64_t telemetry_count(const std::string& run_id);
+
+  void add_event(const std::string& run_id, const std::string& kind, const std::string& message);
+  std::vector<EventRow> list_events(int limit);
+
+  static std::string now_iso();
+
+ private:
+  std::string path_;
+  std::mutex mutex_;
+  std::unique_ptr<SQLite::Database> db_;
+};
+
+}  // namespace dockpilot::server

@@ -1,0 +1,286 @@
+// dockpilotd end to end: the real binary on a loopback port with a temporary database.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include "Harness.hpp"
+
+using namespace dockpilot::it;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+
+json dock_scenario(double start_x) {
+  return {{"name", "dock-a"},
+          {"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", start_x}, {"y", 10.0}}},
+          {"slots", {{{"id", "A"}, {"pose", {{"x", 20.0}, {"y", 10.0}, {"yaw", 0.0}}}}}},
+          {"target_slot", "A"}};
+}
+
+json wait_plan(unsigned short port, const std::string& id) {
+  for (int i = 0; i < 500; ++i) {
+    json p = http(port, "GET", "/api/v1/plans/" + id).json();
+    if (p["status"] != "queued" && p["status"] != "running") return p;
+    std::this_thread::sleep_for(10ms);
+  }
+  return nullptr;
+}
+
+/// Scenario + direct plan; returns the plan id.
+std::string solved_plan(unsigned short port, double start_x) {
+  auto sc = http(port, "POST", "/api/v1/scenarios", dock_scenario(start_x).dump());
+  EXPECT_EQ(sc.status, 201) << sc.body;
+  auto pl = http(port, "POST", "/api/v1/plans",
+                 json{{"scenario_id", sc.json()["id"]}, {"planner", "direct"}}.dump());
+  EXPECT_EQ(pl.status, 202) << pl.body;
+  json p = wait_plan(port, pl.json()["id"]);
+  EXPECT_EQ(p["status"], "succeeded") << p.dump();
+  return pl.json()["id"];
+}
+
+json wait_run_end(unsigned short port, const std::string& id, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  json r;
+  while (std::chrono::steady_clock::now() < deadline) {
+    r = http(port, "GET", "/api/v1/runs/" + id).json();
+    if (r["status"] != "active") return r;
+    std::this_thread::sleep_for(50ms);
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(Daemon, StartupErrorsNameTheSetting) {
+  auto [code, out] = run_daemon_once({});
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("--config"), std::string::npos) << out;
+  TempDir d;
+  json cfg = test_config(d.path);
+  cfg["vehicle"]["gamma_max"] = 2.0;
+  std::ofstream(d.path / "bad.json") << cfg.dump();
+  auto [code2, out2] = run_daemon_once({"--config", (d.path / "bad.json").string()});
+  EXPECT_EQ(code2, 2);
+  EXPECT_NE(out2.find("/vehicle/gamma_max"), std::string::npos) << out2;
+}
+
+TEST(Daemon, HealthAuthAndKeepAlive) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  auto h = http(dm.port(), "GET", "/api/v1/health", "", "");
+  EXPECT_EQ(h.status, 200);
+  EXPECT_EQ(h.json()["status"], "ok");
+  EXPECT_EQ(http(dm.port(), "GET", "/api/v1/scenarios", "", "").status, 401);
+  EXPECT_EQ(http(dm.port(), "GET", "/api/v1/scenarios", "", "not-a-valid-token-at-all").status,
+            401);
+  EXPECT_EQ(http(dm.port(), "GET", "/api/v1/scenarios", "", kViewer).status, 200);
+  EXPECT_EQ(http(dm.port(), "POST", "/api/v1/scenarios", dock_scenario(24).dump(), kViewer).status,
+            403);
+  EXPECT_EQ(http(dm.port(), "POST", "/api/v1/emergency-stop", "", kViewer).status, 202);
+  auto both = http_keep_alive(dm.port(), "/api/v1/health", 3);
+  ASSERT_EQ(both.size(), 3u);
+  for (const auto& r : both) EXPECT_EQ(r.status, 200);
+  auto m = http(dm.port(), "GET", "/metrics", "", kViewer);
+  EXPECT_EQ(m.status, 200);
+  EXPECT_NE(m.body.find("dockpilot_http_requests_total{code=\"4xx\"}"), std::string::npos);
+}
+
+TEST(Daemon, EveryErrorStatusAndNothingChanges) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  auto created = http(port, "POST", "/api/v1/scenarios", dock_scenario(24).dump());
+  ASSERT_EQ(created.status, 201);
+  const std::string sid = created.json()["id"];
+
+  EXPECT_EQ(http(port, "POST", "/api/v1/scenarios", "{\"name\": [").status, 400);
+  auto big = http(port, "POST", "/api/v1/scenarios", std::string(100000, ' '));
+  EXPECT_EQ(big.status, 413);
+  EXPECT_EQ(big.json()["error"], "payload_too_large");
+  auto inv = http(
+      port, "PUT", "/api/v1/scenarios/" + sid,
+      R"({"name":"x","initial":{"beta":0,"delta":0,"x":1e999,"y":0},"slots":[],"target_slot":"A"})");
+  EXPECT_EQ(inv.status, 422);
+  EXPECT_EQ(inv.json()["pointer"], "/initial/x");
+  auto inv2 = http(port, "POST", "/api/v1/plans", json{{"scenario_id", sid}, {"seed", -3}}.dump());
+  EXPECT_EQ(inv2.status, 422);
+  EXPECT_EQ(inv2.json()["pointer"], "/seed");
+  EXPECT_EQ(http(port, "GET", "/api/v1/runs/run-unknown").status, 404);
+  EXPECT_EQ(http(port, "GET", "/api/v1/nothing-here").status, 404);
+
+  const std::string pid = solved_plan(port, 60.0);
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  ASSERT_EQ(run.status, 201) << run.body;
+  auto second = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  EXPECT_EQ(second.status, 409);
+  EXPECT_EQ(second.json()["error"], "run_active");
+  EXPECT_EQ(
+      http(port, "POST", "/api/v1/runs/" + run.json()["id"].get<std::string>() + "/stop").status,
+      202);
+
+  // The daemon survived all of it, and the stored scenario is what was created.
+  EXPECT_EQ(http(port, "GET", "/api/v1/health", "", "").status, 200);
+  EXPECT_EQ(http(port, "GET", "/api/v1/scenarios/" + sid).json()["scenario"], dock_scenario(24));
+  json stopped = wait_run_end(port, run.json()["id"], 10s);
+  EXPECT_EQ(stopped["status"], "stopped");
+}
+
+TEST(Daemon, ScenarioCrudRoundTrip) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  auto c = http(port, "POST", "/api/v1/scenarios", dock_scenario(24).dump());
+  ASSERT_EQ(c.status, 201);
+  const std::string id = c.json()["id"];
+  EXPECT_EQ(c.headers["Location"], "/api/v1/scenarios/" + id);
+  EXPECT_EQ(http(port, "GET", "/api/v1/scenarios/" + id, "", kViewer).json()["scenario"],
+            dock_scenario(24));
+  EXPECT_EQ(http(port, "GET", "/api/v1/scenarios").json()["scenarios"].size(), 1u);
+  auto changed = dock_scenario(30);
+  EXPECT_EQ(http(port, "PUT", "/api/v1/scenarios/" + id, changed.dump()).status, 200);
+  EXPECT_EQ(http(port, "GET", "/api/v1/scenarios/" + id).json()["scenario"], changed);
+  EXPECT_EQ(http(port, "DELETE", "/api/v1/scenarios/" + id).status, 204);
+  EXPECT_EQ(http(port, "GET", "/api/v1/scenarios/" + id).status, 404);
+}
+
+TEST(Daemon, TelemetryWebSocketPlainAndFoxglove) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  EXPECT_EQ(ws_handshake_status(port, "/api/v1/telemetry"), 401);
+  EXPECT_EQ(ws_handshake_status(port, "/api/v1/telemetry?token=wrong-wrong-wrong-wrong"), 401);
+  EXPECT_EQ(ws_handshake_status(port, "/api/v1/other", std::string("Bearer ") + kViewer), 404);
+
+  {
+    WsClient ws(port, std::string("/api/v1/telemetry?token=") + kViewer);
+    // 20 Hz: over one second between 10 and 30 state messages.
+    int n = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < 1s) {
+      auto m = ws.read(2s);
+      ASSERT_TRUE(m);
+      json j = json::parse(m->data);
+      if (j["type"] == "telemetry") {
+        ++n;
+        EXPECT_TRUE(j["state"].contains("x_trailer"));
+        EXPECT_EQ(j["run_status"], "idle");
+      }
+    }
+    EXPECT_GE(n, 10);
+    EXPECT_LE(n, 30);
+  }
+  {
+    WsClient ws(port, "/api/v1/telemetry", "",
+                {"foxglove.websocket.v1", std::string("bearer.") + kViewer});
+    EXPECT_EQ(ws.subprotocol(), "foxglove.websocket.v1");
+    auto info = ws.read(2s);
+    ASSERT_TRUE(info);
+    EXPECT_EQ(json::parse(info->data)["op"], "serverInfo");
+    auto adv = ws.read(2s);
+    ASSERT_TRUE(adv);
+    json a = json::parse(adv->data);
+    ASSERT_EQ(a["op"], "advertise");
+    EXPECT_EQ(a["channels"][0]["topic"], "/dockpilot/state");
+    EXPECT_EQ(a["channels"][0]["schemaEncoding"], "jsonschema");
+    const std::uint32_t channel = a["channels"][0]["id"];
+    ws.write_text(
+        json{{"op", "subscribe"}, {"subscriptions", {{{"id", 5}, {"channelId", channel}}}}}.dump());
+    std::optional<WsClient::Message> m;
+    for (int i = 0; i < 20 && !(m && m->binary); ++i) m = ws.read(2s);
+    ASSERT_TRUE(m && m->binary);
+    ASSERT_GT(m->data.size(), 13u);
+    EXPECT_EQ(static_cast<unsigned char>(m->data[0]), 0x01);
+    EXPECT_EQ(static_cast<unsigned char>(m->data[1]), 5);
+    EXPECT_TRUE(json::parse(m->data.substr(13))["state"].contains("beta"));
+  }
+}
+
+TEST(Daemon, RunParksWithTelemetryOverWebSocketAndInTheStore) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  const std::string pid = solved_plan(port, 24.0);  // 4 m straight reverse into the slot
+  WsClient ws(port, "/api/v1/telemetry", std::string("Bearer ") + kViewer);
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  ASSERT_EQ(run.status, 201) << run.body;
+  const std::string rid = run.json()["id"];
+  bool saw_active = false, saw_end = false;
+  json end_event;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (!saw_end && std::chrono::steady_clock::now() < deadline) {
+    auto m = ws.read(2s);
+    ASSERT_TRUE(m);
+    json j = json::parse(m->data);
+    if (j["type"] == "telemetry" && j["run_id"] == rid) saw_active = true;
+    if (j["type"] == "event" && j["kind"] == "run_ended" && j["run_id"] == rid) {
+      saw_end = true;
+      end_event = j;
+    }
+  }
+  EXPECT_TRUE(saw_active);
+  ASSERT_TRUE(saw_end);
+  EXPECT_EQ(end_event["status"], "parked") << end_event.dump();
+  json r = wait_run_end(port, rid, 5s);
+  EXPECT_EQ(r["status"], "parked") << r.dump();
+  const json& m = r["metrics"];
+  EXPECT_LT(m["ef_lat_m"].get<double>(), 0.10);
+  EXPECT_LT(m["ef_delta_deg"].get<double>(), 3.0);
+  EXPECT_TRUE(m["success"].get<bool>());
+  // Every control period is stored: 4 m at <= 0.8 m/s takes more than 5 s = 500 samples.
+  EXPECT_GT(r["telemetry_samples"].get<int>(), 500);
+  json tel = http(port, "GET", "/api/v1/runs/" + rid + "/telemetry?limit=10000").json();
+  const auto& last = tel["samples"].back();
+  EXPECT_NEAR(last["x_trailer"].get<double>(), 20.0, 0.1);
+  EXPECT_NEAR(last["v"].get<double>(), 0.0, 1e-3);
+}
+
+TEST(Daemon, SigtermStopsTheTruckAndExitsZero) {
+  TempDir d;
+  std::string rid;
+  {
+    Daemon dm(d.path, test_config(d.path));
+    const std::string pid = solved_plan(dm.port(), 60.0);
+    rid = http(dm.port(), "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump()).json()["id"];
+    std::this_thread::sleep_for(1500ms);  // moving by now
+    dm.signal(SIGTERM);
+    EXPECT_EQ(dm.wait(20s), 0) << dm.log();
+    EXPECT_NE(dm.log().find("exited cleanly"), std::string::npos);
+  }
+  Daemon again(d.path, test_config(d.path));
+  json r = http(again.port(), "GET", "/api/v1/runs/" + rid).json();
+  EXPECT_EQ(r["status"], "aborted");
+  EXPECT_NE(r["reason"].get<std::string>().find("signal"), std::string::npos) << r.dump();
+  // Stopped before exit: the last stored sample commands zero speed and was measured within one
+  // period's deceleration (0.8 m/s^2 * 10 ms) of standstill, after a run at 0.8 m/s.
+  json tel = http(again.port(), "GET", "/api/v1/runs/" + rid + "/telemetry?limit=10000").json();
+  ASSERT_FALSE(tel["samples"].empty());
+  EXPECT_EQ(tel["samples"].back()["v_cmd"].get<double>(), 0.0);
+  EXPECT_LE(std::abs(tel["samples"].back()["v"].get<double>()), 0.008 + 1e-9);
+  double vmax = 0.0;
+  for (const auto& s : tel["samples"]) vmax = std::max(vmax, std::abs(s["v"].get<double>()));
+  EXPECT_GT(vmax, 0.5);
+}
+
+TEST(Daemon, SigkillMidRunThenRestartMarksTheRunAborted) {
+  TempDir d;
+  std::string rid;
+  {
+    Daemon dm(d.path, test_config(d.path));
+    const std::string pid = solved_plan(dm.port(), 60.0);
+    rid = http(dm.port(), "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump()).json()["id"];
+    std::this_thread::sleep_for(1500ms);
+    dm.signal(SIGKILL);
+    EXPECT_EQ(dm.wait(10s), 128 + SIGKILL);
+  }
+  Daemon again(d.path, test_config(d.path));
+  json r = http(again.port(), "GET", "/api/v1/runs/" + rid).json();
+  EXPECT_EQ(r["status"], "aborted");
+  // What was recorded up to the last batch (flushed every 0.1 s) is kept: ~1.5 s at 100 Hz.
+  EXPECT_GT(r["telemetry_samples"].get<int>(), 50);
+  EXPECT_EQ(http(again.port(), "GET", "/api/v1/health", "", "").json()["active_run"], nullptr);
+}

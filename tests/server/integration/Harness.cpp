@@ -1,0 +1,307 @@
+#include "Harness.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+
+namespace dockpilot::it {
+
+namespace beast = boost::beast;
+namespace http_ns = boost::beast::http;
+namespace websocket = boost::beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+using nlohmann::json;
+
+TempDir::TempDir() {
+  std::random_device rd;
+  path = std::filesystem::temp_directory_path() /
+         ("dockpilotd-it-" + std::to_string(rd()) + std::to_string(rd()));
+  std::filesystem::create_directories(path);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path, ec);
+}
+
+json test_config(const std::filesystem::path& dir) {
+  return {{"db", (dir / "it.db").string()},
+          {"log_level", "info"},
+          {"paths",
+           {{"schemas", std::string(DOCKPILOT_SOURCE_DIR) + "/api/schemas"},
+            {"migrations", std::string(DOCKPILOT_SOURCE_DIR) + "/migrations"}}},
+          {"http", {{"body_limit_bytes", 65536}, {"timeout_s", 10}, {"io_threads", 2}}},
+          {"telemetry", {{"rate_hz", 20}, {"store_flush_interval_s", 0.1}}},
+          {"planner", {{"threads", 2}}},
+          {"control", {{"reverse_speed", 0.8}, {"decel", 0.8}}},
+          {"vehicle",
+           {{"L1", 9.0},
+            {"L2", 3.6},
+            {"H", 0.6},
+            {"alpha_max", 0.68},
+            {"alpha_rate_max", 0.6},
+            {"gamma_max", 0.785},
+            {"truck", {{"length", 6.0}, {"width", 2.55}, {"rear_overhang", 1.0}}},
+            {"trailer", {{"length", 13.6}, {"width", 2.55}, {"rear_overhang", 3.1}}}}},
+          {"tokens",
+           {{{"name", "it-op"}, {"role", "operator"}, {"token", kOperator}},
+            {{"name", "it-view"}, {"role", "viewer"}, {"token", kViewer}}}},
+          {"can", {{"transport", "sim"}}}};
+}
+
+static pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {
+  pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+    }
+    std::vector<char*> argv;
+    std::string bin = DOCKPILOTD;
+    argv.push_back(bin.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+static std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Daemon::Daemon(const std::filesystem::path& dir, const json& config) {
+  const auto cfg = dir / "config.json";
+  std::ofstream(cfg) << config.dump(2);
+  const auto port_file = dir / "port";
+  std::filesystem::remove(port_file);
+  log_path_ = dir / ("daemon-" + std::to_string(std::random_device{}()) + ".log");
+  pid_ = spawn(
+      {"--config", cfg.string(), "--listen", "127.0.0.1:0", "--port-file", port_file.string()},
+      log_path_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (std::filesystem::exists(port_file)) {
+      std::ifstream in(port_file);
+      int p = 0;
+      in >> p;
+      if (p > 0) {
+        port_ = static_cast<unsigned short>(p);
+        return;
+      }
+    }
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      reaped_ = true;
+      throw std::runtime_error("dockpilotd exited during start-up:\n" + log());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw std::runtime_error("dockpilotd did not start listening:\n" + log());
+}
+
+Daemon::~Daemon() {
+  if (!reaped_ && pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+  }
+}
+
+void Daemon::signal(int sig) {
+  ::kill(pid_, sig);
+}
+
+int Daemon::wait(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      reaped_ = true;
+      if (WIFEXITED(status)) return WEXITSTATUS(status);
+      if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return -1;
+}
+
+std::string Daemon::log() const {
+  return slurp(log_path_);
+}
+
+std::pair<int, std::string> run_daemon_once(const std::vector<std::string>& args) {
+  TempDir d;
+  auto log = d.path / "out.log";
+  pid_t pid = spawn(args, log);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(log)};
+}
+
+static void set_timeout(tcp::socket& s, int ms) {
+  timeval tv{ms / 1000, (ms % 1000) * 1000};
+  setsockopt(s.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  setsockopt(s.native_handle(), SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+}
+
+static HttpResult to_result(http_ns::response<http_ns::string_body>& res) {
+  HttpResult r;
+  r.status = static_cast<int>(res.result_int());
+  r.body = res.body();
+  for (const auto& f : res) r.headers[std::string(f.name_string())] = std::string(f.value());
+  return r;
+}
+
+HttpResult http(unsigned short port, const std::string& method, const std::string& target,
+                const std::string& body, const std::string& token) {
+  net::io_context ioc;
+  tcp::socket sock(ioc);
+  sock.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+  set_timeout(sock, 10000);
+  http_ns::request<http_ns::string_body> req{http_ns::string_to_verb(method), target, 11};
+  req.set(http_ns::field::host, "127.0.0.1");
+  if (!token.empty()) req.set(http_ns::field::authorization, "Bearer " + token);
+  if (!body.empty()) req.set(http_ns::field::content_type, "application/json");
+  req.body() = body;
+  req.prepare_payload();
+  req.keep_alive(false);
+  http_ns::write(sock, req);
+  beast::flat_buffer buf;
+  http_ns::response_parser<http_ns::string_body> parser;
+  parser.body_limit(64 * 1024 * 1024);
+  beast::error_code ec;
+  http_ns::read(sock, buf, parser, ec);
+  if (ec && ec != http_ns::error::end_of_stream)
+    throw std::runtime_error(method + " " + target + ": " + ec.message());
+  auto res = parser.release();
+  return to_result(res);
+}
+
+std::vector<HttpResult> http_keep_alive(unsigned short port, const std::string& target, int n,
+                                        const std::string& token) {
+  net::io_context ioc;
+  tcp::socket sock(ioc);
+  sock.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+  set_timeout(sock, 10000);
+  std::vector<HttpResult> out;
+  beast::flat_buffer buf;
+  for (int i = 0; i < n; ++i) {
+    http_ns::request<http_ns::string_body> req{http_ns::verb::get, target, 11};
+    req.set(http_ns::field::host, "127.0.0.1");
+    if (!token.empty()) req.set(http_ns::field::authorization, "Bearer " + token);
+    req.keep_alive(true);
+    http_ns::write(sock, req);
+    http_ns::response<http_ns::string_body> res;
+    http_ns::read(sock, buf, res);
+    out.push_back(to_result(res));
+  }
+  return out;
+}
+
+struct WsClient::Impl {
+  net::io_context ioc;
+  websocket::stream<tcp::socket> ws{ioc};
+  std::string selected;
+  beast::flat_buffer buf;
+};
+
+static void ws_connect(WsClient* self, websocket::stream<tcp::socket>& ws, unsigned short port,
+                       const std::string& target, const std::string& auth,
+                       const std::vector<std::string>& protos, std::string& selected) {
+  (void)self;
+  ws.next_layer().connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+  set_timeout(ws.next_layer(), 10000);
+  std::string joined;
+  for (const auto& p : protos) joined += (joined.empty() ? "" : ", ") + p;
+  ws.set_option(websocket::stream_base::decorator([auth, joined](websocket::request_type& req) {
+    if (!auth.empty()) req.set(http_ns::field::authorization, auth);
+    if (!joined.empty()) req.set(http_ns::field::sec_websocket_protocol, joined);
+  }));
+  websocket::response_type res;
+  beast::error_code ec;
+  ws.handshake(res, "127.0.0.1", target, ec);
+  if (ec) throw std::runtime_error("ws handshake: " + std::to_string(res.result_int()));
+  selected = std::string(res[http_ns::field::sec_websocket_protocol]);
+}
+
+WsClient::WsClient(unsigned short port, const std::string& target, const std::string& auth_header,
+                   const std::vector<std::string>& subprotocols)
+    : impl_(std::make_unique<Impl>()) {
+  ws_connect(this, impl_->ws, port, target, auth_header, subprotocols, impl_->selected);
+}
+
+WsClient::~WsClient() {
+  beast::error_code ec;
+  impl_->ws.next_layer().shutdown(tcp::socket::shutdown_both, ec);
+}
+
+std::string WsClient::subprotocol() const {
+  return impl_->selected;
+}
+
+std::optional<WsClient::Message> WsClient::read(std::chrono::milliseconds timeout) {
+  set_timeout(impl_->ws.next_layer(), static_cast<int>(timeout.count()));
+  beast::error_code ec;
+  impl_->buf.clear();
+  impl_->ws.read(impl_->buf, ec);
+  if (ec) return std::nullopt;
+  Message m;
+  m.binary = impl_->ws.got_binary();
+  m.data = beast::buffers_to_string(impl_->buf.data());
+  return m;
+}
+
+void WsClient::write_text(const std::string& text) {
+  impl_->ws.text(true);
+  impl_->ws.write(net::buffer(text));
+}
+
+int ws_handshake_status(unsigned short port, const std::string& target,
+                        const std::string& auth_header) {
+  // A plain HTTP upgrade request, so a refusal's status line is read as such.
+  net::io_context ioc;
+  tcp::socket sock(ioc);
+  sock.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+  set_timeout(sock, 10000);
+  http_ns::request<http_ns::empty_body> req{http_ns::verb::get, target, 11};
+  req.set(http_ns::field::host, "127.0.0.1");
+  req.set(http_ns::field::connection, "Upgrade");
+  req.set(http_ns::field::upgrade, "websocket");
+  req.set(http_ns::field::sec_websocket_version, "13");
+  req.set(http_ns::field::sec_websocket_key, "dGhlIHNhbXBsZSBub25jZQ==");
+  if (!auth_header.empty()) req.set(http_ns::field::authorization, auth_header);
+  http_ns::write(sock, req);
+  beast::flat_buffer buf;
+  http_ns::response_parser<http_ns::string_body> parser;
+  parser.skip(false);
+  beast::error_code ec;
+  http_ns::read_header(sock, buf, parser, ec);
+  if (ec) throw std::runtime_error("upgrade " + target + ": " + ec.message());
+  return static_cast<int>(parser.get().result_int());
+}
+
+}  // namespace dockpilot::it

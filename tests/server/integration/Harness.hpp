@@ -1,0 +1,94 @@
+#pragma once
+
+// Test harness for daemon_integration_tests: starts the real dockpilotd binary and talks HTTP
+// and WebSocket to it over loopback (Beast client, compiled in Harness.cpp only).
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace dockpilot::it {
+
+inline const char* kOperator = "it-operator-token-0000000001";
+inline const char* kViewer = "it-viewer-token-00000000001";
+
+/// Temporary directory removed on destruction.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir();
+  ~TempDir();
+};
+
+/// A valid configuration for tests; `dir` holds the database.
+nlohmann::json test_config(const std::filesystem::path& dir);
+
+/// One dockpilotd process on 127.0.0.1 with an OS-chosen port.
+class Daemon {
+ public:
+  /// Writes `config` to dir/config.json, starts the binary, waits until it listens.
+  /// Throws std::runtime_error (with the daemon's log) when it does not come up.
+  Daemon(const std::filesystem::path& dir, const nlohmann::json& config);
+  ~Daemon();  // SIGKILL if still running
+
+  unsigned short port() const { return port_; }
+  int pid() const { return pid_; }
+  void signal(int sig);
+  /// Waits for exit; returns the exit code, or 128 + signal number. -1 on timeout.
+  int wait(std::chrono::milliseconds timeout);
+  std::string log() const;
+
+ private:
+  int pid_ = -1;
+  unsigned short port_ = 0;
+  std::filesystem::path log_path_;
+  bool reaped_ = false;
+};
+
+/// Runs dockpilotd with arguments and returns (exit code, stderr+stdout) - for start-up errors.
+std::pair<int, std::string> run_daemon_once(const std::vector<std::string>& args);
+
+struct HttpResult {
+  int status = 0;
+  std::string body;
+  std::map<std::string, std::string> headers;
+  nlohmann::json json() const { return nlohmann::json::parse(body); }
+};
+
+/// One HTTP/1.1 request on a fresh connection. token "" = no Authorization header.
+HttpResult http(unsigned short port, const std::string& method, const std::string& target,
+                const std::string& body = "", const std::string& token = kOperator);
+/// Two requests on one keep-alive connection; returns both results.
+std::vector<HttpResult> http_keep_alive(unsigned short port, const std::string& target, int n,
+                                        const std::string& token = kOperator);
+
+/// A WebSocket client with a receive timeout.
+class WsClient {
+ public:
+  struct Message {
+    bool binary = false;
+    std::string data;
+  };
+  /// Handshake on `target`; throws std::runtime_error with the HTTP status on refusal.
+  WsClient(unsigned short port, const std::string& target, const std::string& auth_header = "",
+           const std::vector<std::string>& subprotocols = {});
+  ~WsClient();
+  /// The subprotocol the server selected ("" when none).
+  std::string subprotocol() const;
+  std::optional<Message> read(std::chrono::milliseconds timeout);
+  void write_text(const std::string& text);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Status of a refused WebSocket handshake (e.g. 401), or 101 if it was accepted.
+int ws_handshake_status(unsigned short port, const std::string& target,
+                        const std::string& auth_header = "");
+
+}  // namespace dockpilot::it

@@ -1,0 +1,267 @@
+// The App's routes through Router::handle, without a socket (real store, real planner pool).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "TestConfig.hpp"
+#include "daemon/App.hpp"
+
+using namespace dockpilot::server;
+using namespace dockpilot::server::test;
+using nlohmann::json;
+
+namespace {
+
+json dock_scenario(double start_x = 24.0) {
+  return {{"name", "dock-a"},
+          {"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", start_x}, {"y", 10.0}}},
+          {"slots",
+           {{{"id", "A"},
+             {"pose", {{"x", 20.0}, {"y", 10.0}, {"yaw", 0.0}}},
+             {"width", 3.5},
+             {"depth", 18.0}}}},
+          {"target_slot", "A"}};
+}
+
+struct ApiFixture : ::testing::Test {
+  TempDir dir;
+  std::unique_ptr<App> app;
+  void SetUp() override { app = std::make_unique<App>(load(dir.path, config_json(dir.path))); }
+  void TearDown() override { app.reset(); }
+
+  Response call(const std::string& method, const std::string& target, const std::string& body = "",
+                const std::string& token = kOperatorToken) {
+    Request r;
+    r.method = method;
+    r.target = target;
+    EXPECT_TRUE(parse_target(target, r.path, r.query));
+    r.body = body;
+    if (!token.empty()) r.authorization = "Bearer " + token;
+    return app->router().handle(r);
+  }
+  json call_json(const std::string& method, const std::string& target, int expect,
+                 const json& body = nullptr, const std::string& token = kOperatorToken) {
+    Response r = call(method, target, body.is_null() ? "" : body.dump(), token);
+    EXPECT_EQ(r.status, expect) << method << " " << target << ": " << r.body;
+    return r.body.empty() ? json() : json::parse(r.body);
+  }
+  json wait_plan(const std::string& id) {
+    for (int i = 0; i < 500; ++i) {
+      json p = call_json("GET", "/api/v1/plans/" + id, 200);
+      if (p["status"] != "queued" && p["status"] != "running") return p;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return nullptr;
+  }
+};
+
+}  // namespace
+
+TEST_F(ApiFixture, ServedRoutesEqualTheSpecRoutes) {
+  std::ifstream in(std::string(DOCKPILOT_SOURCE_DIR) + "/api/openapi.yaml");
+  ASSERT_TRUE(in);
+  std::set<std::string> spec, served;
+  std::string line, path;
+  bool in_paths = false;
+  const std::regex path_re("^  (/[^:]*):\\s*$"), method_re("^    (get|put|post|delete|patch):.*$");
+  while (std::getline(in, line)) {
+    if (line == "paths:") {
+      in_paths = true;
+      continue;
+    }
+    if (!in_paths) continue;
+    if (!line.empty() && line[0] != ' ') break;
+    std::smatch m;
+    if (std::regex_match(line, m, path_re))
+      path = m[1];
+    else if (std::regex_match(line, m, method_re)) {
+      std::string meth = m[1];
+      for (auto& c : meth) c = static_cast<char>(std::toupper(c));
+      spec.insert(meth + " " + path);
+    }
+  }
+  for (const auto& [meth, pat] : app->router().routes()) served.insert(meth + " " + pat);
+  EXPECT_GE(spec.size(), 20u);
+  EXPECT_EQ(spec, served);
+}
+
+TEST_F(ApiFixture, HealthIsPublicMetricsNeedAToken) {
+  json h = call_json("GET", "/api/v1/health", 200, nullptr, "");
+  EXPECT_EQ(h["status"], "ok");
+  EXPECT_EQ(h["schema_version"], 3);
+  EXPECT_EQ(call("GET", "/metrics", "", "").status, 401);
+  Response m = call("GET", "/metrics", "", kViewerToken);
+  EXPECT_EQ(m.status, 200);
+  EXPECT_NE(m.body.find("dockpilot_control_deadline_misses_total"), std::string::npos);
+  EXPECT_NE(m.body.find("dockpilot_telemetry_dropped_total"), std::string::npos);
+}
+
+TEST_F(ApiFixture, ScenarioCrudRoundTripAndErrorsChangeNothing) {
+  json created = call_json("POST", "/api/v1/scenarios", 201, dock_scenario());
+  const std::string id = created["id"];
+  EXPECT_EQ(created["scenario"], dock_scenario());
+  EXPECT_EQ(call_json("GET", "/api/v1/scenarios/" + id, 200, nullptr, kViewerToken)["scenario"],
+            dock_scenario());
+
+  // Errors: none may change what is stored.
+  EXPECT_EQ(call("POST", "/api/v1/scenarios", "{\"name\": ").status, 400);
+  auto bad = dock_scenario();
+  bad["slots"][0]["pose"]["yaw"] = "north";
+  json e = call_json("POST", "/api/v1/scenarios", 422, bad);
+  EXPECT_EQ(e["pointer"], "/slots/0/pose/yaw");
+  bad = dock_scenario();
+  bad["target_slot"] = "Z";
+  EXPECT_EQ(call_json("PUT", "/api/v1/scenarios/" + id, 422, bad)["pointer"], "/target_slot");
+  EXPECT_EQ(call("POST", "/api/v1/scenarios",
+                 R"({"name":"x","initial":{"beta":0,"delta":0,"x":1e999,"y":0}})")
+                .status,
+            422);
+  EXPECT_EQ(call("POST", "/api/v1/scenarios", dock_scenario().dump(), kViewerToken).status, 403);
+  EXPECT_EQ(call("GET", "/api/v1/scenarios/nope").status, 404);
+  EXPECT_EQ(call("PUT", "/api/v1/scenarios/nope", dock_scenario().dump()).status, 404);
+  EXPECT_EQ(call_json("GET", "/api/v1/scenarios", 200)["scenarios"].size(), 1u);
+  EXPECT_EQ(call_json("GET", "/api/v1/scenarios/" + id, 200)["scenario"], dock_scenario());
+
+  auto renamed = dock_scenario();
+  renamed["name"] = "dock-b";
+  EXPECT_EQ(call_json("PUT", "/api/v1/scenarios/" + id, 200, renamed)["name"], "dock-b");
+  EXPECT_EQ(call("DELETE", "/api/v1/scenarios/" + id).status, 204);
+  EXPECT_EQ(call("DELETE", "/api/v1/scenarios/" + id).status, 404);
+  EXPECT_TRUE(call_json("GET", "/api/v1/scenarios", 200)["scenarios"].empty());
+}
+
+TEST_F(ApiFixture, PlansRunOnThePoolAndReportWhyNot) {
+  const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario())["id"];
+  json accepted = call_json("POST", "/api/v1/plans", 202,
+                            {{"scenario_id", sid}, {"planner", "direct"}, {"tree", true}});
+  json p = wait_plan(accepted["id"]);
+  ASSERT_FALSE(p.is_null());
+  EXPECT_EQ(p["status"], "succeeded");
+  EXPECT_EQ(p["outcome"], "solved");
+  const json& plan = p["plan"];
+  EXPECT_EQ(plan["planner"], "direct");
+  ASSERT_EQ(plan["maneuvers"].size(), 1u);
+  EXPECT_EQ(plan["maneuvers"][0]["direction"], "reverse");
+  const json& last = plan["maneuvers"][0]["samples"].back();
+  EXPECT_NEAR(last["x_trailer"].get<double>(), 20.0, 1e-9);
+  EXPECT_NEAR(last["s"].get<double>(), 4.0, 1e-9);
+  EXPECT_EQ(last["v"].get<double>(), 0.0);
+  for (const char* k : {"s", "t", "x_truck", "y_truck", "x_trailer", "y_trailer", "beta", "delta",
+                        "curvature", "steering", "v"})
+    EXPECT_TRUE(last.contains(k)) << k;
+  EXPECT_TRUE(call_json("GET", "/api/v1/plans/" + accepted["id"].get<std::string>() + "?tree=true",
+                        200)["tree"]
+                  .is_object());
+  EXPECT_EQ(call("DELETE", "/api/v1/plans/" + accepted["id"].get<std::string>()).status, 409);
+
+  // IAM is not in this build: a clear status, never a fake plan.
+  json iam = wait_plan(
+      call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "iam"}})["id"]);
+  EXPECT_EQ(iam["status"], "failed");
+  EXPECT_EQ(iam["outcome"], "planner_unavailable");
+  EXPECT_TRUE(iam["plan"].is_null());
+
+  // The direct planner refuses a start it cannot reach in one straight reverse.
+  json off = wait_plan(
+      call_json("POST", "/api/v1/plans", 202,
+                {{"scenario_id", sid},
+                 {"planner", "direct"},
+                 {"start", {{"beta", 0.5}, {"delta", 0.5}, {"x", 30}, {"y", 14}}}})["id"]);
+  EXPECT_EQ(off["outcome"], "no_plan");
+  EXPECT_NE(off["reason"].get<std::string>().find("heading"), std::string::npos);
+
+  EXPECT_EQ(call_json("POST", "/api/v1/plans", 404, {{"scenario_id", "missing"}})["pointer"],
+            "/scenario_id");
+  EXPECT_EQ(call_json("POST", "/api/v1/plans", 422,
+                      {{"scenario_id", sid}, {"planner", "astar"}})["pointer"],
+            "/planner");
+  EXPECT_EQ(
+      call_json("POST", "/api/v1/plans", 422, {{"scenario_id", sid}, {"slot", "Q"}})["pointer"],
+      "/slot");
+  EXPECT_EQ(
+      call_json("POST", "/api/v1/plans", 422, {{"scenario_id", sid}, {"budget_s", 1e6}})["pointer"],
+      "/budget_s");
+  EXPECT_EQ(call("POST", "/api/v1/plans", json{{"scenario_id", sid}}.dump(), kViewerToken).status,
+            403);
+  EXPECT_EQ(call("GET", "/api/v1/plans/nope").status, 404);
+  EXPECT_EQ(call("DELETE", "/api/v1/plans/nope").status, 404);
+}
+
+TEST_F(ApiFixture, RunsConflictAndEmergencyStop) {
+  app->start();
+  const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(40.0))["id"];
+  const std::string pid =
+      call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "direct"}})["id"];
+  ASSERT_EQ(wait_plan(pid)["status"], "succeeded");
+  const std::string iam =
+      call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "iam"}})["id"];
+  wait_plan(iam);
+  EXPECT_EQ(call_json("POST", "/api/v1/runs", 409, {{"plan_id", iam}})["error"], "plan_not_solved");
+  EXPECT_EQ(call("POST", "/api/v1/runs", json{{"plan_id", "nope"}}.dump()).status, 404);
+  EXPECT_EQ(call("POST", "/api/v1/runs", json{{"plan", pid}}.dump()).status, 422);
+
+  json run = call_json("POST", "/api/v1/runs", 201, {{"plan_id", pid}});
+  const std::string rid = run["id"];
+  EXPECT_EQ(run["status"], "active");
+  EXPECT_EQ(call_json("POST", "/api/v1/runs", 409, {{"plan_id", pid}})["error"], "run_active");
+  EXPECT_EQ(call("PUT", "/api/v1/vehicle", call("GET", "/api/v1/vehicle").body).status, 409);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_FALSE(call_json("GET", "/api/v1/runs/" + rid, 200)["live"].is_null());
+
+  // A viewer may not stop a run, but may hit the emergency stop.
+  EXPECT_EQ(call("POST", "/api/v1/runs/" + rid + "/stop", "", kViewerToken).status, 403);
+  EXPECT_EQ(call("POST", "/api/v1/emergency-stop", "", "").status, 401);
+  EXPECT_EQ(call_json("POST", "/api/v1/emergency-stop", 202, nullptr, kViewerToken)["run_id"], rid);
+  json ended;
+  for (int i = 0; i < 300; ++i) {
+    app->writer().flush();
+    ended = call_json("GET", "/api/v1/runs/" + rid, 200);
+    if (ended["status"] != "active") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(ended["status"], "emergency_stopped");
+  EXPECT_TRUE(ended["metrics"].is_object());
+  EXPECT_GT(ended["telemetry_samples"].get<int>(), 10);
+  // Telemetry rows are every control period: seq runs 0..n-1 without a hole.
+  json tel = call_json("GET", "/api/v1/runs/" + rid + "/telemetry?limit=10000", 200);
+  const auto& samples = tel["samples"];
+  ASSERT_EQ(samples.size(), ended["telemetry_samples"].get<std::size_t>());
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    ASSERT_EQ(samples[i]["seq"].get<std::size_t>(), i);
+  EXPECT_NEAR(samples.back()["v"].get<double>(), 0.0, 1e-3);
+  EXPECT_EQ(call("POST", "/api/v1/runs/" + rid + "/stop").status, 409);
+  EXPECT_EQ(call("GET", "/api/v1/runs/" + rid + "/telemetry?limit=0").status, 422);
+  EXPECT_EQ(call("GET", "/api/v1/runs/nope/telemetry").status, 404);
+}
+
+TEST_F(ApiFixture, VehicleAndDynamicObjects) {
+  json v = call_json("GET", "/api/v1/vehicle", 200, nullptr, kViewerToken);
+  v["L1"] = 10.0;
+  EXPECT_EQ(call_json("PUT", "/api/v1/vehicle", 200, v)["L1"], 10.0);
+  EXPECT_EQ(call_json("GET", "/api/v1/vehicle", 200)["L1"], 10.0);
+  v["H"] = 20.0;  // |H| >= L1
+  EXPECT_EQ(call_json("PUT", "/api/v1/vehicle", 422, v)["pointer"], "/H");
+  EXPECT_EQ(call_json("GET", "/api/v1/vehicle", 200)["L1"], 10.0);
+
+  json objs = {{"objects",
+                {{{"id", "ped1"},
+                  {"type", "pedestrian"},
+                  {"length", 0.5},
+                  {"width", 0.5},
+                  {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}},
+                  {"prediction",
+                   {{{"t", 0.0}, {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}}},
+                    {{"t", 1.0}, {"pose", {{"x", 2}, {"y", 2}, {"yaw", 0}}}}}}}}}};
+  EXPECT_EQ(call_json("POST", "/api/v1/dynamic-objects", 202, objs)["accepted"], 1);
+  EXPECT_EQ(call_json("GET", "/api/v1/dynamic-objects", 200)["objects"].size(), 1u);
+  objs["objects"][0]["prediction"][1]["t"] = 0.0;
+  EXPECT_EQ(call_json("POST", "/api/v1/dynamic-objects", 422, objs)["pointer"],
+            "/objects/0/prediction/1/t");
+  objs["objects"][0]["type"] = "dragon";
+  EXPECT_EQ(call_json("POST", "/api/v1/dynamic-objects", 422, objs)["pointer"], "/objects/0/type");
+}

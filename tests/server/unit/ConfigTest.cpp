@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include "TestConfig.hpp"
+
+using namespace dockpilot::server;
+using namespace dockpilot::server::test;
+
+static std::string error_of(const std::vector<std::string>& args) {
+  try {
+    load_config(args);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+static std::string error_of(const std::filesystem::path& dir, const nlohmann::json& j) {
+  return error_of({"--config", write_config(dir, j)});
+}
+
+TEST(Config, ValidFileAndFlagOverrides) {
+  TempDir d;
+  Config c = load_config({"--config", write_config(d.path, config_json(d.path)), "--listen",
+                          "0.0.0.0:9001", "--db", "/tmp/x.db"});
+  EXPECT_EQ(c.listen_host, "0.0.0.0");
+  EXPECT_EQ(c.listen_port, 9001);
+  EXPECT_EQ(c.db_path, "/tmp/x.db");
+  EXPECT_EQ(c.tokens.size(), 2u);
+  EXPECT_EQ(c.planner_threads, 2);
+  EXPECT_DOUBLE_EQ(c.vehicle.L1, 9.0);
+  EXPECT_DOUBLE_EQ(c.telemetry_rate_hz, 20.0);
+}
+
+TEST(Config, DefaultListenIsLoopback8080) {
+  TempDir d;
+  Config c = load(d.path, config_json(d.path));
+  EXPECT_EQ(c.listen_host, "127.0.0.1");
+  EXPECT_EQ(c.listen_port, 8080);
+}
+
+TEST(Config, MissingOrInvalidSettingsAreNamed) {
+  TempDir d;
+  auto j = config_json(d.path);
+  EXPECT_NE(error_of({}).find("--config"), std::string::npos);
+  EXPECT_NE(error_of({"--config", "/nonexistent/x.json"}).find("cannot read"), std::string::npos);
+
+  auto no_tokens = j;
+  no_tokens.erase("tokens");
+  EXPECT_NE(error_of(d.path, no_tokens).find("/tokens: is required"), std::string::npos);
+
+  auto bad_role = j;
+  bad_role["tokens"][1]["role"] = "admin";
+  EXPECT_NE(error_of(d.path, bad_role).find("/tokens/1/role"), std::string::npos);
+
+  auto short_token = j;
+  short_token["tokens"][0]["token"] = "short";
+  EXPECT_NE(error_of(d.path, short_token).find("/tokens/0/token"), std::string::npos);
+
+  auto bad_l1 = j;
+  bad_l1["vehicle"]["L1"] = -1.0;
+  EXPECT_NE(error_of(d.path, bad_l1).find("/vehicle/L1: must be > 0"), std::string::npos);
+
+  auto no_l2 = j;
+  no_l2["vehicle"].erase("L2");
+  EXPECT_NE(error_of(d.path, no_l2).find("/vehicle/L2: is required"), std::string::npos);
+
+  auto bad_can = j;
+  bad_can["can"]["transport"] = "carrier-pigeon";
+  EXPECT_NE(error_of(d.path, bad_can).find("/can/transport"), std::string::npos);
+
+  auto unknown = j;
+  unknown["http"] = {{"body_limit", 5}};
+  EXPECT_NE(error_of(d.path, unknown).find("/http/body_limit: unknown setting"), std::string::npos);
+
+  auto rate = j;
+  rate["telemetry"]["rate_hz"] = 0;
+  EXPECT_NE(error_of(d.path, rate).find("/telemetry/rate_hz"), std::string::npos);
+
+  EXPECT_NE(
+      error_of({"--config", write_config(d.path, j), "--listen", "nohostport"}).find("--listen"),
+      std::string::npos);
+  EXPECT_NE(error_of({"--config", write_config(d.path, j), "--bogus"}).find("unknown argument"),
+            std::string::npos);
+
+  // Overflowing numbers are named too.
+  std::ofstream(d.path / "over.json") << R"({"vehicle": {"L1": 1e999}})";
+  EXPECT_NE(error_of({"--config", (d.path / "over.json").string()}).find("/vehicle/L1"),
+            std::string::npos);
+}
