@@ -94,11 +94,12 @@ void App::register_plan_routes() {
                                           body.contains("scenario") ? "/scenario" : "");
         PlanRequest pr;
         pr.scenario = scenario;
-        pr.vehicle = view.vehicle;
+        pr.vehicle = view.scene.vehicle;
+        pr.scene = view.scene;
         pr.start = body.contains("start")
-                       ? trailer_state_from_json(body["start"], "/start", view.vehicle)
-                       : view.initial;
-        const std::string slot_id = body.value("slot", view.target_slot);
+                       ? trailer_state_from_json(body["start"], "/start", view.scene.vehicle)
+                       : view.scene.initial;
+        const std::string slot_id = body.value("slot", view.scene.target_slot);
         const ParkingSlot* slot = view.slot(slot_id);
         if (!slot) throw_invalid("/slot", "names no slot of the scenario");
         pr.slot = *slot;

@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "daemon/ClRrtAdapter.hpp"
 #include "daemon/Foxglove.hpp"
 
 namespace dockpilot::server {
@@ -24,17 +25,10 @@ static std::string read_text(const fs::path& p) {
 App::App(const Config& config)
     : config_(config), auth_(config.tokens), router_(auth_), id_rng_(std::random_device{}()) {
   started_ = std::chrono::steady_clock::now();
-  schemas_ = std::make_unique<SchemaValidator>(config_.schemas_dir);
-  for (const char* required : {"plan_request", "run_request", "vehicle", "dynamic_objects",
-                               "telemetry_state", "telemetry_event"}) {
-    if (!schemas_->has(required))
-      throw std::runtime_error(std::string("paths/schemas: ") + required +
-                               ".schema.json is missing in " + config_.schemas_dir);
-  }
-  if (!schemas_->has("scenario"))
-    spdlog::warn(
-        "api/schemas/scenario.schema.json not found: scenarios get only the daemon's minimal "
-        "checks");
+  schemas_ = std::make_unique<SchemaValidator>(
+      config_.schemas_dir,
+      std::vector<std::string>{"plan_request", "run_request", "vehicle", "dynamic_objects",
+                               "telemetry_state", "telemetry_event", "scenario"});
   foxglove_advertise_ =
       foxglove::advertise(read_text(fs::path(config_.schemas_dir) / "telemetry_state.schema.json"),
                           read_text(fs::path(config_.schemas_dir) / "telemetry_event.schema.json"));
@@ -71,7 +65,8 @@ App::App(const Config& config)
 
   std::map<std::string, std::shared_ptr<Planner>> planners;
   planners["direct"] = std::make_shared<DirectPlanner>();
-  for (const char* name : {"cascade", "iam", "clrrt"})
+  planners["clrrt"] = std::make_shared<ClRrtAdapter>();
+  for (const char* name : {"cascade", "iam"})
     planners[name] = std::make_shared<UnavailablePlanner>(name);
   planners_ = std::make_unique<PlannerPool>(config_.planner_threads, std::move(planners), metrics_,
                                             [this](const PlanJob& j) { on_plan_done(j); });

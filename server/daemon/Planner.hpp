@@ -14,6 +14,7 @@ namespace dockpilot::server {
 /// adapter can decode whatever it needs; start, slot and vehicle are already decoded and checked.
 struct PlanRequest {
   nlohmann::json scenario;     ///< the scenario document
+  Scenario scene;              ///< the same, decoded and validated (server/io ScenarioJson)
   VehicleParams vehicle;       ///< vehicle the plan is for
   TrailerAxleState start;      ///< start configuration P (trailer axle)
   ParkingSlot slot;            ///< target slot

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -9,22 +8,16 @@
 
 namespace dockpilot::server {
 
-/// The few scenario fields the daemon itself reads (everything else is the planners' business
-/// and is checked by api/schemas/scenario.schema.json of the scenes format):
-///   "name": string, "vehicle": optional vehicle object (else the daemon's vehicle),
-///   "initial": {"beta", "delta", "x", "y"}, "slots": [{"id", "pose": {"x", "y", "yaw"},
-///   "width"?, "depth"?}], "target_slot": id of one of the slots.
-/// Interim: replaced by the scenes engineer's ScenarioJson decoder once it is on main.
+/// A scenario document decoded and fully validated by the scenes format's reader
+/// (server/io/ScenarioJson: api/schemas/scenario.schema.json plus its semantic rules). Image
+/// references (occupancy PGM files) are refused: documents come from the network.
 struct ScenarioView {
-  std::string name;
-  VehicleParams vehicle;
-  TrailerAxleState initial;
-  std::vector<ParkingSlot> slots;
-  std::string target_slot;
+  Scenario scene;
   const ParkingSlot* slot(const std::string& id) const;
 };
 
-/// Throws ApiError 422 naming the field (pointer under `ptr`) and why.
+/// Throws ApiError 422 naming the field (`ptr` + the reader's pointer) and why. A document
+/// without "vehicle" gets `fallback_vehicle` (the daemon's vehicle).
 ScenarioView scenario_view(const nlohmann::json& s, const VehicleParams& fallback_vehicle,
                            const std::string& ptr = "");
 inline void check_scenario_fields(const nlohmann::json& s, const VehicleParams& v) {

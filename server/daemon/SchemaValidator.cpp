@@ -28,16 +28,12 @@ static nlohmann::json read_json_file(const fs::path& p) {
   return nlohmann::json::parse(ss.str());
 }
 
-SchemaValidator::SchemaValidator(const std::string& dir) : dir_(dir) {
-  const std::string suffix = ".schema.json";
-  for (const auto& e : fs::directory_iterator(dir)) {
-    std::string file = e.path().filename().string();
-    if (file.size() <= suffix.size() ||
-        file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0)
-      continue;
-    std::string name = file.substr(0, file.size() - suffix.size());
+SchemaValidator::SchemaValidator(const std::string& dir, const std::vector<std::string>& names)
+    : dir_(dir) {
+  for (const auto& name : names) {
+    const fs::path file = fs::path(dir) / (name + ".schema.json");
     try {
-      nlohmann::json doc = read_json_file(e.path());
+      nlohmann::json doc = read_json_file(file);
       auto schema = std::make_unique<valijson::Schema>();
       valijson::SchemaParser parser;
       valijson::adapters::NlohmannJsonAdapter adapter(doc);
@@ -50,7 +46,7 @@ SchemaValidator::SchemaValidator(const std::string& dir) : dir_(dir) {
       parser.populateSchema(adapter, *schema, fetch, release);
       schemas_[name] = std::move(schema);
     } catch (const std::exception& ex) {
-      throw std::runtime_error("schema " + e.path().string() + ": " + ex.what());
+      throw std::runtime_error("schema " + file.string() + ": " + ex.what());
     }
   }
 }

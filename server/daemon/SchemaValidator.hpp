@@ -17,8 +17,10 @@ namespace dockpilot::server {
 /// sibling files ("vehicle.schema.json#/...") are resolved in the same directory.
 class SchemaValidator {
  public:
-  /// Throws std::runtime_error naming the file when a schema does not load or compile.
-  explicit SchemaValidator(const std::string& dir);
+  /// Compiles dir/NAME.schema.json for each of `names` (other files there are not the daemon's
+  /// business). Throws std::runtime_error naming the file when one is missing or does not
+  /// compile.
+  SchemaValidator(const std::string& dir, const std::vector<std::string>& names);
   ~SchemaValidator();
 
   bool has(const std::string& name) const { return schemas_.count(name) > 0; }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <thread>
 
 #include "Harness.hpp"
@@ -16,9 +17,15 @@ using namespace std::chrono_literals;
 namespace {
 
 json dock_scenario(double start_x) {
-  return {{"name", "dock-a"},
+  return {{"format_version", 1},
+          {"name", "dock-a"},
+          {"workspace", {{"x_min", -10.0}, {"y_min", -20.0}, {"x_max", 90.0}, {"y_max", 40.0}}},
           {"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", start_x}, {"y", 10.0}}},
-          {"slots", {{{"id", "A"}, {"pose", {{"x", 20.0}, {"y", 10.0}, {"yaw", 0.0}}}}}},
+          {"slots",
+           {{{"id", "A"},
+             {"pose", {{"x", 20.0}, {"y", 10.0}, {"yaw", 0.0}}},
+             {"width", 3.5},
+             {"depth", 18.0}}}},
           {"target_slot", "A"}};
 }
 
@@ -237,6 +244,18 @@ TEST(Daemon, RunParksWithTelemetryOverWebSocketAndInTheStore) {
   const auto& last = tel["samples"].back();
   EXPECT_NEAR(last["x_trailer"].get<double>(), 20.0, 0.1);
   EXPECT_NEAR(last["v"].get<double>(), 0.0, 1e-3);
+
+  // Figures (printed, not asserted: timing on a shared machine is noisy).
+  const std::string metrics = http(port, "GET", "/metrics", "", kViewer).body;
+  auto value = [&](const std::string& name) {
+    auto pos = metrics.find("\n" + name + " ");
+    return pos == std::string::npos ? -1.0 : std::stod(metrics.substr(pos + name.size() + 2));
+  };
+  std::cout << "[figures] run " << r["telemetry_samples"] << " samples, ef_lat " << m["ef_lat_m"]
+            << " m, MAE_lat " << m["mae_lat_m"] << " m; control ticks "
+            << value("dockpilot_control_ticks_total") << ", deadline misses "
+            << value("dockpilot_control_deadline_misses_total") << ", max period "
+            << value("dockpilot_control_period_max_seconds") * 1e3 << " ms\n";
 }
 
 TEST(Daemon, SigtermStopsTheTruckAndExitsZero) {

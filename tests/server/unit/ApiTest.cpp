@@ -18,7 +18,9 @@ using nlohmann::json;
 namespace {
 
 json dock_scenario(double start_x = 24.0) {
-  return {{"name", "dock-a"},
+  return {{"format_version", 1},
+          {"name", "dock-a"},
+          {"workspace", {{"x_min", -10.0}, {"y_min", -20.0}, {"x_max", 90.0}, {"y_max", 40.0}}},
           {"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", start_x}, {"y", 10.0}}},
           {"slots",
            {{{"id", "A"},
@@ -192,6 +194,27 @@ TEST_F(ApiFixture, PlansRunOnThePoolAndReportWhyNot) {
   EXPECT_EQ(call("DELETE", "/api/v1/plans/nope").status, 404);
 }
 
+TEST_F(ApiFixture, ClRrtPlansThroughThePoolWithADefiniteOutcome) {
+  const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(45.0))["id"];
+  json p = wait_plan(
+      call_json("POST", "/api/v1/plans", 202,
+                {{"scenario_id", sid},
+                 {"planner", "clrrt"},
+                 {"seed", 7},
+                 {"budget_s", 4},
+                 {"start", {{"beta", 0.1}, {"delta", 0.1}, {"x", 45.0}, {"y", 12.0}}}})["id"]);
+  ASSERT_FALSE(p.is_null());
+  if (p["status"] == "succeeded") {
+    const json& last = p["plan"]["maneuvers"].back()["samples"].back();
+    EXPECT_NEAR(last["x_trailer"].get<double>(), 20.0, 0.05);
+    EXPECT_NEAR(last["y_trailer"].get<double>(), 10.0, 0.05);
+    EXPECT_EQ(p["plan"]["planner"], "clrrt");
+  } else {
+    EXPECT_EQ(p["status"], "failed");
+    EXPECT_FALSE(p["reason"].is_null());
+  }
+}
+
 TEST_F(ApiFixture, RunsConflictAndEmergencyStop) {
   app->start();
   const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(40.0))["id"];
@@ -233,7 +256,10 @@ TEST_F(ApiFixture, RunsConflictAndEmergencyStop) {
   ASSERT_EQ(samples.size(), ended["telemetry_samples"].get<std::size_t>());
   for (std::size_t i = 0; i < samples.size(); ++i)
     ASSERT_EQ(samples[i]["seq"].get<std::size_t>(), i);
-  EXPECT_NEAR(samples.back()["v"].get<double>(), 0.0, 1e-3);
+  // A sample holds the state measured at its period and the command issued then: the stop is
+  // commanded at once (zero speed), the truck was moving when it came.
+  EXPECT_EQ(samples.back()["v_cmd"].get<double>(), 0.0);
+  EXPECT_LT(samples.back()["v"].get<double>(), -0.05);
   EXPECT_EQ(call("POST", "/api/v1/runs/" + rid + "/stop").status, 409);
   EXPECT_EQ(call("GET", "/api/v1/runs/" + rid + "/telemetry?limit=0").status, 422);
   EXPECT_EQ(call("GET", "/api/v1/runs/nope/telemetry").status, 404);

@@ -33,7 +33,9 @@ TEST(JsonBody, MalformedIs400OverflowIs422WithPointer) {
 static const std::string kSchemas = std::string(DOCKPILOT_SOURCE_DIR) + "/api/schemas";
 
 TEST(Schemas, AllCompileAndNameTheDeepestField) {
-  SchemaValidator v(kSchemas);
+  SchemaValidator v(kSchemas,
+                    {"vehicle", "plan_request", "run_request", "dynamic_objects", "telemetry_state",
+                     "telemetry_event", "error", "trailer_state", "scenario"});
   for (const char* n : {"vehicle", "plan_request", "run_request", "dynamic_objects",
                         "telemetry_state", "telemetry_event", "error", "trailer_state"})
     EXPECT_TRUE(v.has(n)) << n;
