@@ -7,7 +7,9 @@
 #include <spdlog/spdlog.h>
 
 #include "daemon/ClRrtAdapter.hpp"
+#include "daemon/CorePlannerAdapter.hpp"
 #include "daemon/Foxglove.hpp"
+#include "planning/IamPlanner.hpp"
 
 namespace dockpilot::server {
 
@@ -66,8 +68,9 @@ App::App(const Config& config)
   std::map<std::string, std::shared_ptr<Planner>> planners;
   planners["direct"] = std::make_shared<DirectPlanner>();
   planners["clrrt"] = std::make_shared<ClRrtAdapter>();
-  for (const char* name : {"cascade", "iam"})
-    planners[name] = std::make_shared<UnavailablePlanner>(name);
+  planners["iam"] = std::make_shared<CorePlannerAdapter>(
+      [](const VehicleParams& v) { return std::make_unique<IamPlanner>(v); });
+  for (const char* name : {"cascade"}) planners[name] = std::make_shared<UnavailablePlanner>(name);
   planners_ = std::make_unique<PlannerPool>(config_.planner_threads, std::move(planners), metrics_,
                                             [this](const PlanJob& j) { on_plan_done(j); });
 

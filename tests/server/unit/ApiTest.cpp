@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iostream>
 #include <regex>
 #include <set>
 #include <thread>
@@ -161,9 +162,9 @@ TEST_F(ApiFixture, PlansRunOnThePoolAndReportWhyNot) {
                   .is_object());
   EXPECT_EQ(call("DELETE", "/api/v1/plans/" + accepted["id"].get<std::string>()).status, 409);
 
-  // IAM is not in this build: a clear status, never a fake plan.
-  json iam = wait_plan(
-      call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "iam"}})["id"]);
+  // The cascade is not in this build: a clear status, never a fake plan.
+  json iam = wait_plan(call_json("POST", "/api/v1/plans", 202,
+                                 {{"scenario_id", sid}, {"planner", "cascade"}})["id"]);
   EXPECT_EQ(iam["status"], "failed");
   EXPECT_EQ(iam["outcome"], "planner_unavailable");
   EXPECT_TRUE(iam["plan"].is_null());
@@ -215,6 +216,29 @@ TEST_F(ApiFixture, ClRrtPlansThroughThePoolWithADefiniteOutcome) {
   }
 }
 
+TEST_F(ApiFixture, IamPlansThroughThePoolWithADefiniteOutcome) {
+  const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(45.0))["id"];
+  json p = wait_plan(
+      call_json("POST", "/api/v1/plans", 202,
+                {{"scenario_id", sid},
+                 {"planner", "iam"},
+                 {"budget_s", 4},
+                 {"start", {{"beta", 0.1}, {"delta", 0.1}, {"x", 45.0}, {"y", 12.0}}}})["id"]);
+  ASSERT_FALSE(p.is_null());
+  EXPECT_NE(p["outcome"], "planner_unavailable");
+  if (p["status"] == "succeeded") {
+    const json& last = p["plan"]["maneuvers"].back()["samples"].back();
+    EXPECT_NEAR(last["x_trailer"].get<double>(), 20.0, 0.05);
+    EXPECT_NEAR(last["y_trailer"].get<double>(), 10.0, 0.05);
+    EXPECT_EQ(p["plan"]["planner"], "iam");
+  } else {
+    EXPECT_EQ(p["status"], "failed");
+    EXPECT_FALSE(p["reason"].is_null());
+  }
+  std::cout << "[figures] iam outcome " << p["outcome"] << " in " << p["stats"]["elapsed_ms"]
+            << " ms\n";
+}
+
 TEST_F(ApiFixture, RunsConflictAndEmergencyStop) {
   app->start();
   const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(40.0))["id"];
@@ -222,7 +246,7 @@ TEST_F(ApiFixture, RunsConflictAndEmergencyStop) {
       call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "direct"}})["id"];
   ASSERT_EQ(wait_plan(pid)["status"], "succeeded");
   const std::string iam =
-      call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "iam"}})["id"];
+      call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "cascade"}})["id"];
   wait_plan(iam);
   EXPECT_EQ(call_json("POST", "/api/v1/runs", 409, {{"plan_id", iam}})["error"], "plan_not_solved");
   EXPECT_EQ(call("POST", "/api/v1/runs", json{{"plan_id", "nope"}}.dump()).status, 404);
