@@ -12,3 +12,7 @@ endif()
 target_include_directories(dockpilot_io ${_scope} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dockpilot_io ${_scope} dockpilot_core nlohmann_json::nlohmann_json)
 add_subdirectory(daemon)
+# The selector file shipped with the repository (data/selector_v1.json) is found from the source
+# tree unless DOCKPILOT_SELECTOR names another.
+set_source_files_properties(io/SelectorJson.cpp PROPERTIES COMPILE_DEFINITIONS
+                            DOCKPILOT_SOURCE_DIR_IO="${PROJECT_SOURCE_DIR}")

@@ -22,7 +22,7 @@ struct IamParams {
   double escape_margin = 0.5;  ///< [m] travelled beyond the first pose with the bumper out
   // M1/M2 solution.
   double tol_position = 0.02;   ///< [m] accepted residual of the truck position at P2
-  double tol_angle = 0.15;      ///< [rad] accepted residual of the hitch angle at P2 (left to the
+  double tol_angle = 0.03;      ///< [rad] accepted residual of the hitch angle at P2 (left to the
                                 ///< reverse controller, whose LQ part stabilises it)
   int nm_max_evals = 120;       ///< Nelder-Mead evaluations per start
   int newton_iterations = 8;    ///< Newton polish of the converged simplex

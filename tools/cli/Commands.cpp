@@ -16,9 +16,16 @@ int run_bench(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "clrrt") {
     return run_bench_clrrt(std::vector<std::string>(args.begin() + 1, args.end()));
   }
+  if (!args.empty() && args[0] == "plan") {
+    return run_bench_plan(std::vector<std::string>(args.begin() + 1, args.end()));
+  }
   std::fprintf(stderr,
-               "dockpilot bench: unknown benchmark '%s' (available: control, collision, clrrt)\n",
-               args.empty() ? "" : args[0].c_str());
+               "dockpilot bench: unknown benchmark '%s' (available: control, collision, clrrt, "
+               "plan)
+               ",
+                   args.empty()
+                   ? ""
+                   : args[0].c_str());
   return 2;
 }
 }  // namespace
@@ -28,8 +35,14 @@ const std::vector<Command>& commands() {
       {"render", "draw a scenario as SVG (workspace, obstacles, slots, vehicle)", run_render},
       {"bench",
        "run a benchmark: bench control [--json PATH] [--svg PATH] [--quick]; bench collision "
-       "[--json PATH]",
+       "[--json PATH]; bench clrrt; bench plan --json PATH",
        run_bench},
+      {"plan", "plan a scenario: plan SCENARIO.json [--planner cascade|iam|clrrt] [--seed N]",
+       run_plan},
+      {"run", "plan, smooth, profile and drive a scenario on the plant: run SCENARIO.json",
+       run_run},
+      {"calibrate", "fit the algorithm selector: calibrate selector --out PATH [--seed S]",
+       run_calibrate},
       {"generate", "generate parking test cases (docking, construction, maze, standard set)",
        run_generate},
       {"simulate", "closed-loop path-following run from a JSON description", run_simulate},

@@ -31,4 +31,9 @@ int run_bench_clrrt(const std::vector<std::string>& args);
 /// args after "collision".
 int run_bench_collision(const std::vector<std::string>& args);
 
+int run_plan(const std::vector<std::string>& args);        // Plan.cpp
+int run_run(const std::vector<std::string>& args);         // Run.cpp
+int run_bench_plan(const std::vector<std::string>& args);  // BenchPlan.cpp
+int run_calibrate(const std::vector<std::string>& args);   // Calibrate.cpp
+
 }  // namespace dockpilot::cli

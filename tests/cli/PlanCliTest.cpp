@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "CliRun.hpp"
+
+namespace dockpilot::test {
+namespace {
+
+const std::string kScene =
+    std::string(DOCKPILOT_SOURCE_DIR) + "/tests/data/scenarios/standard/docking_s1_p1_e07_c2.json";
+
+TEST(PlanCli, WritesThePlanWithTheFixedFieldNames) {
+  const auto out = std::filesystem::temp_directory_path() / "dockpilot_plan_cli_test.json";
+  std::filesystem::remove(out);
+  const CliRun r = run_cli("plan " + kScene + " --planner iam --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_EQ(j["planner"], "iam");
+  ASSERT_EQ(j["maneuvers"].size(), 2u);
+  EXPECT_EQ(j["maneuvers"][0]["direction"], "forward");
+  EXPECT_EQ(j["maneuvers"][1]["direction"], "reverse");
+  for (const char* k : {"s", "t", "x_truck", "y_truck", "x_trailer", "y_trailer", "beta", "delta",
+                        "curvature", "steering", "v"})
+    EXPECT_TRUE(j["maneuvers"][1]["samples"][3].contains(k)) << k;
+  EXPECT_TRUE(j["vehicle"]["truck"].contains("width"));
+  // Post-processed: the speed is zero at the direction change and the time runs on.
+  EXPECT_EQ(j["maneuvers"][0]["samples"].back()["v"], 0.0);
+  EXPECT_GT(j["maneuvers"][1]["samples"].back()["t"].get<double>(), 10.0);
+  std::filesystem::remove(out);
+}
+
+TEST(PlanCli, CascadeLoadsTheRepositorySelector) {
+  const CliRun r = run_cli("plan " + kScene + " --raw");
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_TRUE(j["stats"]["mu_l"].is_number());
+  EXPECT_TRUE(j["stats"]["rho_obs"].is_number());
+}
+
+TEST(PlanCli, BadInputIsNamedAndExitsNonZero) {
+  CliRun r = run_cli("plan " + kScene + " --planner bogus");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--planner: unknown planner 'bogus'"), std::string::npos) << r.output;
+  r = run_cli("plan /nonexistent/scene.json");
+  EXPECT_EQ(r.code, 2);
+  r = run_cli("plan " + kScene + " --seed -3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--seed"), std::string::npos);
+}
+
+TEST(RunCli, ExecutesAndReportsTheMetrics) {
+  const CliRun r = run_cli("run " + kScene + " --planner iam");
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  for (const char* k :
+       {"ef_lat_m", "ef_beta_deg", "ef_delta_deg", "mo_lat_m", "mae_lat_m", "iae_lat", "success"})
+    EXPECT_TRUE(j["metrics"].contains(k)) << k;
+  EXPECT_TRUE(j["driven"]["maneuvers"][1]["samples"][0].contains("e_lat"));
+  EXPECT_LT(j["metrics"]["ef_lat_m"].get<double>(), 0.10);
+  EXPECT_EQ(r.code, j["metrics"]["success"].get<bool>() ? 0 : 1);
+}
+
+}  // namespace
+}  // namespace dockpilot::test

@@ -1,0 +1,94 @@
+#include "execution/PlanExecutor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../planning/PlanningTestScenes.hpp"
+#include "collision/TwoLevelCollisionChecker.hpp"
+#include "planning/IamPlanner.hpp"
+#include "trajectory/BetaSplineSmoother.hpp"
+#include "trajectory/SpeedProfile.hpp"
+
+namespace dockpilot {
+namespace {
+
+// A docking row as in the standard set (slots along the top wall facing down).
+Scenario dock() {
+  Scenario sc;
+  sc.workspace = {0.0, 0.0, 100.0, 60.0};
+  for (int i = 0; i < 3; ++i) {
+    ParkingSlot s;
+    s.id = "S" + std::to_string(i);
+    s.width = 4.0;
+    s.pose = {47.75 + 4.0 * i, 56.4, -M_PI / 2};
+    sc.slots.push_back(s);
+  }
+  sc.target_slot = "S1";
+  StaticObstacle o;
+  o.id = "parked";
+  o.type = ObstacleType::Truck;
+  o.shape = OrientedBox{{47.75, 52.0, M_PI / 2}, 16.0, 2.6};
+  sc.obstacles.push_back(o);
+  sc.initial = {0.0073694960711589985, 0.15420739032300546, 39.434135899552516, 22.51701057174465};
+  return sc;
+}
+
+TEST(PlanExecutor, DrivesAnIamPlanIntoTheSlotOnTheLaggedPlant) {
+  const Scenario sc = dock();
+  TwoLevelCollisionChecker chk(sc);
+  PlanningRequest req(sc, chk);
+  IamPlanner iam(sc.vehicle);
+  Plan plan = iam.plan(req);
+  ASSERT_TRUE(plan.solved()) << to_string(plan.status);
+  const SmoothingResult sm = BetaSplineSmoother(sc.vehicle).smooth(plan, &chk);
+  ASSERT_NE(sm.status, SmoothingStatus::Rejected);
+  plan = sm.plan;
+  apply_speed_profile(plan, SpeedLimits{});
+  ExecutionParams ep;  // lagged plant: steering lag 0.2 s, dead time 0.1 s
+  ASSERT_GT(ep.plant.dead_time, 0.0);
+  ASSERT_GT(ep.plant.steering_lag_tau, 0.0);
+  const ExecutionResult r = PlanExecutor(sc.vehicle, ep).run(plan, sc.initial);
+  ASSERT_EQ(r.status, ExecutionStatus::Completed);
+  // 5.1 criteria, and the precise stop in the slot.
+  EXPECT_LT(r.metrics.ef_lat_m, 0.10);
+  EXPECT_LT(r.metrics.ef_beta_deg, 3.0);
+  EXPECT_LT(r.metrics.ef_delta_deg, 3.0);
+  EXPECT_LT(r.metrics.mo_lat_m, 0.4);
+  EXPECT_LT(r.metrics.mae_lat_m, 0.10);
+  EXPECT_TRUE(r.metrics.success);
+  const PlanSample& last = r.driven.back().sample;
+  EXPECT_LT(std::hypot(last.x_trailer - 51.75, last.y_trailer - 56.4), 0.15);
+  // The state machine: steering at standstill before each maneuver, both directions driven,
+  // never beyond the steering and hitch limits, speed sign per direction, stop between.
+  bool saw_steer = false, saw_brake = false;
+  for (const auto& d : r.driven) {
+    saw_steer |= d.phase == DrivePhase::SteeringAtStandstill;
+    saw_brake |= d.phase == DrivePhase::Braking;
+    EXPECT_LE(std::abs(d.sample.steering), sc.vehicle.alpha_max + 1e-12);
+    EXPECT_LE(std::abs(wrap_angle(d.sample.beta - d.sample.delta)), sc.vehicle.gamma_max);
+    if (d.phase == DrivePhase::SteeringAtStandstill) {
+      EXPECT_EQ(d.sample.v, 0.0);
+    }
+    const bool fwd =
+        plan.maneuvers[static_cast<std::size_t>(d.maneuver)].direction == Direction::Forward;
+    if (fwd) {
+      EXPECT_GE(d.sample.v, 0.0);
+      EXPECT_LE(d.sample.v, 2.78 * 1.05);
+    } else {
+      EXPECT_LE(d.sample.v, 0.0);
+      EXPECT_GE(d.sample.v, -1.39 * 1.05);
+    }
+  }
+  EXPECT_TRUE(saw_steer);
+  EXPECT_TRUE(saw_brake);
+}
+
+TEST(PlanExecutor, RefusesAnUnsolvedPlan) {
+  Plan p;
+  p.status = PlanStatus::NoSolution;
+  EXPECT_EQ(PlanExecutor(VehicleParams{}).run(p, {}).status, ExecutionStatus::InvalidPlan);
+}
+
+}  // namespace
+}  // namespace dockpilot

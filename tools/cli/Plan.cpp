@@ -1,0 +1,101 @@
+// dockpilot plan: plans a scenario and writes the plan as JSON (api/schemas/plan.schema.json).
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "Commands.hpp"
+#include "PlanningPipeline.hpp"
+#include "collision/TwoLevelCollisionChecker.hpp"
+#include "io/PlanJson.hpp"
+#include "io/ScenarioJson.hpp"
+
+namespace dockpilot::cli {
+
+namespace {
+void plan_usage() {
+  std::fprintf(stderr,
+               "usage: dockpilot plan SCENARIO.json [--planner cascade|iam|clrrt] [--seed N]\n"
+               "                      [--budget-ms MS] [--raw] [--out PATH]\n"
+               "  writes the plan as JSON (api/schemas/plan.schema.json) to PATH or stdout.\n"
+               "  Default: cascade, smoothed (4.6) and speed-profiled (4.7); --raw skips both.\n"
+               "  Exit 0 when solved, 1 when the planner found no plan (the JSON says why).\n");
+}
+}  // namespace
+
+int run_plan(const std::vector<std::string>& args) {
+  std::string scenario, planner = "cascade", out;
+  std::uint64_t seed = 1;
+  double budget = 2000.0;
+  bool raw = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* what) -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(std::string(what) + ": missing value");
+      return args[++i];
+    };
+    try {
+      if (a == "--help" || a == "-h") {
+        plan_usage();
+        return 0;
+      } else if (a == "--planner") {
+        planner = value("--planner");
+      } else if (a == "--seed") {
+        const std::string v = value("--seed");
+        if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos)
+          throw std::invalid_argument("--seed: must be a non-negative integer");
+        seed = std::stoull(v);
+      } else if (a == "--budget-ms") {
+        budget = std::stod(value("--budget-ms"));
+        if (!(budget > 0)) throw std::invalid_argument("--budget-ms: must be > 0");
+      } else if (a == "--raw") {
+        raw = true;
+      } else if (a == "--out") {
+        out = value("--out");
+      } else if (!a.empty() && a[0] == '-') {
+        throw std::invalid_argument("unknown option '" + a + "'");
+      } else if (scenario.empty()) {
+        scenario = a;
+      } else {
+        throw std::invalid_argument("unexpected argument '" + a + "'");
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dockpilot plan: %s\n", e.what());
+      plan_usage();
+      return 2;
+    }
+  }
+  if (scenario.empty()) {
+    std::fprintf(stderr, "dockpilot plan: SCENARIO.json is required\n");
+    plan_usage();
+    return 2;
+  }
+  try {
+    const Scenario sc = load_scenario_file(scenario);
+    auto p = make_planner(planner, sc.vehicle);
+    TwoLevelCollisionChecker chk(sc);
+    TimedPlan tp = plan_with_budget(*p, sc, chk, seed, budget);
+    Plan result = raw ? tp.plan : post_process(tp.plan, chk).plan;
+    result.vehicle = sc.vehicle;
+    const std::string text = io::plan_to_json(result).dump(1) + "\n";
+    if (out.empty()) {
+      std::cout << text;
+    } else {
+      const std::string tmp = out + ".tmp";
+      {
+        std::ofstream f(tmp);
+        if (!f) throw std::runtime_error(out + ": cannot write");
+        f << text;
+        if (!f) throw std::runtime_error(out + ": write failed");
+      }
+      std::rename(tmp.c_str(), out.c_str());
+    }
+    return result.solved() ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dockpilot plan: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace dockpilot::cli

@@ -1,0 +1,55 @@
+#include "PlanningPipeline.hpp"
+
+#include <stdexcept>
+
+#include "io/SelectorJson.hpp"
+#include "planning/CascadePlanner.hpp"
+#include "planning/ClRrtPathPlanner.hpp"
+#include "planning/IamPlanner.hpp"
+#include "trajectory/SpeedProfile.hpp"
+
+namespace dockpilot::cli {
+
+std::unique_ptr<Planner> make_planner(const std::string& name, const VehicleParams& vehicle) {
+  if (name == "iam") return std::make_unique<IamPlanner>(vehicle);
+  if (name == "clrrt") return std::make_unique<ClRrtPathPlanner>();
+  if (name == "cascade") {
+    const SelectorModel m = io::load_selector_file(io::default_selector_path());
+    return std::make_unique<CascadePlanner>(AlgorithmSelector(m),
+                                            std::make_unique<IamPlanner>(vehicle),
+                                            std::make_unique<ClRrtPathPlanner>());
+  }
+  throw std::invalid_argument("--planner: unknown planner '" + name +
+                              "' (expected iam, cascade or clrrt)");
+}
+
+TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateValidityChecker& chk,
+                           std::uint64_t seed, double budget_ms) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const auto deadline = t0 + std::chrono::microseconds(static_cast<long long>(budget_ms * 1000));
+  PlanningRequest req(sc, chk);
+  req.seed = seed;
+  req.should_stop = [deadline] { return clock::now() >= deadline; };
+  TimedPlan out;
+  out.plan = planner.plan(req);
+  out.ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  out.plan.stats.planning_ms = out.ms;
+  return out;
+}
+
+PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk) {
+  PostProcessed out;
+  if (!raw.solved()) {
+    out.plan = raw;
+    return out;
+  }
+  BetaSplineSmoother sm(raw.vehicle);
+  SmoothingResult r = sm.smooth(raw, &chk);
+  out.smoothing = r.status;
+  out.plan = std::move(r.plan);  // the checked raw plan when rejected
+  apply_speed_profile(out.plan, SpeedLimits{});
+  return out;
+}
+
+}  // namespace dockpilot::cli
