@@ -21,11 +21,8 @@ int run_bench(const std::vector<std::string>& args) {
   }
   std::fprintf(stderr,
                "dockpilot bench: unknown benchmark '%s' (available: control, collision, clrrt, "
-               "plan)
-               ",
-                   args.empty()
-                   ? ""
-                   : args[0].c_str());
+               "plan)\n",
+               args.empty() ? "" : args[0].c_str());
   return 2;
 }
 }  // namespace
