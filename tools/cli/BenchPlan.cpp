@@ -75,8 +75,7 @@ int run_bench_plan(const std::vector<std::string>& args) {
         runs = std::stoi(value());
         if (runs < 1) throw std::invalid_argument("--runs: must be >= 1");
       } else if (a == "--budget-ms") {
-        budget = std::stod(value());
-        if (!(budget > 0)) throw std::invalid_argument("--budget-ms: must be > 0");
+        budget = parse_budget_ms_option(value());
       } else if (a == "--no-execute") {
         execute = false;
       } else {

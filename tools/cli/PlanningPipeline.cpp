@@ -1,5 +1,6 @@
 #include "PlanningPipeline.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "io/SelectorJson.hpp"
@@ -9,6 +10,26 @@
 #include "trajectory/SpeedProfile.hpp"
 
 namespace dockpilot::cli {
+
+std::uint64_t parse_seed_option(const std::string& v) {
+  if (v.empty() || v.size() > 19 || v.find_first_not_of("0123456789") != std::string::npos)
+    throw std::invalid_argument("--seed: must be a non-negative integer");
+  return std::stoull(v);
+}
+
+double parse_budget_ms_option(const std::string& v) {
+  double budget = 0.0;
+  try {
+    std::size_t used = 0;
+    budget = std::stod(v, &used);
+    if (used != v.size()) throw std::invalid_argument(v);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--budget-ms: must be a number, got '" + v + "'");
+  }
+  if (!(budget > 0) || !std::isfinite(budget))
+    throw std::invalid_argument("--budget-ms: must be > 0");
+  return budget;
+}
 
 std::unique_ptr<Planner> make_planner(const std::string& name, const VehicleParams& vehicle) {
   if (name == "iam") return std::make_unique<IamPlanner>(vehicle);

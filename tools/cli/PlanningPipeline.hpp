@@ -16,6 +16,11 @@
 
 namespace dockpilot::cli {
 
+/// `--seed` value: a non-negative integer. Throws std::invalid_argument naming the option.
+std::uint64_t parse_seed_option(const std::string& value);
+/// `--budget-ms` value: a finite number > 0. Throws std::invalid_argument naming the option.
+double parse_budget_ms_option(const std::string& value);
+
 /// "iam", "cascade" or "clrrt". Throws std::invalid_argument for another name or a bad selector
 /// file (the message names the file and field).
 std::unique_ptr<Planner> make_planner(const std::string& name, const VehicleParams& vehicle);

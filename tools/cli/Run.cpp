@@ -84,13 +84,9 @@ int run_run(const std::vector<std::string>& args) {
       } else if (a == "--planner") {
         planner = value("--planner");
       } else if (a == "--seed") {
-        const std::string v = value("--seed");
-        if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos)
-          throw std::invalid_argument("--seed: must be a non-negative integer");
-        seed = std::stoull(v);
+        seed = parse_seed_option(value("--seed"));
       } else if (a == "--budget-ms") {
-        budget = std::stod(value("--budget-ms"));
-        if (!(budget > 0)) throw std::invalid_argument("--budget-ms: must be > 0");
+        budget = parse_budget_ms_option(value("--budget-ms"));
       } else if (a == "--out") {
         out = value("--out");
       } else if (!a.empty() && a[0] == '-') {
