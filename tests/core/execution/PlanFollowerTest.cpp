@@ -1,0 +1,151 @@
+#include "execution/PlanFollower.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "trajectory/SpeedProfile.hpp"
+
+namespace dockpilot {
+namespace {
+
+// Straight forward maneuver along +x from x0 to x0 + length, then a straight reverse one back:
+// the truck heading stays 0, so the plan is exact for the kinematic model.
+Plan forward_then_reverse(const VehicleParams& v, double length) {
+  Plan p;
+  p.status = PlanStatus::Solved;
+  p.vehicle = v;
+  for (int dir = 0; dir < 2; ++dir) {
+    Maneuver m;
+    m.direction = dir == 0 ? Direction::Forward : Direction::Reverse;
+    for (int i = 0; i <= static_cast<int>(length * 10); ++i) {
+      const double s = 0.1 * i;
+      const double x = dir == 0 ? s : length - s;
+      m.samples.push_back(make_sample({0.0, 0.0, x, 0.0}, v, s, 0.0));
+    }
+    p.maneuvers.push_back(m);
+  }
+  apply_speed_profile(p, SpeedLimits{});
+  return p;
+}
+
+// A truck that does exactly what it is told (kinematic plant, no lag): the follower alone.
+struct Truck {
+  PlantModel plant;
+  Truck(const VehicleParams& v, const TruckAxleState& s0)
+      : plant(v, PlantOptions{}, s0, 0.0, 0.0) {}
+  FollowerFeedback feedback() const { return {plant.measured(), plant.steering(), plant.speed()}; }
+  void apply(const FollowerCommand& c) {
+    PlantCommand pc;
+    pc.steering = c.steering;
+    pc.use_accel = true;
+    pc.gear = c.gear;
+    pc.accel = c.accel;
+    plant.step(pc);
+  }
+};
+
+TEST(PlanFollower, DrivesBothManeuversWithTheStateMachineAndStopsInTheGoal) {
+  const VehicleParams v;
+  const Plan plan = forward_then_reverse(v, 20.0);
+  ExecutionParams ep;
+  ep.plant = PlantOptions{};
+  PlanFollower f(v, ep, plan);
+  // Start 0.3 m left of the path: the controllers must pull the truck in.
+  Truck truck(v, {0.0, 0.0, 0.0, 0.3});
+  const double dt = 0.01;
+  int last_maneuver = 0;
+  bool saw_standstill_before_reverse = false, saw_braking = false;
+  double prev_steer = 0.0;
+  int steps = 0;
+  for (; steps < 200000 && !f.finished(); ++steps) {
+    const FollowerCommand c = f.step(truck.feedback(), dt);
+    if (f.finished()) break;
+    EXPECT_LE(std::abs(c.steering), v.alpha_max + 1e-12);
+    if (c.phase != DrivePhase::SteeringAtStandstill && steps > 0) {
+      EXPECT_LE(std::abs(c.steering - prev_steer), v.alpha_rate_max * dt + 1e-9);
+    }
+    prev_steer = c.steering;
+    if (c.phase == DrivePhase::SteeringAtStandstill) {
+      EXPECT_EQ(c.gear, 0);
+      EXPECT_EQ(c.accel, 0.0);
+      saw_standstill_before_reverse |= c.maneuver == 1;
+    } else {
+      EXPECT_EQ(c.gear, c.maneuver == 0 ? 1 : -1);
+      EXPECT_GE(c.v_ref * c.gear, 0.0);
+    }
+    saw_braking |= c.braking;
+    EXPECT_GE(c.maneuver, last_maneuver);
+    last_maneuver = c.maneuver;
+    truck.apply(c);
+  }
+  ASSERT_TRUE(f.finished());
+  EXPECT_EQ(f.status(), ExecutionStatus::Completed);
+  EXPECT_EQ(last_maneuver, 1);
+  EXPECT_TRUE(saw_standstill_before_reverse);
+  EXPECT_TRUE(saw_braking);
+  const TrailerAxleState end = truck.plant.truth_trailer();
+  const PlanSample& goal = plan.maneuvers.back().samples.back();
+  EXPECT_NEAR(end.x, goal.x_trailer, 0.1);
+  EXPECT_NEAR(end.y, goal.y_trailer, 0.1);
+  const ExecutionMetrics m = f.metrics(truck.plant.truth(), truck.plant.time());
+  EXPECT_GT(m.mo_lat_m, 0.25);  // the initial offset counts
+  EXPECT_LT(m.ef_lat_m, 0.10);
+  EXPECT_GT(m.iae_lat, 0.0);
+  EXPECT_NEAR(m.duration_s, steps * dt, 1e-6);
+  // After the end it only holds the truck.
+  const FollowerCommand hold = f.step(truck.feedback(), dt);
+  EXPECT_EQ(hold.gear, 0);
+  EXPECT_EQ(hold.accel, 0.0);
+}
+
+TEST(PlanFollower, AStuckTruckTimesOut) {
+  const VehicleParams v;
+  ExecutionParams ep;
+  ep.plant = PlantOptions{};
+  ep.max_maneuver_time = 2.0;
+  PlanFollower f(v, ep, forward_then_reverse(v, 20.0));
+  FollowerFeedback fb;  // never moves, wheels straight
+  int n = 0;
+  while (!f.finished() && n < 10000) {
+    f.step(fb, 0.01);
+    ++n;
+  }
+  EXPECT_EQ(f.status(), ExecutionStatus::Timeout);
+  EXPECT_NEAR(n * 0.01, 2.0 + 0.01 * 2, 0.05);  // the standstill steering check + 2 s driving
+  EXPECT_FALSE(f.metrics(fb.measured, n * 0.01).success);
+}
+
+TEST(PlanFollower, AMeasuredJackknifeOrDivergenceEndsTheRun) {
+  const VehicleParams v;
+  ExecutionParams ep;
+  ep.plant = PlantOptions{};
+  for (int kind = 0; kind < 2; ++kind) {
+    PlanFollower f(v, ep, forward_then_reverse(v, 20.0));
+    FollowerFeedback fb;
+    for (int i = 0; i < 5; ++i) f.step(fb, 0.01);  // standstill, then driving
+    ASSERT_FALSE(f.finished());
+    ASSERT_NE(f.phase(), DrivePhase::SteeringAtStandstill);
+    if (kind == 0)
+      fb.measured.beta = v.gamma_max + 0.05;  // hitch angle beyond the bound
+    else
+      fb.measured.y = ep.max_lateral_error + 1.0;
+    f.step(fb, 0.01);                 // the divergence is seen on this command...
+    if (kind == 1) f.step(fb, 0.01);  // ...and ends the run on the next period
+    ASSERT_TRUE(f.finished());
+    EXPECT_EQ(f.status(), kind == 0 ? ExecutionStatus::Jackknife : ExecutionStatus::Diverged);
+    EXPECT_FALSE(f.metrics(fb.measured, 1.0).success);
+  }
+}
+
+TEST(PlanFollower, AnUnsolvedPlanFinishesAtOnce) {
+  Plan p;
+  p.status = PlanStatus::NoSolution;
+  PlanFollower f(VehicleParams{}, ExecutionParams{}, p);
+  EXPECT_TRUE(f.finished());
+  EXPECT_EQ(f.status(), ExecutionStatus::InvalidPlan);
+  EXPECT_EQ(f.step({}, 0.01).gear, 0);
+}
+
+}  // namespace
+}  // namespace dockpilot
