@@ -42,38 +42,9 @@ const char* obstacle_colour(ObstacleType t) {
   return "#7f7f7f";
 }
 
-std::string scene_svg(const Scenario& s, const SceneSvgOptions& opt) {
-  svg::Bounds world{s.workspace.x_min, s.workspace.y_min, s.workspace.x_max, s.workspace.y_max};
-  if (s.grid) {
-    const auto& g = *s.grid;
-    world.include({g.origin_x, g.origin_y});
-    world.include({g.origin_x + g.width * g.resolution, g.origin_y + g.height * g.resolution});
-  }
-  world = world.padded(opt.margin_m);
-  const double header = 56.0, legend = 30.0;
-  const double w = (world.x_max - world.x_min) * opt.px_per_m;
-  const double h = (world.y_max - world.y_min) * opt.px_per_m;
-  svg::SvgDocument doc(std::max(w, 1000.0), h + header + legend);  // room for the legend
-  const svg::ViewTransform view(world, {0.0, header, w, h}, true);
+void draw_scene(svg::SvgDocument& doc, const svg::ViewTransform& view, const Scenario& s,
+                const SceneSvgOptions& opt) {
   const double k = view.scale_x();  // px per metre
-  doc.background("#ffffff");
-
-  svg::TextStyle title;
-  title.size = 16;
-  title.bold = true;
-  doc.text({10, 22}, s.name.empty() ? std::string("(unnamed scenario)") : s.name, title);
-  svg::TextStyle sub;
-  sub.size = 12;
-  sub.fill = "#555";
-  doc.text({10, 42},
-           std::string("layout ") + layout_name(s.layout) + " | workspace " +
-               fmt1(s.workspace.x_max - s.workspace.x_min) + " x " +
-               fmt1(s.workspace.y_max - s.workspace.y_min) + " m | target " + s.target_slot +
-               " | " + std::to_string(s.obstacles.size()) + " static, " +
-               std::to_string(s.dynamic_obstacles.size()) + " moving objects | 1 m = " + fmt1(k) +
-               " px",
-           sub);
-
   // Workspace.
   const std::vector<Vec2> ws = {{s.workspace.x_min, s.workspace.y_min},
                                 {s.workspace.x_max, s.workspace.y_min},
@@ -194,6 +165,41 @@ std::string scene_svg(const Scenario& s, const SceneSvgOptions& opt) {
   const double front = s.vehicle.truck.length - s.vehicle.truck.rear_overhang;
   doc.polyline(view, {{T.x, T.y}, {T.x + front * std::cos(P.beta), T.y + front * std::sin(P.beta)}},
                svg::Style::line("#fff", 1.5));
+}
+
+std::string scene_svg(const Scenario& s, const SceneSvgOptions& opt) {
+  svg::Bounds world{s.workspace.x_min, s.workspace.y_min, s.workspace.x_max, s.workspace.y_max};
+  if (s.grid) {
+    const auto& g = *s.grid;
+    world.include({g.origin_x, g.origin_y});
+    world.include({g.origin_x + g.width * g.resolution, g.origin_y + g.height * g.resolution});
+  }
+  world = world.padded(opt.margin_m);
+  const double header = 56.0, legend = 30.0;
+  const double w = (world.x_max - world.x_min) * opt.px_per_m;
+  const double h = (world.y_max - world.y_min) * opt.px_per_m;
+  svg::SvgDocument doc(std::max(w, 1000.0), h + header + legend);  // room for the legend
+  const svg::ViewTransform view(world, {0.0, header, w, h}, true);
+  const double k = view.scale_x();  // px per metre
+  doc.background("#ffffff");
+
+  svg::TextStyle title;
+  title.size = 16;
+  title.bold = true;
+  doc.text({10, 22}, s.name.empty() ? std::string("(unnamed scenario)") : s.name, title);
+  svg::TextStyle sub;
+  sub.size = 12;
+  sub.fill = "#555";
+  doc.text({10, 42},
+           std::string("layout ") + layout_name(s.layout) + " | workspace " +
+               fmt1(s.workspace.x_max - s.workspace.x_min) + " x " +
+               fmt1(s.workspace.y_max - s.workspace.y_min) + " m | target " + s.target_slot +
+               " | " + std::to_string(s.obstacles.size()) + " static, " +
+               std::to_string(s.dynamic_obstacles.size()) + " moving objects | 1 m = " + fmt1(k) +
+               " px",
+           sub);
+
+  draw_scene(doc, view, s, opt);
 
   // Legend.
   double x = 10;

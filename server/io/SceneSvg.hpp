@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "io/SvgWriter.hpp"
 #include "scene/Scenario.hpp"
 
 namespace dockpilot {
@@ -20,6 +21,12 @@ struct SceneSvgOptions {
 /// unpredicted_extra as well when there is no prediction), slots with their ids (target
 /// highlighted), and the truck and trailer footprints at the initial pose.
 std::string scene_svg(const Scenario& s, const SceneSvgOptions& opt = {});
+
+/// The scene layers of scene_svg() (workspace, occupancy, slots, target ghost, static and moving
+/// obstacles, the vehicle at its initial pose) drawn into `doc` through `view` (world y up), so
+/// other pictures (the run plot of `dockpilot run --svg`) show the same scene under their data.
+void draw_scene(svg::SvgDocument& doc, const svg::ViewTransform& view, const Scenario& s,
+                const SceneSvgOptions& opt = {});
 
 /// Colour used for an obstacle type (also in the legend).
 const char* obstacle_colour(ObstacleType t);

@@ -407,6 +407,12 @@ ViewTransform PlotPanel::draw(SvgDocument& doc) const {
   // Data, clipped to the plotting area.
   const std::string clip = doc.add_clip_rect(plot);
   doc.begin_group("", nullptr, clip);
+  if (underlay) underlay(doc, view);
+  for (const auto& band : bands) {
+    const Vec2 a = view.to_screen({std::min(band.x0, band.x1), vis.y_max});
+    const Vec2 c = view.to_screen({std::max(band.x0, band.x1), vis.y_min});
+    doc.rect({a.x, a.y, c.x - a.x, c.y - a.y}, Style::filled(band.fill, "none", 1.0, band.opacity));
+  }
   for (const auto& h : hlines) {
     const Vec2 a = view.to_screen({vis.x_min, h.y}), c = view.to_screen({vis.x_max, h.y});
     doc.line(a, c, Style::line(h.colour, 1.0, "5 4"));

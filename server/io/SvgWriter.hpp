@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -157,6 +158,15 @@ struct HLine {
   std::string colour = "#999";
 };
 
+/// A vertical band over an x interval (e.g. the time a maneuver drove forward), drawn behind
+/// the data over the whole height of the plotting area.
+struct XBand {
+  double x0 = 0.0;
+  double x1 = 0.0;
+  std::string fill = "#d9d9d9";
+  double opacity = 0.5;  ///< the grid, drawn before, stays visible through it
+};
+
 /// A framed x-y plot: axes with nice ticks and labels, grid, several series, legend.
 /// `value against time` panels use equal_aspect = false; path plots use equal_aspect = true.
 struct PlotPanel {
@@ -168,7 +178,11 @@ struct PlotPanel {
   std::optional<Bounds> bounds;  ///< data range; default: fitted to the series (+5 % padding)
   std::vector<Series> series;
   std::vector<HLine> hlines;
+  std::vector<XBand> bands;
   bool legend = true;
+  /// Drawn first inside the clipped plotting area, in data units through the transform (e.g.
+  /// the scene under a path plot).
+  std::function<void(SvgDocument&, const ViewTransform&)> underlay;
 
   /// Draws the panel and returns the transform of its plotting area, so the caller can add
   /// more elements (footprints, markers) in data units. The series are clipped to the area.

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "../io/XmlTestUtil.hpp"
 #include "CliRun.hpp"
 
 namespace dockpilot::test {
@@ -61,6 +62,42 @@ TEST(RunCli, ExecutesAndReportsTheMetrics) {
   EXPECT_TRUE(j["driven"]["maneuvers"][1]["samples"][0].contains("e_lat"));
   EXPECT_LT(j["metrics"]["ef_lat_m"].get<double>(), 0.10);
   EXPECT_EQ(r.code, j["metrics"]["success"].get<bool>() ? 0 : 1);
+}
+
+TEST(RunCli, DrivesFromAnOffsetStartThroughTheConnectionAndWritesTheSvg) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto out = dir / "dockpilot_run_cli_offset.json", svg = dir / "dockpilot_run_cli.svg";
+  std::filesystem::remove(out);
+  std::filesystem::remove(svg);
+  const CliRun r = run_cli("run " + kScene + " --planner iam --start-offset 0.5,0.6,0.06 --out " +
+                           out.string() + " --svg " + svg.string());
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.output;
+  const auto j = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(j["connection"]["status"], "connected");
+  EXPECT_GT(j["connection"]["length_m"].get<double>(), 1.0);
+  // The plan now starts where the truck is, not at the scenario's start.
+  const auto& first = j["plan"]["maneuvers"][0]["samples"][0];
+  EXPECT_NEAR(first["x_trailer"].get<double>(), j["connection"]["start"]["x_trailer"], 1e-6);
+  EXPECT_NEAR(first["y_trailer"].get<double>(), j["connection"]["start"]["y_trailer"], 1e-6);
+  const auto& d0 = j["driven"]["maneuvers"][0]["samples"][0];
+  EXPECT_NEAR(d0["x_trailer"].get<double>(), first["x_trailer"].get<double>(), 1e-6);
+  EXPECT_EQ(r.code, j["metrics"]["success"].get<bool>() ? 0 : 1);
+  const auto parsed = parse_xml(slurp(svg));
+  ASSERT_TRUE(parsed.ok) << parsed.error;
+  bool has_path_panel = false;
+  for (const XmlNode* g : parsed.root->all("g"))
+    has_path_panel |= g->attrs.count("id") && g->attrs.at("id") == "panel-path";
+  EXPECT_TRUE(has_path_panel);
+  std::filesystem::remove(out);
+  std::filesystem::remove(svg);
+}
+
+TEST(RunCli, ABadStartOffsetIsNamed) {
+  for (const char* bad : {"1,2", "1,2,x", "1,2,3,4", "nan,0,0"}) {
+    const CliRun r = run_cli("run " + kScene + " --planner iam --start-offset " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.output.find("--start-offset"), std::string::npos) << r.output;
+  }
 }
 
 }  // namespace

@@ -36,6 +36,14 @@ double quantile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
+// The thesis's field-test figures (6.4), the target of the issue: ef_lat <= 0.06 m,
+// MAE_lat <= 0.08 m, MO_lat <= 0.35 m, ef_beta and ef_delta <= 1.8 deg, run completed.
+bool meets_field_figures(const ExecutionResult& r) {
+  const ExecutionMetrics& m = r.metrics;
+  return r.status == ExecutionStatus::Completed && m.ef_lat_m <= 0.06 && m.mae_lat_m <= 0.08 &&
+         m.mo_lat_m <= 0.35 && m.ef_beta_deg <= 1.8 && m.ef_delta_deg <= 1.8;
+}
+
 nlohmann::json dist(const std::vector<double>& v) {
   return {{"p50", quantile(v, 0.5)},
           {"p95", quantile(v, 0.95)},
@@ -100,7 +108,7 @@ int run_bench_plan(const std::vector<std::string>& args) {
     nlohmann::json attempts = nlohmann::json::array(), planners_j = nlohmann::json::array();
     int iam_chosen = 0, iam_chosen_solved = 0;
     std::vector<double> ef_lat, ef_b, ef_d, mo, mae;
-    int exec_runs = 0, met = 0;
+    int exec_runs = 0, met = 0, met_field = 0;
     for (const auto& pname : planners) {
       std::vector<double> ms, costs, nodes;
       int solved = 0, n = 0;
@@ -132,10 +140,17 @@ int run_bench_plan(const std::vector<std::string>& args) {
                                                         : nlohmann::json(nullptr)},
                               {"maneuvers", tp.plan.maneuvers.size()}});
           if (execute && pname == "iam" && r == 0 && tp.plan.solved()) {
-            const PostProcessed pp = post_process(tp.plan, chk);
+            const PostProcessed pp = post_process(tp.plan, chk, sc.initial);
             const ExecutionResult er = PlanExecutor(sc.vehicle).run(pp.plan, sc.initial);
             ++exec_runs;
             met += er.metrics.success;
+            const bool field = meets_field_figures(er);
+            met_field += field;
+            attempts.back()["execution"] = {
+                {"status", to_string(er.status)},        {"ef_lat_m", er.metrics.ef_lat_m},
+                {"ef_beta_deg", er.metrics.ef_beta_deg}, {"ef_delta_deg", er.metrics.ef_delta_deg},
+                {"mo_lat_m", er.metrics.mo_lat_m},       {"mae_lat_m", er.metrics.mae_lat_m},
+                {"success", er.metrics.success},         {"field_figures", field}};
             ef_lat.push_back(er.metrics.ef_lat_m);
             ef_b.push_back(er.metrics.ef_beta_deg);
             ef_d.push_back(er.metrics.ef_delta_deg);
@@ -166,6 +181,7 @@ int run_bench_plan(const std::vector<std::string>& args) {
         {"execution",
          {{"runs", exec_runs},
           {"met_criteria", met},
+          {"met_field_figures", met_field},
           {"ef_lat_m", dist(ef_lat)},
           {"ef_beta_deg", dist(ef_b)},
           {"ef_delta_deg", dist(ef_d)},
@@ -189,6 +205,10 @@ int run_bench_plan(const std::vector<std::string>& args) {
           "execution of IAM plans on the lagged plant: %d runs, %d met all criteria of 5.1 (%.1f "
           "%%)\n",
           exec_runs, met, 100.0 * met / exec_runs);
+      std::printf(
+          "  field-test figures of 6.4 (ef_lat <= 0.06 m, MAE_lat <= 0.08 m, MO_lat <= 0.35 m,\n"
+          "  ef_beta, ef_delta <= 1.8 deg): %d of %d (%.1f %%; target >= 95 %%)\n",
+          met_field, exec_runs, 100.0 * met_field / exec_runs);
       auto line = [&](const char* name, const std::vector<double>& v) {
         std::printf("  %-13s p50 %7.3f  p95 %7.3f  max %7.3f\n", name, quantile(v, 0.5),
                     quantile(v, 0.95), *std::max_element(v.begin(), v.end()));

@@ -72,9 +72,20 @@ int run_plan(const std::vector<std::string>& args) {
     auto p = make_planner(planner, sc.vehicle);
     TwoLevelCollisionChecker chk(sc);
     TimedPlan tp = plan_with_budget(*p, sc, chk, seed, budget);
-    Plan result = raw ? tp.plan : post_process(tp.plan, chk).plan;
+    PostProcessed pp;
+    if (raw) {
+      pp.plan = tp.plan;
+    } else {
+      pp = post_process(tp.plan, chk, sc.initial);
+    }
+    Plan& result = pp.plan;
     result.vehicle = sc.vehicle;
-    const std::string text = io::plan_to_json(result).dump(1) + "\n";
+    nlohmann::json j = io::plan_to_json(result);
+    if (!raw && result.solved()) {
+      j["connection"] = {{"status", to_string(pp.connection)}, {"length_m", pp.connection_length}};
+      j["smoothing"] = to_string(pp.smoothing);
+    }
+    const std::string text = j.dump(1) + "\n";
     if (out.empty()) {
       std::cout << text;
     } else {
@@ -87,7 +98,7 @@ int run_plan(const std::vector<std::string>& args) {
       }
       std::rename(tmp.c_str(), out.c_str());
     }
-    return result.solved() ? 0 : 1;
+    return result.solved() && (raw || pp.drivable) ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dockpilot plan: %s\n", e.what());
     return 2;

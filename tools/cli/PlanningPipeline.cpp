@@ -59,18 +59,55 @@ TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateVali
   return out;
 }
 
-PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk) {
+PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
+                           const TrailerAxleState& vehicle_pose) {
   PostProcessed out;
   if (!raw.solved()) {
     out.plan = raw;
     return out;
   }
+  ConnectionResult c = ClosedLoopConnection(raw.vehicle).connect(raw, vehicle_pose, &chk);
+  out.connection = c.status;
+  if (c.status == ConnectionStatus::Connected)
+    out.connection_length = c.plan.maneuvers.front().samples[c.simulated_samples - 1].s;
+  out.drivable = c.status == ConnectionStatus::NotNeeded ||
+                 c.status == ConnectionStatus::Connected ||
+                 c.status == ConnectionStatus::NotConverged;
   BetaSplineSmoother sm(raw.vehicle);
-  SmoothingResult r = sm.smooth(raw, &chk);
+  SmoothingResult r = sm.smooth(c.plan, &chk);
   out.smoothing = r.status;
   out.plan = std::move(r.plan);  // the checked raw plan when rejected
   apply_speed_profile(out.plan, SpeedLimits{});
   return out;
+}
+
+TrailerAxleState parse_start_offset_option(const std::string& v, const TrailerAxleState& start,
+                                           const VehicleParams& vehicle) {
+  double d[3] = {0.0, 0.0, 0.0};
+  std::size_t pos = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t end = v.find(',', pos);
+    const std::string part =
+        v.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    try {
+      std::size_t used = 0;
+      d[i] = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(d[i])) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--start-offset: expected dx,dy,dyaw (m, m, rad), got '" + v +
+                                  "'");
+    }
+    if ((i < 2) != (end != std::string::npos))
+      throw std::invalid_argument("--start-offset: expected three comma-separated numbers, got '" +
+                                  v + "'");
+    pos = end + 1;
+  }
+  TruckAxleState t = to_truck_axle(start, vehicle);
+  t.x += d[0] * std::cos(t.beta) - d[1] * std::sin(t.beta);
+  t.y += d[0] * std::sin(t.beta) + d[1] * std::cos(t.beta);
+  t.beta = wrap_angle(t.beta + d[2]);
+  t.delta = wrap_angle(t.delta + d[2]);
+  return to_trailer_axle(t, vehicle);
 }
 
 }  // namespace dockpilot::cli

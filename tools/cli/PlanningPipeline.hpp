@@ -1,7 +1,7 @@
 #pragma once
 // Shared by `dockpilot plan`, `run`, `bench plan` and `calibrate`: planner construction, the
-// caller-owned time budget, and the post-processing chain of 1.4 (smoothing + re-check, speed
-// profile).
+// caller-owned time budget, and the post-processing chain of 1.4 (closed-loop steering
+// connection, smoothing + re-check, speed profile).
 #include <chrono>
 #include <memory>
 #include <string>
@@ -13,6 +13,7 @@
 #include "planning/Planner.hpp"
 #include "scene/Scenario.hpp"
 #include "trajectory/BetaSplineSmoother.hpp"
+#include "trajectory/ClosedLoopConnection.hpp"
 
 namespace dockpilot::cli {
 
@@ -37,12 +38,30 @@ TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateVali
 
 struct PostProcessed {
   Plan plan;
+  ConnectionStatus connection = ConnectionStatus::InvalidPlan;
+  /// [m] truck arc length at the start of the first maneuver that is the simulated connection
+  /// (0 without one).
+  double connection_length = 0.0;
   SmoothingStatus smoothing = SmoothingStatus::Rejected;
+  /// False when the plan must not be driven from `vehicle_pose`: unsolved, or the steering
+  /// connection from the vehicle collides or jackknifes.
+  bool drivable = false;
 };
 
-/// Smoothing (4.6) with re-collision-check (repair or keep the checked raw plan), then the
-/// jerk-optimal speed profile (4.7).
-PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk);
+/// The chain of 1.4 for a plan and the vehicle's real pose (trailer-axle form): closed-loop
+/// steering connection (4.5) when the pose is off the plan's start (a connection that cannot
+/// converge within the first maneuver leaves the plan unchanged for the controller to absorb;
+/// one that collides or jackknifes makes the plan not drivable), smoothing (4.6) with
+/// re-collision-check (repair or keep the checked plan), then the jerk-optimal speed profile
+/// (4.7).
+PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
+                           const TrailerAxleState& vehicle_pose);
+
+/// `--start-offset dx,dy,dyaw`: the vehicle displaced from the scenario's start by (dx, dy) [m]
+/// in the truck frame at the truck rear axle (x forward, y left) and rotated by dyaw [rad]
+/// about it (truck and trailer together). Throws std::invalid_argument naming the option.
+TrailerAxleState parse_start_offset_option(const std::string& value, const TrailerAxleState& start,
+                                           const VehicleParams& vehicle);
 
 /// {status, maneuvers (driven samples + e_lat + phase), metrics} of one executed run.
 nlohmann::json execution_to_json(const Plan& plan, const ExecutionResult& r);

@@ -11,18 +11,26 @@
 #include "PlanningPipeline.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "execution/PlanExecutor.hpp"
+#include "io/AtomicFile.hpp"
 #include "io/PlanJson.hpp"
+#include "io/RunSvg.hpp"
 #include "io/ScenarioJson.hpp"
 
 namespace dockpilot::cli {
 
 namespace {
 void run_usage() {
-  std::fprintf(stderr,
-               "usage: dockpilot run SCENARIO.json [--planner cascade|iam|clrrt] [--seed N]\n"
-               "                     [--budget-ms MS] [--out PATH]\n"
-               "  writes {plan, driven, metrics} as JSON to PATH or stdout; exit 0 when the run\n"
-               "  met all success criteria of 5.1, 1 otherwise (no plan, or criteria missed).\n");
+  std::fprintf(
+      stderr,
+      "usage: dockpilot run SCENARIO.json [--planner cascade|iam|clrrt] [--seed N]\n"
+      "                     [--budget-ms MS] [--start-offset DX,DY,DYAW] [--out PATH]\n"
+      "                     [--svg PATH]\n"
+      "  Plans from the scenario's start; the truck is driven from that start displaced\n"
+      "  by --start-offset (metres in the truck frame at the rear axle, x forward, y left;\n"
+      "  radians about it), reached through the closed-loop steering connection (4.5).\n"
+      "  Writes {plan, connection, smoothing, driven, metrics} as JSON to PATH or stdout\n"
+      "  and with --svg the picture of Figure 6.26; exit 0 when the run met all success\n"
+      "  criteria of 5.1, 1 otherwise (no plan, no safe connection, criteria missed).\n");
 }
 const char* phase_name(DrivePhase p) {
   switch (p) {
@@ -67,7 +75,7 @@ nlohmann::json execution_to_json(const Plan& plan, const ExecutionResult& r) {
 }
 
 int run_run(const std::vector<std::string>& args) {
-  std::string scenario, planner = "cascade", out;
+  std::string scenario, planner = "cascade", out, svg_path, offset;
   std::uint64_t seed = 1;
   double budget = 2000.0;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -89,6 +97,10 @@ int run_run(const std::vector<std::string>& args) {
         budget = parse_budget_ms_option(value("--budget-ms"));
       } else if (a == "--out") {
         out = value("--out");
+      } else if (a == "--svg") {
+        svg_path = value("--svg");
+      } else if (a == "--start-offset") {
+        offset = value("--start-offset");
       } else if (!a.empty() && a[0] == '-') {
         throw std::invalid_argument("unknown option '" + a + "'");
       } else if (scenario.empty()) {
@@ -109,18 +121,28 @@ int run_run(const std::vector<std::string>& args) {
   }
   try {
     const Scenario sc = load_scenario_file(scenario);
+    const TrailerAxleState actual =
+        offset.empty() ? sc.initial : parse_start_offset_option(offset, sc.initial, sc.vehicle);
     auto p = make_planner(planner, sc.vehicle);
     TwoLevelCollisionChecker chk(sc);
     TimedPlan tp = plan_with_budget(*p, sc, chk, seed, budget);
-    PostProcessed pp = post_process(tp.plan, chk);
+    PostProcessed pp = post_process(tp.plan, chk, actual);
     pp.plan.vehicle = sc.vehicle;
     nlohmann::json j;
     j["plan"] = io::plan_to_json(pp.plan);
+    j["connection"] = {{"status", to_string(pp.connection)},
+                       {"length_m", pp.connection_length},
+                       {"start",
+                        {{"beta", actual.beta},
+                         {"delta", actual.delta},
+                         {"x_trailer", actual.x},
+                         {"y_trailer", actual.y}}}};
     j["smoothing"] = to_string(pp.smoothing);
     bool success = false;
-    if (pp.plan.solved()) {
+    ExecutionResult r;
+    if (pp.plan.solved() && pp.drivable) {
       PlanExecutor ex(sc.vehicle);
-      const ExecutionResult r = ex.run(pp.plan, sc.initial);
+      r = ex.run(pp.plan, actual);
       j["driven"] = execution_to_json(pp.plan, r);
       j["metrics"] = j["driven"]["metrics"];
       j["driven"].erase("metrics");
@@ -129,19 +151,17 @@ int run_run(const std::vector<std::string>& args) {
       j["driven"] = nullptr;
       j["metrics"] = nullptr;
     }
+    if (!pp.drivable && pp.plan.solved())
+      std::fprintf(stderr,
+                   "dockpilot run: not driven: steering connection from the start failed (%s)\n",
+                   to_string(pp.connection));
     const std::string text = j.dump(1) + "\n";
-    if (out.empty()) {
-      std::cout << text;
-    } else {
-      const std::string tmp = out + ".tmp";
-      {
-        std::ofstream f(tmp);
-        if (!f) throw std::runtime_error(out + ": cannot write");
-        f << text;
-        if (!f) throw std::runtime_error(out + ": write failed");
-      }
-      std::rename(tmp.c_str(), out.c_str());
-    }
+    std::vector<std::pair<std::string, std::string>> files;
+    if (!out.empty()) files.emplace_back(out, text);
+    if (!svg_path.empty())
+      files.emplace_back(svg_path, io::run_svg(sc, pp.plan, r, pp.connection_length));
+    if (out.empty()) std::cout << text;
+    io::write_files_atomically(files);
     return success ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dockpilot run: %s\n", e.what());
