@@ -24,6 +24,7 @@ add_subdirectory(server)
 add_subdirectory(server/can)
 add_subdirectory(server/trucksim)
 add_subdirectory(tools)
+add_subdirectory(web)
 
 if(DOCKPILOT_BUILD_BENCH)
   find_package(benchmark REQUIRED)

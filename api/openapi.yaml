@@ -22,6 +22,10 @@ info:
     (channels /dockpilot/state and /dockpilot/events, JSON encoding with JSON schemas),
     subscribe / unsubscribe, binary message data. A slow client loses its oldest messages
     (counted in /metrics as dockpilot_telemetry_dropped_total).
+
+    Not part of this API: GET/HEAD of any other path (outside /api/ and /metrics) serves the
+    browser HMI's files from the configured web root (`paths/web`, default the built web/dist),
+    without a token; a missing file is a plain-text 404.
 servers:
   - url: http://127.0.0.1:8080
 security:
@@ -122,6 +126,14 @@ paths:
         '200':
           description: ok
           content: {application/json: {schema: {type: object}}}
+  /api/v1/whoami:
+    get:
+      summary: The name and role of the calling token (the HMI's sign-in check)
+      responses:
+        '200':
+          description: the principal
+          content: {application/json: {schema: {type: object, required: [name, role], properties: {name: {type: string}, role: {type: string, enum: [viewer, operator]}}}}}
+        '401': {$ref: '#/components/responses/Unauthorized'}
   /metrics:
     get:
       summary: Prometheus metrics (text format 0.0.4)

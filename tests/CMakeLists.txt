@@ -36,3 +36,21 @@ if(TARGET dockpilot_can)
 endif()
 
 add_subdirectory(server)
+
+# The browser HMI end to end (tests/web): headless Debian chromium via playwright-core against the
+# real dockpilotd with the simulated truck; screenshots in build/test-artifacts/hmi. hmi_fps prints
+# the map's frames per second with a 2000-node tree and 20 Hz telemetry.
+find_program(DOCKPILOT_NODE node)
+if(DOCKPILOT_NODE AND TARGET hmi)
+  set(_hmi_env "DOCKPILOTD=$<TARGET_FILE:dockpilotd>"
+               "DOCKPILOT_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/hmi")
+  add_test(NAME hmi_e2e COMMAND ${DOCKPILOT_NODE} --test --test-reporter=spec
+                                ${CMAKE_CURRENT_SOURCE_DIR}/web/hmi.e2e.test.mjs)
+  add_test(NAME hmi_fps COMMAND ${DOCKPILOT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/hmi_fps.mjs)
+  # Both drive the truck and a browser: serial, so they neither share the cores with each other
+  # nor measure frames per second while the other renders.
+  set_tests_properties(hmi_e2e hmi_fps PROPERTIES ENVIRONMENT "${_hmi_env}" TIMEOUT 900
+                                                  RUN_SERIAL TRUE LABELS hmi)
+else()
+  message(WARNING "node or the hmi target missing: the HMI end-to-end tests are not registered")
+endif()

@@ -11,7 +11,11 @@ PACKAGES=(
   libboost-dev libboost-system-dev libboost-program-options-dev
   libompl-dev
   libexpat1-dev
+  chromium fonts-liberation
 )
+# The HMI's build tools come from npm; Debian's nodejs/npm only when no npm is installed yet (a
+# newer Node from elsewhere is kept). Node 18 (Debian 12) is enough for web/package.json.
+if ! command -v npm >/dev/null; then PACKAGES+=(nodejs npm); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -30,3 +34,6 @@ if ((${#missing[@]})); then
 else
   echo "bootstrap: all packages present"
 fi
+
+# npm packages of the HMI (web/package-lock.json; skipped when already installed).
+"$(dirname "${BASH_SOURCE[0]}")/build_hmi.sh" --deps

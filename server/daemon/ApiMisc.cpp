@@ -1,30 +1,15 @@
-// Routes: health, metrics, vehicle, dynamic objects, events, emergency stop, the telemetry
+// Routes: health, whoami, metrics, vehicle, dynamic objects, events, emergency stop, the telemetry
 // WebSocket (listed only; served by HttpSession), static HMI files.
-#include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <memory>
 
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
+#include "daemon/StaticFiles.hpp"
 #include "daemon/VehicleJson.hpp"
 
 namespace dockpilot::server {
 
 using nlohmann::json;
-namespace fs = std::filesystem;
-
-static const char* mime_type(const std::string& ext) {
-  if (ext == ".html") return "text/html; charset=utf-8";
-  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
-  if (ext == ".css") return "text/css; charset=utf-8";
-  if (ext == ".json") return "application/json";
-  if (ext == ".svg") return "image/svg+xml";
-  if (ext == ".png") return "image/png";
-  if (ext == ".ico") return "image/x-icon";
-  if (ext == ".yaml") return "application/yaml";
-  return "application/octet-stream";
-}
 
 static int limit_param(const Request& req, int fallback, int max) {
   std::string s = req.query_or("limit", "");
@@ -55,6 +40,12 @@ void App::register_misc_routes() {
                                    {"active_run", run ? json(*run) : json(nullptr)},
                                    {"truck", config_.can.transport}});
       });
+
+  // Who the token belongs to: the HMI signs in with it and hides operator controls from viewers.
+  router_.add("GET", "/api/v1/whoami", Role::Viewer,
+              [](const Request&, const PathParams&, const Principal& who) {
+                return json_response(200, {{"name", who.name}, {"role", role_name(who.role)}});
+              });
 
   router_.add("GET", "/metrics", Role::Viewer,
               [this](const Request&, const PathParams&, const Principal&) {
@@ -136,22 +127,10 @@ void App::register_misc_routes() {
 
   router_.add_listed("GET", "/api/v1/telemetry", Role::Viewer);
 
+  // Not an API route: the HMI's files for GET/HEAD paths outside /api/ (StaticFiles).
   if (!config_.web_dir.empty()) {
-    const fs::path root = fs::weakly_canonical(config_.web_dir);
-    router_.set_fallback([root](const Request& req) -> std::optional<Response> {
-      std::string rel = req.path == "/" ? "index.html" : req.path.substr(1);
-      fs::path p = fs::weakly_canonical(root / rel);
-      // Refuse anything that resolves outside the web root.
-      auto [r_end, p_it] = std::mismatch(root.begin(), root.end(), p.begin(), p.end());
-      if (r_end != root.end() || !fs::is_regular_file(p)) return std::nullopt;
-      std::ifstream in(p, std::ios::binary);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      Response r;
-      r.content_type = mime_type(p.extension().string());
-      r.body = ss.str();
-      return r;
-    });
+    auto files = std::make_shared<StaticFiles>(config_.web_dir);
+    router_.set_fallback([files](const Request& req) { return files->serve(req); });
   }
 }
 

@@ -1,4 +1,9 @@
-// Routes: /api/v1/scenarios (create, list, get, replace, delete).
+// Routes: /api/v1/scenarios (create, list, get, replace, delete); seed scenes on first start.
+#include <fstream>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
 #include "daemon/ScenarioView.hpp"
@@ -72,6 +77,32 @@ void App::register_scenario_routes() {
                 r.content_type = "application/json";
                 return r;
               });
+
+  // Seed scenes ("seed_scenarios"): stored on the first start (an empty scenario table), so a
+  // fresh daemon has a scene to open in the HMI. A bad file stops the start naming file and field.
+  if (!config_.seed_scenarios.empty() && store_->list_scenarios().empty()) {
+    for (const auto& file : config_.seed_scenarios) {
+      std::ifstream in(file);
+      if (!in) throw std::runtime_error("seed_scenarios: cannot read " + file);
+      std::stringstream text;
+      text << in.rdbuf();
+      json body;
+      try {
+        body = parse_json_body(text.str());
+        check(body);
+      } catch (const ApiError& e) {
+        throw std::runtime_error("seed_scenarios: " + file + ": " +
+                                 (e.pointer.empty() ? "" : e.pointer + ": ") + e.message);
+      }
+      ScenarioRow row;
+      row.id = new_id("sc-");
+      row.name = body.at("name").get<std::string>();
+      row.body = body.dump();
+      row.created_at = row.updated_at = Store::now_iso();
+      store_->insert_scenario(row);
+      spdlog::info("seeded scenario {} ({}) from {}", row.id, row.name, file);
+    }
+  }
 }
 
 }  // namespace dockpilot::server

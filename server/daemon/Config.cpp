@@ -56,7 +56,7 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
   if (!j.is_object()) throw_invalid("", "the configuration must be a JSON object");
   check_keys(j, "",
              {"listen", "db", "log_level", "paths", "http", "telemetry", "planner", "control",
-              "vehicle", "sim", "tokens", "can"});
+              "vehicle", "sim", "tokens", "can", "seed_scenarios"});
   if (j.contains("listen")) {
     try {
       parse_listen(get_string(j, "listen", ""), "/listen", c);
@@ -71,13 +71,32 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
   check_keys(paths, "/paths", {"schemas", "migrations", "web"});
   c.schemas_dir = resolve(base, get_string(paths, "schemas", "/paths"));
   c.migrations_dir = resolve(base, get_string(paths, "migrations", "/paths"));
-  if (paths.contains("web")) c.web_dir = resolve(base, get_string(paths, "web", "/paths"));
+  // The built HMI of this source tree unless the file names another web root ("" serves none).
+  if (paths.contains("web")) {
+    const std::string web = get_string(paths, "web", "/paths");
+    c.web_dir = web.empty() ? "" : resolve(base, web);
+  } else {
+    c.web_dir = DOCKPILOT_DEFAULT_WEB_DIR;
+  }
   if (!fs::is_directory(c.schemas_dir))
     throw_invalid("/paths/schemas", "not a directory: " + c.schemas_dir);
   if (!fs::is_directory(c.migrations_dir))
     throw_invalid("/paths/migrations", "not a directory: " + c.migrations_dir);
-  if (!c.web_dir.empty() && !fs::is_directory(c.web_dir))
+  // A web root not built yet is allowed (the daemon then answers / with how to build it).
+  if (!c.web_dir.empty() && fs::exists(c.web_dir) && !fs::is_directory(c.web_dir))
     throw_invalid("/paths/web", "not a directory: " + c.web_dir);
+
+  if (j.contains("seed_scenarios")) {
+    const json& seeds = j.at("seed_scenarios");
+    if (!seeds.is_array()) throw_invalid("/seed_scenarios", "must be an array of file paths");
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+      const std::string ptr = pointer_child("/seed_scenarios", i);
+      if (!seeds[i].is_string()) throw_invalid(ptr, "must be a file path");
+      const std::string file = resolve(base, seeds[i].get<std::string>());
+      if (!fs::is_regular_file(file)) throw_invalid(ptr, "no such file: " + file);
+      c.seed_scenarios.push_back(file);
+    }
+  }
 
   auto positive = [](const json& o, const std::string& ptr, const char* key, double fallback) {
     double v = get_number_or(o, key, ptr, fallback);

@@ -39,7 +39,10 @@ struct Config {
   // Paths, relative ones resolved against the config file's directory.
   std::string schemas_dir;     ///< "paths/schemas" (required): the api/schemas directory
   std::string migrations_dir;  ///< "paths/migrations" (required): the migrations directory
-  std::string web_dir;         ///< "paths/web": HMI files served at /, empty = none
+  std::vector<std::string> seed_scenarios;  ///< "seed_scenarios": scene files stored on the first
+                                            ///< start (empty scenario table)
+  std::string web_dir;  ///< "paths/web": HMI files served at / (default: this tree's web/dist;
+                        ///< "" = none); may not exist yet (HMI not built)
 
   // HTTP ("http").
   std::size_t body_limit = 1 << 20;  ///< [bytes] larger request bodies get 413

@@ -81,6 +81,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   r.target = std::string(req.target());
   r.authorization = std::string(req[http::field::authorization]);
   r.content_type = std::string(req[http::field::content_type]);
+  r.if_none_match = std::string(req[http::field::if_none_match]);
   r.body = std::move(req.body());
   r.remote = remote_;
   Response out;

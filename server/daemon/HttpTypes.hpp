@@ -21,6 +21,7 @@ struct Request {
   std::map<std::string, std::string> query;  ///< decoded query parameters (last one wins)
   std::string authorization;                 ///< raw Authorization header, may be empty
   std::string content_type;
+  std::string if_none_match;  ///< raw If-None-Match header (static files), may be empty
   std::string body;
   std::string remote;  ///< peer address for logs, may be empty
 

@@ -104,6 +104,17 @@ TEST_F(ApiFixture, HealthIsPublicMetricsNeedAToken) {
   EXPECT_NE(m.body.find("dockpilot_telemetry_dropped_total"), std::string::npos);
 }
 
+TEST_F(ApiFixture, WhoamiNamesTheTokensRole) {
+  json op = call_json("GET", "/api/v1/whoami", 200);
+  EXPECT_EQ(op["name"], "op");
+  EXPECT_EQ(op["role"], "operator");
+  json view = call_json("GET", "/api/v1/whoami", 200, nullptr, kViewerToken);
+  EXPECT_EQ(view["name"], "view");
+  EXPECT_EQ(view["role"], "viewer");
+  EXPECT_EQ(call("GET", "/api/v1/whoami", "", "not-a-configured-token-000").status, 401);
+  EXPECT_EQ(call("GET", "/api/v1/whoami", "", "").status, 401);
+}
+
 TEST_F(ApiFixture, ScenarioCrudRoundTripAndErrorsChangeNothing) {
   json created = call_json("POST", "/api/v1/scenarios", 201, dock_scenario());
   const std::string id = created["id"];

@@ -1,0 +1,238 @@
+// End-to-end tests of the depot HMI in headless Debian chromium (playwright-core) against the real
+// dockpilotd with the simulated truck. They assert on the DOM and on the state the app exposes
+// (window.__hmi.state), never on pixels; screenshots of the main screens are saved as artefacts
+// (build/test-artifacts/hmi/*.png, or $DOCKPILOT_ARTIFACTS).
+import assert from 'node:assert/strict';
+import { after, before, describe, test } from 'node:test';
+import { api, ARTIFACTS, launchBrowser, OPERATOR, screenshot, signIn, startDaemon, state, VIEWER, waitState } from './harness.mjs';
+
+// CL-RRT: available in every daemon build (the cascade falls back to it on this scene anyway).
+const PLANNER = process.env.HMI_E2E_PLANNER ?? 'clrrt';
+
+/** The start pose typed into the editor: in front of door D3, lined up for one reverse. */
+async function lineUpStart(page) {
+  await page.click('nav.tabs button[data-tab="scene"]');
+  await page.fill('#start-x', '28');
+  await page.fill('#start-y', '24');
+  await page.fill('#start-heading', '-90');
+  await page.fill('#start-hitch', '0');
+}
+
+describe('depot HMI', { concurrency: false }, () => {
+  let daemon, browser, page;
+
+  before(async () => {
+    daemon = await startDaemon();
+    browser = await launchBrowser();
+    const ctx = await browser.newContext({ viewport: { width: 1400, height: 900 } });
+    page = await ctx.newPage();
+    page.on('pageerror', (e) => console.error('[page error]', e.message));
+  });
+  after(async () => {
+    await browser?.close();
+    if (daemon && process.exitCode) console.error(daemon.log().slice(-4000));
+    await daemon?.stop();
+    console.log(`screenshots in ${ARTIFACTS}`);
+  });
+
+  test('the daemon serves the HMI; an invalid token is refused with a readable error', async () => {
+    await signIn(page, daemon.url, 'not-a-valid-token-at-all');
+    await page.waitForFunction(() => document.querySelector('#login-error').textContent.length > 0);
+    const msg = await page.textContent('#login-error');
+    assert.match(msg, /refused/);
+    assert.match(msg, /401/);
+    assert.equal((await state(page)).role, null);
+    assert.ok(await page.isVisible('#login'), 'the sign-in form stays');
+    await screenshot(page, '00-invalid-token');
+  });
+
+  test('operator: load the scene, plan, drive it to parked, see it in the history', async () => {
+    await signIn(page, daemon.url, OPERATOR);
+    await waitState(page, (s) => s.role === 'operator' && s.sceneId, 'sign-in and the seeded scene');
+    assert.ok(!(await page.isVisible('#login')));
+    // The token is kept for the session: a reload signs in again without asking.
+    await page.reload();
+    await waitState(page, (s) => s.role === 'operator', 'sign-in from sessionStorage');
+    await waitState(page, (s) => s.link === 'open', 'telemetry connected');
+
+    const options = await page.$$eval('#scene-list option', (o) => o.map((x) => ({ v: x.value, t: x.textContent })));
+    const seeded = options.find((o) => /docking station/i.test(o.t));
+    assert.ok(seeded, `seeded scene listed: ${JSON.stringify(options)}`);
+    await page.selectOption('#scene-list', seeded.v);
+    await page.click('#scene-load');
+    let s = await waitState(page, (x) => x.sceneId === seeded.v, 'scene loaded');
+    assert.equal(s.targetSlot, 'D3');
+    assert.ok(s.obstacles >= 5);
+    assert.equal(await page.inputValue('#slot'), 'D3');
+    await screenshot(page, '01-scene');
+
+    await lineUpStart(page);
+    await page.click('nav.tabs button[data-tab="run"]');
+    await page.selectOption('#planner', PLANNER);
+    await page.fill('#budget', '20');
+    await page.check('#want-tree');
+    await page.click('#plan-btn');
+    s = await waitState(page, (x) => x.planStatus && !['queued', 'running'].includes(x.planStatus), 'plan finished', 60000);
+    assert.equal(s.planStatus, 'succeeded', `plan: ${await page.textContent('#plan-result')} ${await page.textContent('#plan-error')}`);
+    assert.ok(s.maneuversDrawn >= 1, 'the path is drawn');
+    assert.ok(await page.isVisible('#plan-result'));
+    assert.match(await page.textContent('#plan-result'), /planner used/);
+    assert.match(await page.textContent('#plan-maneuvers'), /\d+ \(\d+ forward, \d+ reverse\)/);
+    await screenshot(page, '02-plan');
+
+    assert.ok(await page.isEnabled('#run-start'));
+    await page.click('#run-start');
+    s = await waitState(page, (x) => x.runId && x.runTelemetry > 20 && x.plotted > 20, 'telemetry of the run', 20000);
+    assert.ok(await page.isEnabled('#run-stop'));
+    assert.match(await page.textContent('#run-status'), /maneuver \d+ of \d+/);
+    await screenshot(page, '03-run-live');
+    const runId = s.runId;
+
+    s = await waitState(page, (x) => x.runStatus && x.runStatus !== 'active', 'run end', 240000);
+    assert.equal(s.runStatus, 'parked', await page.textContent('#run-result'));
+    assert.equal(await page.getAttribute('#run-result', 'data-status'), 'parked');
+    assert.match(await page.textContent('#run-result'), /MAE_lat/);
+    await screenshot(page, '04-run-parked');
+
+    await page.click('nav.tabs button[data-tab="history"]');
+    await page.waitForSelector(`#runs tr[data-run="${runId}"]`);
+    assert.equal(await page.getAttribute(`#runs tr[data-run="${runId}"]`, 'data-status'), 'parked');
+    await page.click(`#runs tr[data-run="${runId}"] .replay-btn`);
+    s = await waitState(page, (x) => x.replaySamples > 100, 'replay loaded');
+    const stored = await api(daemon, 'GET', `/api/v1/runs/${runId}`);
+    assert.equal(s.replaySamples, stored.json.telemetry_samples, 'replay shows every stored sample');
+    await page.fill('#replay-pos', '5');
+    await page.dispatchEvent('#replay-pos', 'input');
+    await screenshot(page, '05-history-replay');
+  });
+
+  test('scene editor: add, move and delete obstacles, drag the start pose, save through the API', async () => {
+    await page.click('nav.tabs button[data-tab="scene"]');
+    const before = await state(page);
+    await page.selectOption('#obs-type', 'car');
+    await page.click('#obs-add');
+    let s = await waitState(page, (x) => x.obstacles === before.obstacles + 1, 'obstacle added');
+    await page.fill('#sel-x', '50');
+    await page.fill('#sel-y', '12');
+    await page.fill('#sel-yaw', '30');
+    s = await state(page);
+    assert.ok(s.sceneDirty);
+
+    // Drag the trailer (at its axle) 60 px to the right on the map.
+    const box = await page.locator('#yard').boundingBox();
+    const p0 = await page.evaluate(({ x, y }) => window.__hmi.test.toScreen(x, y), before.initial);
+    await page.mouse.move(box.x + p0.x, box.y + p0.y);
+    await page.mouse.down();
+    await page.mouse.move(box.x + p0.x + 30, box.y + p0.y, { steps: 3 });
+    await page.mouse.move(box.x + p0.x + 60, box.y + p0.y, { steps: 3 });
+    await page.mouse.up();
+    s = await state(page);
+    assert.ok(s.initial.x > before.initial.x + 1, `start x moved: ${before.initial.x} -> ${s.initial.x}`);
+    assert.ok(Math.abs(s.initial.y - before.initial.y) < 0.5);
+    // Hitch angle from the form: beta - delta.
+    await page.fill('#start-hitch', '10');
+    s = await state(page);
+    assert.ok(Math.abs(s.initial.beta - s.initial.delta - (10 * Math.PI) / 180) < 1e-6);
+    await page.fill('#start-hitch', '0');
+
+    await page.fill('#scene-name', 'edited by the e2e test');
+    await page.click('#scene-save-as');
+    s = await waitState(page, (x) => !x.sceneDirty && x.sceneId && x.sceneId !== before.sceneId, 'saved as new');
+    const stored = await api(daemon, 'GET', `/api/v1/scenarios/${s.sceneId}`);
+    assert.equal(stored.status, 200);
+    assert.equal(stored.json.scenario.name, 'edited by the e2e test');
+    const car = stored.json.scenario.static_obstacles.find((o) => o.type === 'car' && Math.abs(o.box.x - 50) < 1e-9);
+    assert.ok(car, 'the new car is stored where the form put it');
+    assert.ok(Math.abs(car.box.yaw - Math.PI / 6) < 1e-6);
+    assert.ok(Math.abs(stored.json.scenario.initial.x - s.initial.x) < 1e-9);
+    await screenshot(page, '06-scene-editor');
+
+    // Select the car again by clicking it on the map (the drag selected the truck).
+    const pc = await page.evaluate(() => window.__hmi.test.toScreen(50, 12));
+    await page.mouse.click(box.x + pc.x, box.y + pc.y);
+    await page.waitForSelector('#obs-selected:not([hidden])');
+    assert.equal(await page.inputValue('#sel-type'), 'car');
+    // A bad value from the form: the daemon's error appears next to the save button.
+    await page.fill('#sel-width', '-3');
+    await page.click('#scene-save');
+    await page.waitForFunction(() => document.querySelector('#scene-error').textContent.length > 0);
+    assert.match(await page.textContent('#scene-error'), /422.*static_obstacles\/\d+\/box\/width/);
+    await page.click('#obs-delete');
+    s = await state(page);
+    assert.equal(s.obstacles, before.obstacles);
+    await page.click('#scene-save');
+    await waitState(page, (x) => !x.sceneDirty, 'saved after deleting');
+    assert.equal(await page.textContent('#scene-error'), '');
+  });
+
+  test('no plan: the reason is said in words', async () => {
+    await page.click('nav.tabs button[data-tab="scene"]');
+    // Start pose inside the container stack.
+    await page.fill('#start-x', '64');
+    await page.fill('#start-y', '15');
+    await page.click('nav.tabs button[data-tab="run"]');
+    await page.selectOption('#planner', 'clrrt');
+    await page.fill('#budget', '2');
+    await page.click('#plan-btn');
+    const s = await waitState(page, (x) => x.planStatus && !['queued', 'running'].includes(x.planStatus), 'plan finished', 30000);
+    assert.equal(s.planStatus, 'failed');
+    assert.equal(s.maneuversDrawn, 0);
+    const text = await page.textContent('#plan-result');
+    assert.match(text, /No plan\./);
+    assert.match(text, /collides|blocked|No collision-free/);
+    assert.ok(!(await page.isEnabled('#run-start')));
+    await screenshot(page, '07-no-plan');
+  });
+
+  test('the emergency stop stops the truck', async () => {
+    const list = await api(daemon, 'GET', '/api/v1/scenarios');
+    const seeded = list.json.scenarios.find((x) => /docking station/i.test(x.name));
+    await page.click('nav.tabs button[data-tab="scene"]');
+    await page.selectOption('#scene-list', seeded.id);
+    await page.click('#scene-load');
+    await waitState(page, (x) => x.sceneId === seeded.id && !x.sceneDirty, 'scene reloaded');
+    await lineUpStart(page);
+    await page.click('nav.tabs button[data-tab="run"]');
+    await page.selectOption('#planner', PLANNER);
+    await page.fill('#budget', '20');
+    await page.click('#plan-btn');
+    await waitState(page, (x) => x.planStatus === 'succeeded', 'plan', 60000);
+    await page.click('#run-start');
+    await waitState(page, (x) => x.runActive && Math.abs(x.lastState?.state.v ?? 0) > 0.3, 'truck moving', 30000);
+    assert.ok(await page.isVisible('#estop'));
+    await page.click('#estop');
+    let s = await waitState(page, (x) => x.runStatus === 'emergency_stopped', 'run emergency-stopped', 20000);
+    s = await waitState(page, (x) => Math.abs(x.lastState.state.v) < 1e-3, 'truck standing', 10000);
+    // It stays put.
+    const p = s.lastState.state;
+    await new Promise((r) => setTimeout(r, 1000));
+    s = await state(page);
+    assert.ok(Math.hypot(s.lastState.state.x_truck - p.x_truck, s.lastState.state.y_truck - p.y_truck) < 1e-3);
+    assert.match(await page.textContent('#estop-msg'), /Emergency stop/);
+    const run = await api(daemon, 'GET', `/api/v1/runs/${s.runId}`);
+    assert.equal(run.json.status, 'emergency_stopped');
+    assert.ok(await page.isEnabled('#run-resume'), 'resume offered after the stop');
+    await screenshot(page, '08-emergency-stop');
+  });
+
+  test('a lost WebSocket reconnects and says so', async () => {
+    await page.evaluate(() => window.__hmi.test.dropSocket());
+    await page.waitForFunction(() => /lost|reconnecting/.test(document.querySelector('#link').textContent));
+    const before = (await state(page)).telemetryCount;
+    await waitState(page, (x) => x.link === 'open' && x.telemetryCount > before + 5, 'reconnected', 15000);
+  });
+
+  test('a viewer token hides the operator controls', async () => {
+    await page.click('#signout');
+    await signIn(page, daemon.url, VIEWER);
+    await waitState(page, (x) => x.role === 'viewer', 'viewer sign-in');
+    for (const sel of ['#plan-btn', '#run-start', '#run-stop', '#scene-save', '#obs-add', '#scene-new'])
+      assert.ok(!(await page.isVisible(sel)), `${sel} hidden for a viewer`);
+    assert.ok(await page.isVisible('#estop'), 'the emergency stop stays');
+    assert.ok(await page.isVisible('#yard'));
+    assert.match(await page.textContent('#who'), /viewer/);
+    await page.click('nav.tabs button[data-tab="history"]');
+    await page.waitForSelector('#runs tbody tr');
+    await screenshot(page, '09-viewer');
+  });
+});

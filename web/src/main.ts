@@ -1,0 +1,887 @@
+// DockPilot depot HMI: sign-in, scene editor, planning, runs with live telemetry, run history.
+// Everything goes through dockpilotd's REST API and telemetry WebSocket on this origin. The
+// app's state is exposed on window.__hmi for the end-to-end tests (they assert on it and on the
+// DOM, never on pixels).
+import './style.css';
+import { Api, ApiError, type Role } from './api';
+import { deg, rad, wrapAngle } from './geometry';
+import { Plots } from './plots';
+import { Telemetry, type LinkState } from './telemetry';
+import type {
+  DynamicObstacle,
+  ObstacleType,
+  PlanView,
+  Run,
+  Sample,
+  Scenario,
+  ScenarioEntry,
+  StaticObstacle,
+  TelemetryEvent,
+  TelemetryState,
+  TreeEdge,
+  Vehicle,
+} from './types';
+import { Yard, type Selection } from './yard';
+
+const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
+const TOKEN_KEY = 'dockpilot.token';
+
+/** Default sizes [m] of a new obstacle of each type (length along its heading x width). */
+const OBSTACLE_SIZE: Record<ObstacleType, [number, number]> = {
+  pedestrian: [0.6, 0.6],
+  bicycle: [1.8, 0.6],
+  car: [4.5, 1.8],
+  truck: [13.6, 2.55],
+  generic: [3, 3],
+};
+
+/** Why there is no plan, in words, by the planner's status word. */
+const NO_PLAN_WORDS: Record<string, string> = {
+  start_in_collision: 'The start pose collides with an obstacle, leaves the workspace or exceeds the hitch-angle bound.',
+  invalid_start: 'The start pose collides with an obstacle, leaves the workspace or exceeds the hitch-angle bound.',
+  goal_in_collision: 'The target slot is blocked: the parked truck and trailer would collide there.',
+  invalid_goal: 'The target slot is blocked: the parked truck and trailer would collide there.',
+  no_escape: 'No collision-free way out of the start pose was found.',
+  no_solution: 'No collision-free path into the slot was found.',
+  no_path: 'No collision-free path into the slot was found within the iteration budget.',
+  time_budget_spent: 'The time budget ran out before a path was found; a larger budget or CL-RRT may succeed.',
+  cancelled: 'Planning was cancelled.',
+  not_selected: 'The selector did not choose this planner for the scene.',
+  planner_unavailable: 'This planner is not available in this daemon.',
+  invalid_input: 'The scene or the request is invalid.',
+  no_plan: 'The planner found no plan.',
+};
+
+function newScene(): Scenario {
+  return {
+    format_version: 1,
+    name: 'new scene',
+    layout: 'docking',
+    workspace: { x_min: 0, y_min: 0, x_max: 80, y_max: 60 },
+    slots: [0, 1, 2].map((i) => ({
+      id: `D${i + 1}`,
+      pose: { x: 30 + 5 * i, y: 56.4, yaw: -Math.PI / 2 },
+      width: 4,
+      depth: 18,
+      back_offset: 3.6,
+    })),
+    target_slot: 'D2',
+    static_obstacles: [],
+    dynamic_obstacles: [],
+    initial: { beta: 0, delta: 0, x: 20, y: 20 },
+  };
+}
+
+class App {
+  api: Api | null = null;
+  role: Role | null = null;
+  name = '';
+  yard = new Yard($('yard') as HTMLCanvasElement);
+  plots = new Plots($('plots'));
+  replayPlots: Plots | null = null;
+  telemetry: Telemetry | null = null;
+  link: LinkState | { kind: 'idle' } = { kind: 'idle' };
+
+  scenes: ScenarioEntry[] = [];
+  sceneId: string | null = null;
+  scene: Scenario | null = null;
+  sceneDirty = false;
+
+  plan: PlanView | null = null;
+  planning = false;
+  run: Run | null = null;
+  runActive = false;
+  private refreshing = false;
+  lastState: TelemetryState | null = null;
+  telemetryCount = 0;
+  runTelemetry = 0;
+  events: TelemetryEvent[] = [];
+  history: Run[] = [];
+  replay: { run: Run; samples: Sample[]; playing: boolean } | null = null;
+  vehicle: Vehicle | null = null;
+
+  constructor() {
+    this.wire();
+    const saved = sessionStorage.getItem(TOKEN_KEY);
+    if (saved) void this.signIn(saved, true);
+    else $('token').focus();
+    setInterval(() => ($('fps').textContent = `${this.yard.fps.toFixed(0)} fps`), 1000);
+  }
+
+  // ---- helpers ---------------------------------------------------------------------------
+  showError(id: string, e: unknown) {
+    const el = $(id);
+    el.textContent = e instanceof ApiError ? e.describe() : e ? String((e as Error).message ?? e) : '';
+    el.hidden = !el.textContent;
+  }
+  clearError(id: string) {
+    this.showError(id, null);
+  }
+  async guarded(errorId: string, f: () => Promise<void>) {
+    this.clearError(errorId);
+    try {
+      await f();
+    } catch (e) {
+      this.showError(errorId, e);
+      if (e instanceof ApiError && e.status === 401) this.signOut('The token is no longer accepted; sign in again.');
+    }
+  }
+  get operator() {
+    return this.role === 'operator';
+  }
+
+  // ---- sign-in ---------------------------------------------------------------------------
+  async signIn(token: string, silent = false) {
+    const api = new Api(token.trim());
+    this.clearError('login-error');
+    try {
+      const who = await api.whoami();
+      this.api = api;
+      this.role = who.role;
+      this.name = who.name;
+    } catch (e) {
+      sessionStorage.removeItem(TOKEN_KEY);
+      const msg = e instanceof ApiError && e.status === 401 ? `The daemon refused this token (${e.describe()}).` : e instanceof ApiError ? e.describe() : String(e);
+      // A stale token from sessionStorage is dropped the same way, and said why.
+      $('login-error').textContent = silent ? `Signed out: ${msg}` : msg;
+      document.body.className = 'signed-out';
+      return;
+    }
+    sessionStorage.setItem(TOKEN_KEY, token.trim());
+    document.body.className = this.operator ? 'operator' : 'viewer';
+    $('who').textContent = `${this.name} (${this.role})`;
+    this.yard.editable = this.operator;
+    this.telemetry?.close();
+    this.telemetry = new Telemetry(token.trim());
+    this.telemetry.onLink = (s) => this.onLink(s);
+    this.telemetry.onState = (m) => this.onState(m);
+    this.telemetry.onEvent = (m) => this.onEvent(m);
+    this.telemetry.connect();
+    await this.guarded('scene-list-error', async () => {
+      this.vehicle = await this.api!.get<Vehicle>('/api/v1/vehicle');
+      this.yard.baseVehicle = this.vehicle;
+      this.yard.invalidate();
+    });
+    await this.refreshScenes(true);
+    await this.refreshHistory();
+  }
+
+  signOut(message = '') {
+    sessionStorage.removeItem(TOKEN_KEY);
+    this.telemetry?.close();
+    this.telemetry = null;
+    this.api = null;
+    this.role = null;
+    document.body.className = 'signed-out';
+    $('login-error').textContent = message;
+    ($('token') as HTMLInputElement).value = '';
+    this.setLink({ kind: 'idle' });
+  }
+
+  // ---- telemetry -------------------------------------------------------------------------
+  setLink(s: LinkState | { kind: 'idle' }) {
+    this.link = s;
+    const el = $('link');
+    el.dataset.state = s.kind;
+    el.textContent =
+      s.kind === 'open'
+        ? 'telemetry: live'
+        : s.kind === 'connecting'
+          ? s.attempt > 1
+            ? `telemetry: reconnecting (attempt ${s.attempt})`
+            : 'telemetry: connecting'
+          : s.kind === 'lost'
+            ? `telemetry lost: ${s.reason}; reconnecting in ${s.retryInS.toFixed(1)} s`
+            : 'telemetry: not connected';
+  }
+  onLink(s: LinkState) {
+    this.setLink(s);
+    // The page may have missed a run's end while the socket was down.
+    if (s.kind === 'open' && this.run) void this.refreshRun();
+  }
+  onState(m: TelemetryState) {
+    this.telemetryCount++;
+    this.lastState = m;
+    const s = m.state;
+    $('truck-state').textContent = `truck ${s.state} ${s.v.toFixed(2)} m/s`;
+    if (this.replay?.playing) return;
+    const mine = m.run_id !== null && m.run_id === this.run?.id;
+    this.yard.setLive(s, mine ? s.maneuver : -1);
+    if (mine) {
+      this.runTelemetry++;
+      this.plots.push([s]);
+      $('run-status').textContent = `run ${m.run_id}: maneuver ${s.maneuver + 1} of ${m.maneuvers} (${
+        this.plan?.plan?.maneuvers[s.maneuver]?.direction ?? '-'
+      }), ${s.state}, t = ${s.t.toFixed(1)} s`;
+    }
+    if (this.runActive && this.run && m.run_status === 'idle' && !this.refreshing) {
+      // The run ended but its event was missed (socket down at that moment): ask the store.
+      this.refreshing = true;
+      void this.refreshRun().finally(() => setTimeout(() => (this.refreshing = false), 500));
+    }
+    if (m.run_status === 'active' && !this.runActive && m.run_id) {
+      // A run started elsewhere (another operator, the API): follow it.
+      this.runActive = true;
+      if (!this.run || this.run.id !== m.run_id) void this.followRun(m.run_id);
+      this.updateButtons();
+    }
+  }
+  onEvent(e: TelemetryEvent) {
+    this.events.push(e);
+    if (this.events.length > 200) this.events.shift();
+    if (e.kind === 'run_ended' && e.run_id && e.run_id === this.run?.id) {
+      void this.refreshRun();
+      void this.refreshHistory();
+    }
+    if (e.kind === 'emergency_stop') $('estop-msg').textContent = 'Emergency stop active: the truck stops.';
+  }
+
+  // ---- scenes ----------------------------------------------------------------------------
+  async refreshScenes(autoload = false) {
+    await this.guarded('scene-list-error', async () => {
+      const r = await this.api!.get<{ scenarios: ScenarioEntry[] }>('/api/v1/scenarios');
+      this.scenes = r.scenarios;
+      const sel = $('scene-list') as HTMLSelectElement;
+      sel.innerHTML = '';
+      for (const s of this.scenes) sel.add(new Option(`${s.name}`, s.id, false, s.id === this.sceneId));
+      if (!this.scenes.length) sel.add(new Option('(no stored scenes)', ''));
+      if (autoload && !this.scene) {
+        if (this.scenes.length) await this.loadScene(this.scenes[0].id);
+        else this.setScene(newScene(), null);
+      }
+    });
+  }
+
+  async loadScene(id: string) {
+    await this.guarded('scene-list-error', async () => {
+      const e = await this.api!.get<ScenarioEntry>(`/api/v1/scenarios/${encodeURIComponent(id)}`);
+      this.setScene(e.scenario!, e.id);
+      this.setPlan(null);
+    });
+  }
+
+  setScene(s: Scenario, id: string | null) {
+    this.scene = s;
+    this.sceneId = id;
+    this.sceneDirty = false;
+    s.static_obstacles ??= [];
+    s.dynamic_obstacles ??= [];
+    this.yard.setScene(s);
+    this.yard.select(null);
+    ($('scene-name') as HTMLInputElement).value = s.name;
+    ($('scene-list') as HTMLSelectElement).value = id ?? '';
+    this.fillSceneFields();
+    $('scene-status').textContent = id ? `stored as ${id}` : 'not stored yet';
+    this.updateButtons();
+  }
+
+  markDirty() {
+    this.sceneDirty = true;
+    $('scene-status').textContent = this.sceneId ? `${this.sceneId}: unsaved changes` : 'not stored yet';
+    this.fillSceneFields();
+  }
+
+  fillSceneFields() {
+    const s = this.scene;
+    if (!s) return;
+    const slot = $('slot') as HTMLSelectElement;
+    slot.innerHTML = '';
+    for (const sl of s.slots) slot.add(new Option(sl.id, sl.id, false, sl.id === s.target_slot));
+    const setv = (id: string, v: number) => {
+      const el = $(id) as HTMLInputElement;
+      if (document.activeElement !== el) el.value = String(Math.round(v * 100) / 100);
+    };
+    setv('start-x', s.initial.x);
+    setv('start-y', s.initial.y);
+    setv('start-heading', deg(s.initial.beta));
+    setv('start-hitch', deg(wrapAngle(s.initial.beta - s.initial.delta)));
+    this.fillSelection(this.yard.selection);
+  }
+
+  selectedObstacle(): StaticObstacle | DynamicObstacle | null {
+    const sel = this.yard.selection;
+    if (!sel || sel.kind === 'start' || !this.scene) return null;
+    return (sel.kind === 'static' ? this.scene.static_obstacles : this.scene.dynamic_obstacles)![sel.index] ?? null;
+  }
+
+  fillSelection(sel: Selection) {
+    const box = $('obs-selected');
+    const o = this.selectedObstacle();
+    box.hidden = !o;
+    if (!o) return;
+    const dyn = sel?.kind === 'dynamic';
+    const pose = dyn ? (o as DynamicObstacle).pose : o.box ?? { ...polyCenter(o.polygon!), yaw: 0 };
+    const setv = (id: string, v: number) => {
+      const el = $(id) as HTMLInputElement;
+      if (document.activeElement !== el) el.value = String(Math.round(v * 100) / 100);
+    };
+    ($('sel-type') as HTMLSelectElement).value = o.type;
+    setv('sel-x', pose.x);
+    setv('sel-y', pose.y);
+    setv('sel-yaw', deg(pose.yaw));
+    for (const el of box.querySelectorAll<HTMLElement>('.box-only')) el.hidden = !o.box;
+    if (o.box) {
+      setv('sel-length', o.box.length);
+      setv('sel-width', o.box.width);
+    }
+    $('sel-id').textContent = `${dyn ? 'moving' : 'static'} obstacle ${o.id}`;
+  }
+
+  applySelectionFields() {
+    const o = this.selectedObstacle();
+    if (!o) return;
+    const num = (id: string) => parseFloat(($(id) as HTMLInputElement).value);
+    o.type = ($('sel-type') as HTMLSelectElement).value as ObstacleType;
+    const x = num('sel-x'),
+      y = num('sel-y'),
+      yaw = rad(num('sel-yaw'));
+    if (![x, y, yaw].every(Number.isFinite)) return;
+    if (this.yard.selection?.kind === 'dynamic') {
+      const d = o as DynamicObstacle;
+      const dx = x - d.pose.x,
+        dy = y - d.pose.y;
+      d.pose = { x, y, yaw };
+      for (const q of d.prediction ?? []) {
+        q.x += dx;
+        q.y += dy;
+      }
+      if (d.box) {
+        d.box.length = num('sel-length') || d.box.length;
+        d.box.width = num('sel-width') || d.box.width;
+      }
+    } else if (o.box) {
+      o.box = { x, y, yaw, length: num('sel-length') || o.box.length, width: num('sel-width') || o.box.width };
+    } else if (o.polygon) {
+      const c = polyCenter(o.polygon);
+      o.polygon = o.polygon.map((p) => ({ x: p.x + x - c.x, y: p.y + y - c.y }));
+    }
+    this.yard.invalidate();
+    this.markDirty();
+  }
+
+  applyStartFields() {
+    const s = this.scene;
+    if (!s) return;
+    const num = (id: string) => parseFloat(($(id) as HTMLInputElement).value);
+    const x = num('start-x'),
+      y = num('start-y'),
+      h = rad(num('start-heading')),
+      g = rad(num('start-hitch'));
+    if (![x, y, h, g].every(Number.isFinite)) return;
+    s.initial = { x, y, beta: h, delta: h - g };
+    this.yard.invalidate();
+    this.markDirty();
+  }
+
+  addObstacle(moving: boolean) {
+    const s = this.scene;
+    if (!s) return;
+    const type = ($('obs-type') as HTMLSelectElement).value as ObstacleType;
+    const [length, width] = OBSTACLE_SIZE[type];
+    const c = this.yard.viewCenter();
+    const taken = new Set([...s.static_obstacles!, ...s.dynamic_obstacles!].map((o) => o.id));
+    let n = 1;
+    while (taken.has(`${type}_${n}`)) n++;
+    const id = `${type}_${n}`;
+    if (moving) {
+      s.dynamic_obstacles!.push({ id, type, box: { x: 0, y: 0, yaw: 0, length, width }, pose: { x: c.x, y: c.y, yaw: 0 } });
+      this.yard.select({ kind: 'dynamic', index: s.dynamic_obstacles!.length - 1 });
+    } else {
+      s.static_obstacles!.push({ id, type, box: { x: c.x, y: c.y, yaw: 0, length, width } });
+      this.yard.select({ kind: 'static', index: s.static_obstacles!.length - 1 });
+    }
+    this.yard.invalidate();
+    this.markDirty();
+  }
+
+  deleteSelected() {
+    const sel = this.yard.selection;
+    const s = this.scene;
+    if (!s || !sel || sel.kind === 'start') return;
+    (sel.kind === 'static' ? s.static_obstacles! : s.dynamic_obstacles!).splice(sel.index, 1);
+    this.yard.select(null);
+    this.yard.invalidate();
+    this.markDirty();
+  }
+
+  sceneDoc(): Scenario {
+    const s = JSON.parse(JSON.stringify(this.scene)) as Scenario;
+    s.name = ($('scene-name') as HTMLInputElement).value.trim() || s.name;
+    return s;
+  }
+
+  async saveScene(asNew: boolean) {
+    await this.guarded('scene-error', async () => {
+      const doc = this.sceneDoc();
+      const e =
+        this.sceneId && !asNew
+          ? await this.api!.put<ScenarioEntry>(`/api/v1/scenarios/${encodeURIComponent(this.sceneId)}`, doc)
+          : await this.api!.post<ScenarioEntry>('/api/v1/scenarios', doc);
+      this.scene!.name = doc.name;
+      this.sceneId = e.id;
+      this.sceneDirty = false;
+      $('scene-status').textContent = `saved as ${e.id}`;
+      await this.refreshScenes();
+    });
+  }
+
+  async deleteScene() {
+    const id = ($('scene-list') as HTMLSelectElement).value;
+    if (!id) return;
+    await this.guarded('scene-error', async () => {
+      await this.api!.del(`/api/v1/scenarios/${encodeURIComponent(id)}`);
+      if (id === this.sceneId) {
+        this.sceneId = null;
+        this.sceneDirty = true;
+        $('scene-status').textContent = 'deleted from the store (still on screen)';
+      }
+      await this.refreshScenes();
+    });
+  }
+
+  // ---- planning --------------------------------------------------------------------------
+  setPlan(p: PlanView | null, tree: TreeEdge[] | null = null) {
+    this.plan = p;
+    this.yard.setPlan(p?.plan ?? null);
+    this.yard.setTree(tree);
+    this.renderPlanResult();
+    this.updateButtons();
+  }
+
+  async planNow(start?: { beta: number; delta: number; x: number; y: number }) {
+    const s = this.scene;
+    if (!s) return null;
+    const budget = parseFloat(($('budget') as HTMLInputElement).value);
+    const wantTree = ($('want-tree') as HTMLInputElement).checked;
+    const body: Record<string, unknown> = {
+      planner: ($('planner') as HTMLSelectElement).value,
+      tree: wantTree,
+    };
+    if (Number.isFinite(budget)) body.budget_s = budget;
+    // The stored scene when what is on screen is stored; else the scene on screen, inline.
+    if (this.sceneId && !this.sceneDirty) body.scenario_id = this.sceneId;
+    else body.scenario = this.sceneDoc();
+    body.slot = s.target_slot;
+    if (start) body.start = start;
+    this.planning = true;
+    this.updateButtons();
+    const progress = $('plan-progress') as HTMLProgressElement;
+    progress.hidden = false;
+    progress.value = 0;
+    $('plan-result').hidden = true;
+    this.setPlan(null);
+    const t0 = performance.now();
+    try {
+      const job = await this.api!.post<{ id: string; status: string }>('/api/v1/plans', body);
+      this.plan = { id: job.id, status: 'queued' } as PlanView;
+      let view: PlanView;
+      for (;;) {
+        view = await this.api!.get<PlanView>(`/api/v1/plans/${job.id}${wantTree ? '?tree=true' : ''}`);
+        const el = (performance.now() - t0) / 1000;
+        progress.value = Math.min(1, el / (Number.isFinite(budget) ? budget : 5));
+        $('plan-status').textContent = `${job.id}: ${view.status} (${el.toFixed(1)} s)`;
+        if (view.status !== 'queued' && view.status !== 'running') break;
+        await sleep(150);
+      }
+      const edges = view.tree && Array.isArray(view.tree.edges) ? view.tree.edges : null;
+      this.setPlan(view, edges);
+      $('plan-status').textContent = `${job.id}: ${view.status}`;
+      return view;
+    } finally {
+      this.planning = false;
+      progress.hidden = true;
+      this.updateButtons();
+    }
+  }
+
+  async cancelPlan() {
+    if (!this.plan) return;
+    await this.guarded('plan-error', async () => {
+      await this.api!.del(`/api/v1/plans/${this.plan!.id}`);
+    });
+  }
+
+  renderPlanResult() {
+    const el = $('plan-result');
+    const p = this.plan;
+    if (!p || p.status === 'queued' || p.status === 'running') {
+      el.hidden = true;
+      return;
+    }
+    el.hidden = false;
+    if (p.status !== 'succeeded' || !p.plan) {
+      const words = NO_PLAN_WORDS[p.outcome ?? ''] ?? 'The planner found no plan.';
+      el.className = 'result bad';
+      el.innerHTML = '';
+      el.append(h('strong', 'No plan. '), h('span', words));
+      if (p.reason) el.append(h('p', `Planner: ${p.reason}`));
+      el.dataset.outcome = p.outcome ?? p.status;
+      return;
+    }
+    const plan = p.plan;
+    const st = { ...(p.stats ?? {}), ...(plan.stats ?? {}) };
+    const fwd = plan.maneuvers.filter((m) => m.direction === 'forward').length;
+    const rev = plan.maneuvers.length - fwd;
+    let length = 0;
+    for (const m of plan.maneuvers) length += m.samples[m.samples.length - 1].s;
+    // Wall time of the job as the daemon measured it; the plan's own figure as a fallback.
+    const ms = p.stats?.elapsed_ms ?? plan.stats?.planning_ms;
+    const used = plan.planner + (p.planner && p.planner !== plan.planner ? ` (via ${p.planner})` : '') + (st.iam_chosen !== undefined && p.planner === 'cascade' ? (st.iam_chosen ? ', selector chose IAM' : ', selector chose CL-RRT') : '');
+    el.className = 'result good';
+    el.dataset.outcome = 'solved';
+    el.innerHTML = '';
+    const dl = document.createElement('dl');
+    const rows: [string, string][] = [
+      ['planner used', used],
+      ['planning time', ms !== undefined ? `${Number(ms).toFixed(0)} ms` : '-'],
+      ['cost', st.cost !== undefined ? Number(st.cost).toFixed(1) : '-'],
+      ['maneuvers', `${plan.maneuvers.length} (${fwd} forward, ${rev} reverse)`],
+      ['path length', `${length.toFixed(1)} m`],
+    ];
+    if (this.yard.tree) rows.push(['search tree', `${this.yard.tree.length} edges`]);
+    for (const [k, v] of rows) dl.append(h('dt', k), h('dd', v));
+    dl.querySelectorAll('dd')[3].id = 'plan-maneuvers';
+    el.append(dl);
+  }
+
+  // ---- runs ------------------------------------------------------------------------------
+  async startRun(planId?: string) {
+    const id = planId ?? this.plan?.id;
+    if (!id) return;
+    const run = await this.api!.post<Run>('/api/v1/runs', { plan_id: id });
+    this.run = run;
+    this.runActive = true;
+    this.runTelemetry = 0;
+    this.plots.clear();
+    this.yard.clearTrail();
+    $('run-result').hidden = true;
+    $('estop-msg').textContent = '';
+    $('run-status').textContent = `run ${run.id} started`;
+    this.updateButtons();
+  }
+
+  async followRun(id: string) {
+    try {
+      const r = await this.api!.get<Run>(`/api/v1/runs/${id}`);
+      this.run = r;
+      if (!this.plan || this.plan.id !== r.plan_id) {
+        const p = await this.api!.get<PlanView>(`/api/v1/plans/${r.plan_id}`);
+        this.setPlan(p);
+      }
+      this.plots.clear();
+      this.yard.clearTrail();
+    } catch {
+      /* shown by the next refresh */
+    }
+  }
+
+  async refreshRun() {
+    if (!this.run) return;
+    const r = await this.api!.get<Run>(`/api/v1/runs/${this.run.id}`);
+    this.run = r;
+    this.runActive = r.status === 'active';
+    if (!this.runActive) this.renderRunResult();
+    this.updateButtons();
+  }
+
+  renderRunResult() {
+    const r = this.run!;
+    const el = $('run-result');
+    el.hidden = false;
+    el.className = `result ${r.status === 'parked' ? 'good' : 'bad'}`;
+    el.dataset.status = r.status;
+    el.innerHTML = '';
+    el.append(h('strong', `Run ${r.status.replace('_', ' ')}`), h('span', r.reason ? `: ${r.reason}` : ''));
+    if (r.metrics) el.append(metricsList(r.metrics));
+    $('run-status').textContent = `run ${r.id} ended: ${r.status}`;
+  }
+
+  async stopRun() {
+    if (!this.run) return;
+    await this.api!.post(`/api/v1/runs/${this.run.id}/stop`);
+    $('run-status').textContent = `run ${this.run.id}: stopping`;
+  }
+
+  /** Resume after a stop: plan again from where the truck stands, then drive that plan. */
+  async resume() {
+    const s = this.lastState?.state;
+    if (!s) throw new Error('no telemetry yet: the truck pose is unknown');
+    const view = await this.planNow({ beta: s.beta, delta: s.delta, x: s.x_trailer, y: s.y_trailer });
+    if (!view || view.status !== 'succeeded') throw new Error('no plan from the current pose (see the plan result)');
+    await this.startRun(view.id);
+  }
+
+  async emergencyStop() {
+    $('estop-msg').textContent = 'sending emergency stop...';
+    try {
+      const r = await this.api!.post<{ stopping: boolean; run_id: string | null }>('/api/v1/emergency-stop');
+      $('estop-msg').textContent = r.run_id ? `Emergency stop: run ${r.run_id} stopping` : 'Emergency stop sent (no active run)';
+    } catch (e) {
+      $('estop-msg').textContent = `Emergency stop FAILED: ${e instanceof ApiError ? e.describe() : String(e)}`;
+    }
+  }
+
+  updateButtons() {
+    const dis = (id: string, d: boolean) => (($(id) as HTMLButtonElement).disabled = d);
+    const solved = this.plan?.status === 'succeeded';
+    dis('plan-btn', this.planning || !this.scene);
+    dis('plan-cancel', !this.planning);
+    dis('run-start', !solved || this.runActive || this.planning);
+    dis('run-stop', !this.runActive);
+    const resumable = !this.runActive && !!this.run && ['stopped', 'emergency_stopped', 'failed', 'aborted'].includes(this.run.status);
+    dis('run-resume', !resumable || this.planning);
+  }
+
+  // ---- history ---------------------------------------------------------------------------
+  async refreshHistory() {
+    await this.guarded('history-error', async () => {
+      const r = await this.api!.get<{ runs: Run[] }>('/api/v1/runs?limit=100');
+      this.history = r.runs;
+      const body = ($('runs') as HTMLTableElement).tBodies[0];
+      body.innerHTML = '';
+      for (const run of r.runs) {
+        const tr = document.createElement('tr');
+        tr.dataset.run = run.id;
+        tr.dataset.status = run.status;
+        const m = run.metrics;
+        const f = (v: number | undefined, d = 3) => (v === undefined || v === null ? '-' : Number(v).toFixed(d));
+        const cells = [
+          run.started_at.replace(/^.*T/, '').replace(/\..*$/, ''),
+          // The 5.1 criteria judge a completed run; a stopped one only has its figures so far.
+          run.status.replace('_', ' ') + (m && ['parked', 'failed'].includes(run.status) ? (m.success ? ' ✓' : ' ✗') : ''),
+          f(m?.ef_lat_m),
+          f(m?.ef_beta_deg, 2),
+          f(m?.ef_delta_deg, 2),
+          f(m?.mo_lat_m),
+          f(m?.mae_lat_m),
+          f(m?.iae_lat),
+        ];
+        for (const c of cells) tr.append(h('td', c));
+        tr.cells[0].title = run.started_at;
+        const td = document.createElement('td');
+        const b = h('button', 'Replay') as HTMLButtonElement;
+        b.className = 'small replay-btn';
+        b.onclick = () => void this.guarded('history-error', () => this.startReplay(run));
+        td.append(b);
+        tr.append(td);
+        body.append(tr);
+      }
+      $('history-status').textContent = `${r.runs.length} runs`;
+    });
+  }
+
+  async startReplay(run: Run) {
+    $('replay-status').textContent = `loading ${run.id}...`;
+    const samples: Sample[] = [];
+    let from = 0;
+    for (;;) {
+      const page = await this.api!.get<{ samples: Sample[]; next_seq: number | null }>(`/api/v1/runs/${run.id}/telemetry?from_seq=${from}&limit=10000`);
+      samples.push(...page.samples);
+      if (page.next_seq === null) break;
+      from = page.next_seq;
+    }
+    const plan = await this.api!.get<PlanView>(`/api/v1/plans/${run.plan_id}`);
+    if (plan.scenario_id && plan.scenario_id !== this.sceneId) {
+      try {
+        await this.loadScene(plan.scenario_id);
+      } catch {
+        /* the scene may have been deleted: replay on the current map */
+      }
+    }
+    this.setPlan(plan);
+    $('replay').hidden = false;
+    this.replayPlots ??= new Plots($('replay-plots'), 200000);
+    this.replayPlots.set(samples);
+    this.replay = { run, samples, playing: false };
+    const pos = $('replay-pos') as HTMLInputElement;
+    const tEnd = samples.length ? samples[samples.length - 1].t : 0;
+    pos.max = String(tEnd);
+    pos.step = '0.05';
+    pos.value = '0';
+    this.yard.clearTrail();
+    this.showReplayAt(0);
+    $('replay-status').textContent = `${run.id}: ${run.status}, ${samples.length} samples, ${tEnd.toFixed(1)} s`;
+  }
+
+  showReplayAt(t: number) {
+    const r = this.replay;
+    if (!r || !r.samples.length) return;
+    // Binary search for the sample at t.
+    let lo = 0,
+      hi = r.samples.length - 1;
+    while (lo < hi) {
+      const mid = (lo + hi + 1) >> 1;
+      if (r.samples[mid].t <= t) lo = mid;
+      else hi = mid - 1;
+    }
+    const s = r.samples[lo];
+    this.yard.setLive(s, s.maneuver);
+    this.replayPlots?.mark(s.t);
+  }
+
+  playReplay() {
+    const r = this.replay;
+    if (!r) return;
+    r.playing = !r.playing;
+    $('replay-play').textContent = r.playing ? 'Pause' : 'Play';
+    const pos = $('replay-pos') as HTMLInputElement;
+    let last = performance.now();
+    const step = (now: number) => {
+      if (!r.playing || this.replay !== r) return;
+      const t = Math.min(parseFloat(pos.max), parseFloat(pos.value) + ((now - last) / 1000) * 4);
+      last = now;
+      pos.value = String(t);
+      this.showReplayAt(t);
+      if (t >= parseFloat(pos.max)) {
+        r.playing = false;
+        $('replay-play').textContent = 'Play';
+        return;
+      }
+      requestAnimationFrame(step);
+    };
+    if (r.playing) requestAnimationFrame(step);
+  }
+
+  // ---- wiring ----------------------------------------------------------------------------
+  wire() {
+    $('login-form').addEventListener('submit', (e) => {
+      e.preventDefault();
+      void this.signIn(($('token') as HTMLInputElement).value);
+    });
+    $('signout').onclick = () => this.signOut();
+    $('estop').onclick = () => void this.emergencyStop();
+    for (const b of document.querySelectorAll<HTMLButtonElement>('nav.tabs button'))
+      b.onclick = () => {
+        for (const x of document.querySelectorAll('nav.tabs button, .tab')) x.classList.remove('active');
+        b.classList.add('active');
+        $(`tab-${b.dataset.tab}`).classList.add('active');
+        if (b.dataset.tab === 'history') void this.refreshHistory();
+        window.dispatchEvent(new Event('resize'));
+      };
+    $('zoom-in').onclick = () => this.yard.zoom(1.25);
+    $('zoom-out').onclick = () => this.yard.zoom(0.8);
+    $('zoom-fit').onclick = () => this.yard.fit();
+    $('show-tree').onchange = (e) => {
+      this.yard.showTree = (e.target as HTMLInputElement).checked;
+      this.yard.invalidate();
+    };
+    $('show-swept').onchange = (e) => {
+      this.yard.showSwept = (e.target as HTMLInputElement).checked;
+      this.yard.invalidate();
+    };
+
+    $('scene-load').onclick = () => {
+      const id = ($('scene-list') as HTMLSelectElement).value;
+      if (id) void this.loadScene(id);
+    };
+    $('scene-refresh').onclick = () => void this.refreshScenes();
+    $('scene-new').onclick = () => {
+      this.setScene(newScene(), null);
+      this.setPlan(null);
+    };
+    $('scene-delete').onclick = () => void this.deleteScene();
+    $('scene-save').onclick = () => void this.saveScene(false);
+    $('scene-save-as').onclick = () => void this.saveScene(true);
+    $('scene-name').oninput = () => this.scene && this.markDirty();
+    $('slot').onchange = () => {
+      if (!this.scene) return;
+      this.scene.target_slot = ($('slot') as HTMLSelectElement).value;
+      this.yard.invalidate();
+      this.markDirty();
+    };
+    for (const id of ['start-x', 'start-y', 'start-heading', 'start-hitch']) $(id).oninput = () => this.applyStartFields();
+    for (const id of ['sel-type', 'sel-x', 'sel-y', 'sel-yaw', 'sel-length', 'sel-width'])
+      $(id).oninput = () => this.applySelectionFields();
+    $('obs-add').onclick = () => this.addObstacle(false);
+    $('obs-add-moving').onclick = () => this.addObstacle(true);
+    $('obs-delete').onclick = () => this.deleteSelected();
+    window.addEventListener('keydown', (e) => {
+      if (!this.operator || (e.target as HTMLElement).tagName === 'INPUT') return;
+      if (e.key === 'Delete' || e.key === 'Backspace') this.deleteSelected();
+    });
+    this.yard.onEdit = () => this.markDirty();
+    this.yard.onSelect = (s) => this.fillSelection(s);
+    this.yard.onSlotClick = (id) => {
+      if (!this.scene || !this.operator) return;
+      this.scene.target_slot = id;
+      this.yard.invalidate();
+      this.markDirty();
+    };
+
+    $('plan-btn').onclick = () => void this.guarded('plan-error', async () => void (await this.planNow()));
+    $('plan-cancel').onclick = () => void this.cancelPlan();
+    $('run-start').onclick = () => void this.guarded('run-error', () => this.startRun());
+    $('run-stop').onclick = () => void this.guarded('run-error', () => this.stopRun());
+    $('run-resume').onclick = () => void this.guarded('run-error', () => this.resume());
+    $('history-refresh').onclick = () => void this.refreshHistory();
+    $('replay-play').onclick = () => this.playReplay();
+    $('replay-pos').oninput = () => this.showReplayAt(parseFloat(($('replay-pos') as HTMLInputElement).value));
+  }
+}
+
+function h(tag: string, text: string) {
+  const e = document.createElement(tag);
+  e.textContent = text;
+  return e;
+}
+function polyCenter(p: { x: number; y: number }[]) {
+  return { x: p.reduce((a, q) => a + q.x, 0) / p.length, y: p.reduce((a, q) => a + q.y, 0) / p.length };
+}
+function metricsList(m: Record<string, any>) {
+  const dl = document.createElement('dl');
+  const rows: [string, string][] = [
+    ['ef_lat', `${Number(m.ef_lat_m).toFixed(3)} m`],
+    ['ef_β', `${Number(m.ef_beta_deg).toFixed(2)}°`],
+    ['ef_δ', `${Number(m.ef_delta_deg).toFixed(2)}°`],
+    ['MO_lat', `${Number(m.mo_lat_m).toFixed(3)} m`],
+    ['MAE_lat', `${Number(m.mae_lat_m).toFixed(3)} m`],
+    ['IAE_lat', `${Number(m.iae_lat).toFixed(3)} m s`],
+    ['criteria of 5.1', m.success ? 'met' : 'not met'],
+  ];
+  for (const [k, v] of rows) dl.append(h('dt', k), h('dd', v));
+  return dl;
+}
+const sleep = (ms: number) => new Promise((r) => setTimeout(r, ms));
+
+const app = new App();
+
+// For the end-to-end tests and the responsiveness benchmark: state to assert on, and hooks that
+// a test cannot reach through the UI (a synthetic search tree; dropping the socket).
+(window as any).__hmi = {
+  app,
+  get state() {
+    return {
+      role: app.role,
+      sceneId: app.sceneId,
+      sceneDirty: app.sceneDirty,
+      obstacles: (app.scene?.static_obstacles?.length ?? 0) + (app.scene?.dynamic_obstacles?.length ?? 0),
+      initial: app.scene?.initial ?? null,
+      targetSlot: app.scene?.target_slot ?? null,
+      planId: app.plan?.id ?? null,
+      planStatus: app.plan?.status ?? null,
+      planOutcome: app.plan?.outcome ?? null,
+      maneuversDrawn: app.yard.plan?.maneuvers.length ?? 0,
+      treeEdgesDrawn: app.yard.tree?.length ?? 0,
+      runId: app.run?.id ?? null,
+      runStatus: app.run?.status ?? null,
+      runActive: app.runActive,
+      telemetryCount: app.telemetryCount,
+      runTelemetry: app.runTelemetry,
+      plotted: app.plots.count,
+      lastState: app.lastState,
+      link: app.link.kind,
+      historyIds: app.history.map((r) => r.id),
+      replaySamples: app.replay?.samples.length ?? 0,
+      fps: app.yard.fps,
+      frames: app.yard.frames,
+      lastDrawMs: app.yard.lastDrawMs,
+    };
+  },
+  test: {
+    setTree: (edges: TreeEdge[]) => app.yard.setTree(edges),
+    benchmark: (on: boolean) => (app.yard.benchmark = on),
+    dropSocket: () => app.telemetry?.dropForTest(),
+    view: () => app.yard.viewState(),
+    toScreen: (x: number, y: number) => app.yard.toScreen({ x, y }),
+  },
+};
