@@ -143,11 +143,6 @@ class TrackingSax {
 
 }  // namespace
 
-InputError::InputError(std::string pointer, std::string reason)
-    : std::runtime_error((pointer.empty() ? std::string("/") : pointer) + ": " + reason),
-      pointer_(std::move(pointer)),
-      reason_(std::move(reason)) {}
-
 std::string pointer_join(const std::string& base, const std::string& token) {
   std::string out = base + "/";
   for (const char c : token) {

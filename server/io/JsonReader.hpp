@@ -10,20 +10,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/ValidationError.hpp"
+
 namespace dockpilot::io {
 
-/// Invalid input: `pointer` is the RFC 6901 JSON pointer of the offending field ("" = the whole
-/// document) and `reason` says why. what() is "<pointer>: <reason>" (pointer "/" for the root).
-class InputError : public std::runtime_error {
- public:
-  InputError(std::string pointer, std::string reason);
-  const std::string& pointer() const { return pointer_; }
-  const std::string& reason() const { return reason_; }
-
- private:
-  std::string pointer_;
-  std::string reason_;
-};
+/// Invalid input: the project's one edge error type (io/ValidationError.hpp), pointer + reason.
+using InputError = ::dockpilot::ValidationError;
 
 /// Appends one reference token to a JSON pointer, escaping '~' and '/' (RFC 6901).
 std::string pointer_join(const std::string& base, const std::string& token);

@@ -35,7 +35,7 @@ TEST(JsonReader, SyntaxErrorsNameTheFieldBeingRead) {
 
   e = parse_error_of(R"({"a": 1,)");
   EXPECT_NE(e.reason().find("invalid JSON"), std::string::npos);
-  EXPECT_EQ(std::string(parse_error_of("").what()).rfind("/: invalid JSON", 0), 0u);
+  EXPECT_EQ(std::string(parse_error_of("").what()).rfind("(document): invalid JSON", 0), 0u);
 }
 
 TEST(JsonReader, ParsesLikeTheDomParser) {
