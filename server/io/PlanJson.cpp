@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/ValidationError.hpp"
+
 namespace dockpilot::io {
 
 using nlohmann::json;
@@ -11,7 +13,7 @@ using nlohmann::json;
 namespace {
 
 [[noreturn]] void fail(const std::string& pointer, const std::string& why) {
-  throw std::invalid_argument(pointer + ": " + why);
+  throw ValidationError(pointer, why);
 }
 
 const json& member(const json& j, const std::string& pointer, const char* key) {
@@ -29,55 +31,7 @@ double number(const json& j, const std::string& pointer, const char* key) {
   return d;
 }
 
-double positive(const json& j, const std::string& pointer, const char* key) {
-  const double d = number(j, pointer, key);
-  if (!(d > 0.0)) fail(pointer + "/" + key, "must be > 0");
-  return d;
-}
-
-json footprint_to_json(const Footprint& f) {
-  return {{"length", f.length}, {"width", f.width}, {"rear_overhang", f.rear_overhang}};
-}
-
-Footprint footprint_from_json(const json& j, const std::string& pointer) {
-  Footprint f;
-  f.length = positive(j, pointer, "length");
-  f.width = positive(j, pointer, "width");
-  f.rear_overhang = number(j, pointer, "rear_overhang");
-  if (f.rear_overhang < 0.0 || f.rear_overhang >= f.length)
-    fail(pointer + "/rear_overhang", "must be >= 0 and < length");
-  return f;
-}
-
 }  // namespace
-
-json vehicle_to_json(const VehicleParams& v) {
-  return {{"L1", v.L1},
-          {"L2", v.L2},
-          {"H", v.H},
-          {"alpha_max", v.alpha_max},
-          {"alpha_rate_max", v.alpha_rate_max},
-          {"gamma_max", v.gamma_max},
-          {"truck", footprint_to_json(v.truck)},
-          {"trailer", footprint_to_json(v.trailer)}};
-}
-
-VehicleParams vehicle_from_json(const json& j, const std::string& pointer) {
-  if (!j.is_object()) fail(pointer, "must be an object");
-  VehicleParams v;
-  v.L1 = positive(j, pointer, "L1");
-  v.L2 = positive(j, pointer, "L2");
-  v.H = number(j, pointer, "H");
-  if (std::abs(v.H) >= v.L1) fail(pointer + "/H", "must satisfy |H| < L1");
-  v.alpha_max = positive(j, pointer, "alpha_max");
-  if (v.alpha_max >= 1.5) fail(pointer + "/alpha_max", "must be < 1.5 rad");
-  v.alpha_rate_max = positive(j, pointer, "alpha_rate_max");
-  v.gamma_max = positive(j, pointer, "gamma_max");
-  if (v.gamma_max >= 1.5707963267948966) fail(pointer + "/gamma_max", "must be < pi/2");
-  v.truck = footprint_from_json(member(j, pointer, "truck"), pointer + "/truck");
-  v.trailer = footprint_from_json(member(j, pointer, "trailer"), pointer + "/trailer");
-  return v;
-}
 
 PlanStatus plan_status_from_string(const std::string& s, const std::string& pointer) {
   for (PlanStatus st :
@@ -163,7 +117,7 @@ Plan plan_from_json(const json& j) {
   const json& chosen = member(st, "/stats", "iam_chosen");
   if (!chosen.is_boolean()) fail("/stats/iam_chosen", "must be a boolean");
   p.stats.iam_chosen = chosen.get<bool>();
-  p.vehicle = vehicle_from_json(member(j, "", "vehicle"));
+  p.vehicle = vehicle_from_json(member(j, "", "vehicle"), "/vehicle");
   const json& ms = member(j, "", "maneuvers");
   if (!ms.is_array()) fail("/maneuvers", "must be an array");
   for (std::size_t i = 0; i < ms.size(); ++i) {

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/VehicleJson.hpp"
 #include "model/VehicleParams.hpp"
 #include "plan/Plan.hpp"
 
@@ -14,18 +15,14 @@ namespace dockpilot::io {
 /// m/s; world frame ENU, yaw CCW from +x.
 nlohmann::json plan_to_json(const Plan& plan);
 
-/// Decodes a plan. Throws std::invalid_argument naming the JSON pointer and the reason
+/// Decodes a plan. Throws ValidationError naming the JSON pointer and the reason
 /// (e.g. "/maneuvers/1/direction: must be \"forward\" or \"reverse\"").
 Plan plan_from_json(const nlohmann::json& j);
 
 /// One sample in the plan's sample format (also used for driven samples).
 nlohmann::json sample_to_json(const PlanSample& s);
 
-nlohmann::json vehicle_to_json(const VehicleParams& v);
-/// Throws std::invalid_argument naming the pointer (prefix + field) and the reason.
-VehicleParams vehicle_from_json(const nlohmann::json& j, const std::string& pointer = "/vehicle");
-
-/// Parses a status name written by plan_to_json; throws std::invalid_argument on an unknown one.
+/// Parses a status name written by plan_to_json; throws ValidationError on an unknown one.
 PlanStatus plan_status_from_string(const std::string& s, const std::string& pointer = "/status");
 
 }  // namespace dockpilot::io

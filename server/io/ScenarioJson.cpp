@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/Pgm.hpp"
+#include "io/VehicleJson.hpp"
 #include "scene/SceneGeometry.hpp"
 
 namespace dockpilot {
@@ -275,27 +276,6 @@ OccupancyGrid read_map_image(Obj& o, const ScenarioReadOptions& opt) {
   return g;
 }
 
-void read_vehicle(const json& v, const std::string& ptr, VehicleParams& p) {
-  Obj o(v, ptr);
-  p.L1 = o.positive_or("L1", p.L1);
-  p.L2 = o.positive_or("L2", p.L2);
-  p.H = o.number_or("H", p.H);
-  p.alpha_max = o.positive_or("alpha_max", p.alpha_max);
-  p.alpha_rate_max = o.positive_or("alpha_rate_max", p.alpha_rate_max);
-  p.gamma_max = o.positive_or("gamma_max", p.gamma_max);
-  for (const char* body : {"truck", "trailer"}) {
-    if (const json* b = o.find(body)) {
-      Footprint& f = std::string(body) == "truck" ? p.truck : p.trailer;
-      Obj fo(*b, o.at(body));
-      f.length = fo.positive_or("length", f.length);
-      f.width = fo.positive_or("width", f.width);
-      f.rear_overhang = fo.non_negative_or("rear_overhang", f.rear_overhang);
-      fo.finish();
-    }
-  }
-  o.finish();
-}
-
 void read_safety(const json& v, const std::string& ptr, SafetyZones& z) {
   Obj o(v, ptr);
   z.pedestrian = o.non_negative_or("pedestrian", z.pedestrian);
@@ -391,27 +371,7 @@ void validate_scenario(const Scenario& s) {
   if (!(w.x_max > w.x_min)) fail("/workspace/x_max", "must be > x_min");
   if (!(w.y_max > w.y_min)) fail("/workspace/y_max", "must be > y_min");
 
-  const VehicleParams& v = s.vehicle;
-  if (!(v.L1 > 0.0) || !std::isfinite(v.L1)) fail("/vehicle/L1", "must be > 0");
-  if (!(v.L2 > 0.0) || !std::isfinite(v.L2)) fail("/vehicle/L2", "must be > 0");
-  if (!std::isfinite(v.H) || !(std::abs(v.H) < v.L1)) fail("/vehicle/H", "must satisfy |H| < L1");
-  if (!(v.alpha_max > 0.0 && v.alpha_max < std::numbers::pi / 2)) {
-    fail("/vehicle/alpha_max", "must be in (0, pi/2)");
-  }
-  if (!(v.alpha_rate_max > 0.0) || !std::isfinite(v.alpha_rate_max)) {
-    fail("/vehicle/alpha_rate_max", "must be > 0");
-  }
-  if (!(v.gamma_max > 0.0 && v.gamma_max < std::numbers::pi)) {
-    fail("/vehicle/gamma_max", "must be in (0, pi)");
-  }
-  for (const auto& [name, f] : {std::pair{"truck", v.truck}, std::pair{"trailer", v.trailer}}) {
-    const std::string p = std::string("/vehicle/") + name;
-    if (!(f.length > 0.0) || !std::isfinite(f.length)) fail(p + "/length", "must be > 0");
-    if (!(f.width > 0.0) || !std::isfinite(f.width)) fail(p + "/width", "must be > 0");
-    if (!(f.rear_overhang >= 0.0 && f.rear_overhang < f.length)) {
-      fail(p + "/rear_overhang", "must be in [0, length)");
-    }
-  }
+  io::check_vehicle(s.vehicle);
 
   const SafetyZones& z = s.safety;
   for (const auto& [name, m] : {std::pair{"pedestrian", z.pedestrian},
@@ -510,9 +470,9 @@ void validate_scenario(const Scenario& s) {
   }
   if (!inside(w, {P.x, P.y})) fail("/initial", "trailer axle lies outside the workspace");
   const double gamma = hitch_angle(P.beta, P.delta);
-  if (std::abs(gamma) > v.gamma_max) {
+  if (std::abs(gamma) > s.vehicle.gamma_max) {
     fail("/initial/beta", "hitch angle beta - delta = " + fmt(gamma) +
-                              " rad exceeds the vehicle's gamma_max " + fmt(v.gamma_max));
+                              " rad exceeds the vehicle's gamma_max " + fmt(s.vehicle.gamma_max));
   }
 }
 
@@ -533,7 +493,8 @@ Scenario scenario_from_json(const json& doc, const ScenarioReadOptions& opt) {
     s.workspace = {w.number("x_min"), w.number("y_min"), w.number("x_max"), w.number("y_max")};
     w.finish();
   }
-  if (const json* v = root.find("vehicle")) read_vehicle(*v, "/vehicle", s.vehicle);
+  if (const json* v = root.find("vehicle"))
+    s.vehicle = io::vehicle_from_json(*v, "/vehicle", io::MissingFields::UseDefaults, s.vehicle);
   if (const json* z = root.find("safety_zones")) read_safety(*z, "/safety_zones", s.safety);
   if (const json* g = root.find("occupancy")) {
     Obj o(*g, "/occupancy");
@@ -628,10 +589,6 @@ void shape_json(const Shape& shape, json& o) {
   }
 }
 
-json footprint_json(const Footprint& f) {
-  return {{"length", f.length}, {"width", f.width}, {"rear_overhang", f.rear_overhang}};
-}
-
 void write_stable(const json& j, int indent, std::string& out) {
   const std::string pad(static_cast<std::size_t>(indent) + 2, ' ');
   const std::string close(static_cast<std::size_t>(indent), ' ');
@@ -679,15 +636,7 @@ json scenario_to_json(const Scenario& s) {
                     {"y_min", s.workspace.y_min},
                     {"x_max", s.workspace.x_max},
                     {"y_max", s.workspace.y_max}};
-  const VehicleParams& v = s.vehicle;
-  j["vehicle"] = {{"L1", v.L1},
-                  {"L2", v.L2},
-                  {"H", v.H},
-                  {"alpha_max", v.alpha_max},
-                  {"alpha_rate_max", v.alpha_rate_max},
-                  {"gamma_max", v.gamma_max},
-                  {"truck", footprint_json(v.truck)},
-                  {"trailer", footprint_json(v.trailer)}};
+  j["vehicle"] = io::vehicle_to_json(s.vehicle);
   const SafetyZones& z = s.safety;
   j["safety_zones"] = {{"pedestrian", z.pedestrian},
                        {"bicycle", z.bicycle},

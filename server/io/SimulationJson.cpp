@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "control/PathFollowingMetrics.hpp"
+#include "io/VehicleJson.hpp"
 
 namespace dockpilot::io {
 
@@ -27,46 +28,6 @@ std::string fmt(double v) {
 
 const NumberRange kCoord = NumberRange::any(kMaxCoord, "m");
 const NumberRange kAngle = NumberRange::any(kMaxAngle, "rad");
-
-// ------------------------------------------------------------------------------------------
-// Vehicle
-
-Footprint parse_footprint(ObjectReader r, const Footprint& d) {
-  Footprint f;
-  f.length = r.number_or("length", d.length, NumberRange::positive(100.0, "m"));
-  f.width = r.number_or("width", d.width, NumberRange::positive(20.0, "m"));
-  f.rear_overhang =
-      r.number_or("rear_overhang", d.rear_overhang, NumberRange::non_negative(100.0, "m"));
-  if (!(f.rear_overhang < f.length)) {
-    throw InputError(r.pointer("rear_overhang"),
-                     "must be less than length (" + fmt(f.length) + " m)");
-  }
-  r.finish();
-  return f;
-}
-
-VehicleParams parse_vehicle(const json* j) {
-  VehicleParams v;
-  if (j == nullptr) return v;
-  ObjectReader r(*j, "/vehicle");
-  v.L1 = r.number_or("L1", v.L1, NumberRange::positive(100.0, "m"));
-  v.L2 = r.number_or("L2", v.L2, NumberRange::positive(50.0, "m"));
-  v.H = r.number_or("H", v.H, NumberRange::any(50.0, "m"));
-  if (!(std::abs(v.H) < v.L1)) {
-    throw InputError(r.pointer("H"), "|H| must be less than L1 (" + fmt(v.L1) + " m)");
-  }
-  v.alpha_max = r.number_or("alpha_max", v.alpha_max, {0.0, kPi / 2, true, true, "rad"});
-  v.alpha_rate_max =
-      r.number_or("alpha_rate_max", v.alpha_rate_max, NumberRange::positive(10.0, "rad/s"));
-  v.gamma_max = r.number_or("gamma_max", v.gamma_max, {0.0, kPi / 2, true, false, "rad"});
-  if (const json* t = r.optional("truck"))
-    v.truck = parse_footprint({*t, r.pointer("truck")}, v.truck);
-  if (const json* t = r.optional("trailer")) {
-    v.trailer = parse_footprint({*t, r.pointer("trailer")}, v.trailer);
-  }
-  r.finish();
-  return v;
-}
 
 // ------------------------------------------------------------------------------------------
 // Path
@@ -517,7 +478,8 @@ SimulationInput parse_simulation_input(const json& doc) {
   if (const json* d = r.optional("description"); d != nullptr && !d->is_string()) {
     throw InputError(r.pointer("description"), "must be a string");
   }
-  in.vehicle = parse_vehicle(r.optional("vehicle"));
+  if (const json* v = r.optional("vehicle"))
+    in.vehicle = vehicle_from_json(*v, "/vehicle", MissingFields::UseDefaults);
   in.direction = r.choice("direction", {"forward", "reverse"}) == "forward" ? Direction::Forward
                                                                             : Direction::Reverse;
   in.path = parse_path(r.required("path"), in.path_type);
@@ -557,10 +519,6 @@ namespace {
 
 json pose_json(double x, double y, double heading) {
   return {{"x", x}, {"y", y}, {"heading", heading}};
-}
-
-json footprint_json(const Footprint& f) {
-  return {{"length", f.length}, {"width", f.width}, {"rear_overhang", f.rear_overhang}};
 }
 
 }  // namespace
@@ -612,15 +570,7 @@ json simulation_output_json(const SimulationInput& in, const SimulationResult& r
                     {"seed", in.plant.seed},
                     {"understeer_gradient_s2_m", in.plant.understeer_gradient},
                     {"wheel_slip", in.plant.wheel_slip}}}};
-  const VehicleParams& v = in.vehicle;
-  out["vehicle"] = {{"L1", v.L1},
-                    {"L2", v.L2},
-                    {"H", v.H},
-                    {"alpha_max", v.alpha_max},
-                    {"alpha_rate_max", v.alpha_rate_max},
-                    {"gamma_max", v.gamma_max},
-                    {"truck", footprint_json(v.truck)},
-                    {"trailer", footprint_json(v.trailer)}};
+  out["vehicle"] = vehicle_to_json(in.vehicle);
   out["metrics"] = {{"duration_s", m.duration},
                     {"iae_lat", m.iae_lat},
                     {"mae_lat_m", m.mae_lat},
@@ -637,7 +587,7 @@ json simulation_output_json(const SimulationInput& in, const SimulationResult& r
                     {"max_abs_steering_rate_rad_s", m.max_abs_steering_rate}};
 
   const TruckAxleState& f = r.final_state;
-  const TrailerAxleState ft = to_trailer_axle(f, v);
+  const TrailerAxleState ft = to_trailer_axle(f, in.vehicle);
   out["final"] = {{"truck", pose_json(f.x, f.y, f.beta)},
                   {"trailer", pose_json(ft.x, ft.y, ft.delta)},
                   {"gamma", hitch_angle(f.beta, f.delta)}};
@@ -663,7 +613,7 @@ json simulation_output_json(const SimulationInput& in, const SimulationResult& r
   json elat = json::array(), s = json::array(), gref = json::array(), q = json::array();
   json ld = json::array();
   for (const auto& p : r.trajectory) {
-    const TrailerAxleState tr = to_trailer_axle(p.state, v);
+    const TrailerAxleState tr = to_trailer_axle(p.state, in.vehicle);
     t.push_back(p.t);
     tx.push_back(p.state.x);
     ty.push_back(p.state.y);

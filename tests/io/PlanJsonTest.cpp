@@ -56,7 +56,7 @@ TEST(PlanJson, BadInputNamesTheField) {
   try {
     plan_from_json(j);
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const ValidationError& e) {
     EXPECT_EQ(std::string(e.what()), "/maneuvers/0/direction: must be \"forward\" or \"reverse\"");
   }
   j = plan_to_json(sample_plan());
@@ -65,15 +65,16 @@ TEST(PlanJson, BadInputNamesTheField) {
       {
         try {
           plan_from_json(j);
-        } catch (const std::invalid_argument& e) {
-          EXPECT_EQ(std::string(e.what()), "/vehicle/L1: must be > 0");
+        } catch (const ValidationError& e) {
+          EXPECT_EQ(e.pointer(), "/vehicle/L1");
+          EXPECT_EQ(e.reason().rfind("must be > 0", 0), 0u);
           throw;
         }
       },
-      std::invalid_argument);
+      ValidationError);
   j = plan_to_json(sample_plan());
   j["maneuvers"][0]["samples"][1].erase("v");
-  EXPECT_THROW(plan_from_json(j), std::invalid_argument);
+  EXPECT_THROW(plan_from_json(j), ValidationError);
 }
 
 TEST(PlanJson, SchemaFileNamesEveryRequiredField) {

@@ -62,7 +62,7 @@ TEST(Config, MissingOrInvalidSettingsAreNamed) {
 
   auto no_l2 = j;
   no_l2["vehicle"].erase("L2");
-  EXPECT_NE(error_of(d.path, no_l2).find("/vehicle/L2: is required"), std::string::npos);
+  EXPECT_NE(error_of(d.path, no_l2).find("/vehicle/L2: required field is missing"), std::string::npos);
 
   auto bad_can = j;
   bad_can["can"]["transport"] = "carrier-pigeon";
