@@ -159,6 +159,10 @@ struct ClRrtResult {
   bool solved() const { return status == ClRrtStatus::Solved; }
 };
 
+class ClRrtSearch;
+/// The alive branches of a tree, for pictures (Fig. 4.7, 4.10).
+std::vector<ClRrtTreeEdge> tree_edges(const ClRrtSearch& search);
+
 /// Closed-loop RRT of section 4.3 for the truck-semitrailer: the tree grows from the parking
 /// slot towards the truck's configuration by closed-loop simulations of the model (3.1) under
 /// the forward or reverse controller, so that the final pose error in the slot is zero and the

@@ -1,0 +1,258 @@
+#include "planning/OnlineClRrt.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "PlanningTestScenes.hpp"
+#include "collision/TwoLevelCollisionChecker.hpp"
+#include "scene/SceneGeometry.hpp"
+
+namespace dockpilot {
+namespace {
+
+using testing_scenes::aligned;
+using testing_scenes::dock_scene;
+
+struct Online {
+  Scenario scene;
+  TwoLevelCollisionChecker checker;
+  OnlineClRrt planner;
+  explicit Online(const OnlineClRrtParams& p = {}, std::uint64_t seed = 3)
+      : scene(dock_scene()),
+        checker(scene),
+        planner(scene.vehicle, p, make_clrrt_problem(scene), checker, scene.safety, seed) {}
+
+  OnlineTruckState at_start() const {
+    OnlineTruckState t;
+    t.state = to_truck_axle(scene.initial, scene.vehicle);
+    return t;
+  }
+  // Updates at standstill until the first trajectory exists.
+  void initialise() {
+    for (int i = 0; i < 20 && !planner.current(); ++i) planner.update(0.1 * i, at_start(), {});
+    ASSERT_TRUE(planner.current().has_value());
+  }
+};
+
+DynamicObstacle car(const std::string& id, const Pose2& p, double vx, double vy, double t0,
+                    double t1) {
+  DynamicObstacle o;
+  o.id = id;
+  o.type = ObstacleType::Car;
+  o.shape = OrientedBox{{0.0, 0.0, 0.0}, 4.5, 1.9};
+  o.pose = p;
+  for (double t = t0; t <= t1 + 1e-9; t += 0.5)
+    o.prediction.push_back({t, {p.x + vx * (t - t0), p.y + vy * (t - t0), p.yaw}});
+  return o;
+}
+
+// A car crossing the current trajectory at its pose `ahead` metres of travel in front of the
+// truck (on the first maneuver), when the truck would nominally get there.
+struct Crossing {
+  OnlineTruckState truck;
+  DynamicObstacle obstacle;
+  double pass_time = 0.0;
+  double tau = 0.0;  // nominal time of the truck to the crossing point
+};
+Crossing crossing(const Plan& plan, int from, double ahead, double speed, double now) {
+  const auto& s = plan.maneuvers.front().samples;
+  const PlanSample& a = s[static_cast<std::size_t>(from)];
+  std::size_t j = static_cast<std::size_t>(from);
+  while (j + 1 < s.size() && s[j].s - a.s < ahead) ++j;
+  const PlanSample& b = s[j];
+  const double heading = std::atan2(b.y_truck - s[j - 1].y_truck, b.x_truck - s[j - 1].x_truck);
+  const double cross = heading + std::numbers::pi / 2;  // perpendicular to the truck's travel
+  const double dt = b.t - a.t;  // the nominal passing time of the speed profile
+  Crossing c;
+  c.truck.state = a.truck_state();
+  c.truck.speed = plan.maneuvers.front().direction == Direction::Forward ? speed : -speed;
+  c.truck.maneuver = 0;
+  c.pass_time = now + dt;
+  c.tau = dt;
+  const double v_obj = 5.0;
+  // At pass_time the car is on the truck's path; it started 40 m to the side.
+  const Pose2 p0{b.x_truck - 40.0 * std::cos(cross), b.y_truck - 40.0 * std::sin(cross), cross};
+  c.obstacle = car("car", p0, v_obj * std::cos(cross), v_obj * std::sin(cross), c.pass_time - 8.0,
+                   c.pass_time + 12.0);
+  return c;
+}
+
+TEST(OnlineClRrt, InitialisesThenContinuesWithoutObjects) {
+  Online o;
+  OnlineVerdict v;
+  int calls = 0;
+  for (; calls < 20; ++calls) {
+    v = o.planner.update(0.1 * calls, o.at_start(), {});
+    if (v.action == OnlineAction::Switched) break;
+    EXPECT_EQ(v.action, OnlineAction::SmoothStop);
+    EXPECT_EQ(v.reason, OnlineReason::NoTrajectory);
+  }
+  ASSERT_EQ(v.action, OnlineAction::Switched);
+  ASSERT_TRUE(v.trajectory.has_value());
+  const Plan& p = *v.trajectory;
+  ASSERT_TRUE(p.solved());
+  // Ends in the slot, starts at the truck within the reverse goal tolerance, has a profile.
+  const PlanSample& last = p.maneuvers.back().samples.back();
+  EXPECT_NEAR(last.x_trailer, 45.0, 1e-6);
+  EXPECT_NEAR(last.y_trailer, 6.0, 1e-6);
+  const PlanSample& first = p.maneuvers.front().samples.front();
+  EXPECT_LT(std::hypot(first.x_trailer - o.scene.initial.x, first.y_trailer - o.scene.initial.y),
+            0.61 + 8.0);
+  EXPECT_GT(p.maneuvers.back().samples.back().t, 0.0);
+  const OnlineVerdict next = o.planner.update(0.1 * (calls + 1), o.at_start(), {});
+  EXPECT_EQ(next.action, OnlineAction::Continue);
+  EXPECT_EQ(next.reason, OnlineReason::None);
+}
+
+TEST(OnlineClRrt, EffectiveZoneRemovesNodesAndTheirSubtrees) {
+  Online o;
+  o.initialise();
+  const int before = o.planner.update(5.0, o.at_start(), {}).stats.alive_nodes;
+  ASSERT_GT(before, 20);
+  // A standing car in the middle of the yard (no prediction: extra zone).
+  DynamicObstacle c = car("parked", {45.0, 30.0, 0.0}, 0.0, 0.0, 0.0, 0.0);
+  c.prediction.clear();
+  const OnlineVerdict v = o.planner.update(5.1, o.at_start(), {c});
+  EXPECT_GT(v.stats.removed_by_objects, 0);
+  EXPECT_FALSE(o.planner.last_removed().empty());
+  // No branch of the remaining tree passes through the car's zone (shape + zone + extra).
+  const double zone = o.scene.safety.car + o.scene.safety.unpredicted_extra;
+  for (const ClRrtTreeEdge& e : o.planner.tree())
+    for (const Point2& p : e.truck)
+      EXPECT_FALSE(std::abs(p.x - 45.0) < 2.25 + zone && std::abs(p.y - 30.0) < 0.95 + zone)
+          << p.x << " " << p.y;
+}
+
+TEST(OnlineClRrt, TreeSamplingKeepsTheTreeBounded) {
+  OnlineClRrtParams p;
+  p.max_nodes = 150;
+  p.keep_nodes = 80;
+  p.iterations_per_update = 60;
+  Online o(p);
+  o.initialise();
+  for (int i = 0; i < 40; ++i) {
+    const OnlineVerdict v = o.planner.update(1.0 + 0.1 * i, o.at_start(), {});
+    // Sampling runs before the frame's growth: at most max_nodes plus one frame of nodes.
+    EXPECT_LE(v.stats.alive_nodes, p.max_nodes + 2 * p.iterations_per_update + 2);
+  }
+}
+
+TEST(OnlineClRrt, SmoothStopBeforeAPredictedCrossing) {
+  Online o;
+  o.initialise();
+  const Plan plan = *o.planner.current();
+  ASSERT_GT(plan.maneuvers.front().length(), 20.0);
+  const Crossing c = crossing(plan, 5, 12.0, 2.0, 10.0);
+  const OnlineVerdict v = o.planner.update(10.0, c.truck, {c.obstacle});
+  EXPECT_EQ(v.action, OnlineAction::SmoothStop);
+  EXPECT_EQ(v.reason, OnlineReason::PredictedCollision);
+  EXPECT_EQ(v.conflict_object, "car");
+  // The bodies reach into the car's zone before the axle reaches the crossing point.
+  EXPECT_LT(v.conflict_distance, 12.5);
+  EXPECT_GT(v.conflict_distance, 4.0);
+  EXPECT_NEAR(v.stop_distance, 2.0 * 2.0 / (2.0 * o.planner.params().comfort_decel), 1e-9);
+  EXPECT_LE(v.stop_distance, v.conflict_distance - o.planner.params().stop_margin);
+  // The same car an hour later is no concern: the trajectory is followed.
+  Online o2;
+  o2.initialise();
+  const Crossing late = crossing(*o2.planner.current(), 5, 12.0, 2.0, 3600.0);
+  const OnlineVerdict v2 = o2.planner.update(10.0, c.truck, {late.obstacle});
+  EXPECT_EQ(v2.action, OnlineAction::Continue);
+}
+
+TEST(OnlineClRrt, EmergencyStopWhenTheCollisionIsTooCloseForASmoothStop) {
+  Online o;
+  o.initialise();
+  const Crossing c = crossing(*o.planner.current(), 5, 4.0, 2.78, 10.0);
+  const OnlineVerdict v = o.planner.update(10.0, c.truck, {c.obstacle});
+  EXPECT_EQ(v.action, OnlineAction::EmergencyStop);
+  EXPECT_EQ(v.reason, OnlineReason::NoFeasibleTrajectory);
+  EXPECT_DOUBLE_EQ(v.decel, o.planner.params().emergency_decel);
+}
+
+TEST(OnlineClRrt, ResumesWhenTheWayClears) {
+  Online o;
+  o.initialise();
+  const Crossing c = crossing(*o.planner.current(), 5, 12.0, 1.0, 10.0);
+  ASSERT_NE(o.planner.update(10.0, c.truck, {c.obstacle}).action, OnlineAction::Continue);
+  OnlineTruckState standing = c.truck;
+  standing.speed = 0.0;
+  // The truck keeps standing while the car could still meet it at the crossing; it resumes
+  // only when, even arriving at its earliest, it finds the car gone.
+  bool resumed = false;
+  for (double t = 10.5; t < c.pass_time + 14.0 && !resumed; t += 0.5) {
+    const OnlineVerdict v = o.planner.update(t, standing, {c.obstacle});
+    if (v.action == OnlineAction::Continue) {
+      EXPECT_EQ(v.reason, OnlineReason::Resumed);
+      EXPECT_GT(t + 0.9 * c.tau - 0.5, c.pass_time + 1.0);
+      resumed = true;
+    } else if (v.action == OnlineAction::Switched) {
+      // A detour is allowed only if it is feasible.
+      ASSERT_TRUE(v.trajectory);
+      EXPECT_FALSE(o.planner.first_conflict(*v.trajectory, 0, 0, t, true));
+      resumed = true;
+    } else {
+      EXPECT_EQ(v.action, OnlineAction::SmoothStop);
+      EXPECT_EQ(v.stop_distance, 0.0);
+    }
+  }
+  EXPECT_TRUE(resumed);
+}
+
+TEST(OnlineClRrt, SwitchesAtStandstillWhenTheCurrentTrajectoryStaysBlocked) {
+  Online o;
+  o.initialise();
+  const Plan old = *o.planner.current();
+  // A car parks on the trajectory 15 m ahead and stays (prediction: standing for a minute).
+  const auto& s = old.maneuvers.front().samples;
+  std::size_t j = 0;
+  while (j + 1 < s.size() && s[j].s < 15.0) ++j;
+  const DynamicObstacle blocker =
+      car("blocker", {s[j].x_truck, s[j].y_truck, s[j].beta}, 0.0, 0.0, 0.0, 600.0);
+  OnlineTruckState standing = o.at_start();
+  standing.maneuver = 0;
+  bool switched = false;
+  for (int i = 0; i < 200 && !switched; ++i) {
+    const OnlineVerdict v = o.planner.update(20.0 + 0.1 * i, standing, {blocker});
+    if (v.action == OnlineAction::Switched) {
+      switched = true;
+      ASSERT_TRUE(v.trajectory && v.trajectory->solved());
+      EXPECT_FALSE(o.planner.first_conflict(*v.trajectory, 0, 0, 20.0 + 0.1 * i, true));
+    } else {
+      EXPECT_EQ(v.action, OnlineAction::SmoothStop);
+      EXPECT_EQ(v.reason, OnlineReason::PredictedCollision);
+    }
+  }
+  EXPECT_TRUE(switched);
+}
+
+TEST(OnlineClRrt, DeterministicForASeed) {
+  auto run = [](std::uint64_t seed) {
+    Online o({}, seed);
+    o.initialise();
+    const Crossing c = crossing(*o.planner.current(), 5, 20.0, 2.0, 10.0);
+    std::vector<double> xs;
+    for (int i = 0; i < 10; ++i) {
+      const OnlineVerdict v = o.planner.update(10.0 + 0.1 * i, c.truck, {c.obstacle});
+      xs.push_back(v.stats.alive_nodes);
+      xs.push_back(v.conflict_distance);
+    }
+    xs.push_back(o.planner.current()->maneuvers.front().samples.back().x_truck);
+    return xs;
+  };
+  EXPECT_EQ(run(7), run(7));
+}
+
+TEST(OnlineClRrt, RejectsInvalidParameters) {
+  const Scenario sc = dock_scene();
+  const TwoLevelCollisionChecker chk(sc);
+  OnlineClRrtParams p;
+  p.emergency_decel = 0.5;  // below comfort_decel
+  EXPECT_THROW(OnlineClRrt(sc.vehicle, p, make_clrrt_problem(sc), chk, sc.safety, 1),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dockpilot
