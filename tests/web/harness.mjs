@@ -62,6 +62,7 @@ export async function startDaemon(overrides = {}) {
   child.stderr.on('data', (d) => (log += d));
   let exited = null;
   child.on('exit', (code, sig) => (exited = code ?? sig));
+  child.on('error', (e) => (exited = e.message));
   for (let i = 0; i < 300 && !existsSync(portFile); ++i) {
     if (exited !== null) throw new Error(`dockpilotd exited (${exited}):\n${log}`);
     await sleep(50);

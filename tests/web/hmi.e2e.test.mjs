@@ -198,7 +198,10 @@ describe('depot HMI', { concurrency: false }, () => {
     await page.click('#plan-btn');
     await waitState(page, (x) => x.planStatus === 'succeeded', 'plan', 60000);
     await page.click('#run-start');
-    await waitState(page, (x) => x.runActive && Math.abs(x.lastState?.state.v ?? 0) > 0.3, 'truck moving', 30000);
+    // Moving, and 2 m away from the start (so the resumed plan's start tells the two apart).
+    await waitState(page, (x) => x.runActive && Math.abs(x.lastState?.state.v ?? 0) > 0.3 &&
+                                 Math.hypot(x.lastState.state.x_trailer - 28, x.lastState.state.y_trailer - 24) > 2,
+                    'truck moving', 30000);
     assert.ok(await page.isVisible('#estop'));
     await page.click('#estop');
     let s = await waitState(page, (x) => x.runStatus === 'emergency_stopped', 'run emergency-stopped', 20000);
@@ -213,6 +216,17 @@ describe('depot HMI', { concurrency: false }, () => {
     assert.equal(run.json.status, 'emergency_stopped');
     assert.ok(await page.isEnabled('#run-resume'), 'resume offered after the stop');
     await screenshot(page, '08-emergency-stop');
+
+    // Resume: a new plan from where the truck stands, driven to the slot.
+    const stoppedRun = s.runId;
+    await page.click('#run-resume');
+    s = await waitState(page, (x) => x.runId && x.runId !== stoppedRun, 'resumed run', 60000);
+    const plan = await api(daemon, 'GET', `/api/v1/plans/${s.planId}`);
+    const first = plan.json.plan.maneuvers[0].samples[0];
+    assert.ok(Math.hypot(first.x_trailer - 28, first.y_trailer - 24) > 1.5, 'not from the scene start');
+    assert.ok(Math.hypot(first.x_trailer - p.x_trailer, first.y_trailer - p.y_trailer) < 0.5, `the new plan starts at the stopped pose: plan ${JSON.stringify(first)} stopped ${JSON.stringify(p)}`);
+    s = await waitState(page, (x) => x.runStatus && x.runStatus !== 'active', 'resumed run end', 120000);
+    assert.equal(s.runStatus, 'parked', await page.textContent('#run-result'));
   });
 
   test('a lost WebSocket reconnects and says so', async () => {
@@ -220,6 +234,15 @@ describe('depot HMI', { concurrency: false }, () => {
     await page.waitForFunction(() => /lost|reconnecting/.test(document.querySelector('#link').textContent));
     const before = (await state(page)).telemetryCount;
     await waitState(page, (x) => x.link === 'open' && x.telemetryCount > before + 5, 'reconnected', 15000);
+  });
+
+  test('moving objects pushed by a fleet system appear on the map', async () => {
+    const push = await api(daemon, 'POST', '/api/v1/dynamic-objects', {
+      objects: [{ id: 'walker', type: 'pedestrian', length: 0.6, width: 0.6, pose: { x: 40, y: 20, yaw: 0 },
+                  prediction: [{ t: 0, pose: { x: 40, y: 20, yaw: 0 } }, { t: 5, pose: { x: 45, y: 20, yaw: 0 } }] }],
+    });
+    assert.equal(push.status, 202);
+    await waitState(page, (x) => x.liveObjects.includes('walker (live)'), 'live object drawn', 10000);
   });
 
   test('a viewer token hides the operator controls', async () => {

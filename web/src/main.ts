@@ -164,6 +164,24 @@ class App {
     });
     await this.refreshScenes(true);
     await this.refreshHistory();
+    await this.refreshDynamicObjects();
+  }
+
+  /** The moving objects fleet systems pushed, converted to the scene's dynamic-obstacle shape. */
+  async refreshDynamicObjects() {
+    try {
+      const r = await this.api!.get<{ objects: any[] }>('/api/v1/dynamic-objects');
+      this.yard.liveObjects = r.objects.map((o) => ({
+        id: `${o.id} (live)`,
+        type: o.type,
+        box: { x: 0, y: 0, yaw: 0, length: o.length, width: o.width },
+        pose: o.pose,
+        prediction: (o.prediction ?? []).map((q: any) => ({ t: q.t, ...q.pose })),
+      }));
+      this.yard.invalidate();
+    } catch {
+      /* not essential: the next event retries */
+    }
   }
 
   signOut(message = '') {
@@ -233,6 +251,7 @@ class App {
       void this.refreshRun();
       void this.refreshHistory();
     }
+    if (e.kind === 'dynamic_objects') void this.refreshDynamicObjects();
     if (e.kind === 'emergency_stop') $('estop-msg').textContent = 'Emergency stop active: the truck stops.';
   }
 
@@ -855,6 +874,7 @@ const app = new App();
       sceneId: app.sceneId,
       sceneDirty: app.sceneDirty,
       obstacles: (app.scene?.static_obstacles?.length ?? 0) + (app.scene?.dynamic_obstacles?.length ?? 0),
+      liveObjects: app.yard.liveObjects.map((o) => o.id),
       initial: app.scene?.initial ?? null,
       targetSlot: app.scene?.target_slot ?? null,
       planId: app.plan?.id ?? null,

@@ -75,6 +75,8 @@ export class Yard {
   showSwept = true;
   editable = false;
   live: Sample | null = null;
+  /** Moving objects pushed to the daemon (POST /api/v1/dynamic-objects), drawn, not editable. */
+  liveObjects: DynamicObstacle[] = [];
   activeManeuver = -1;
   selection: Selection = null;
   /** Redraw everything on every frame (the responsiveness benchmark's worst case). */
@@ -98,6 +100,7 @@ export class Yard {
   private trail: Point[] = [];
   private planPaths: { swept: Path2D; truck: Path2D; trailer: Path2D; dir: string }[] = [];
   private treePath: { f: Path2D; r: Path2D } | null = null;
+  private treeBitmap: { canvas: HTMLCanvasElement; ppm: number } | null = null;
 
   // Frame statistics for the FPS read-out and the benchmark.
   frames = 0;
@@ -108,9 +111,14 @@ export class Yard {
 
   constructor(canvas: HTMLCanvasElement) {
     this.canvas = canvas;
-    // Opaque canvases: the map covers every pixel, and the browser composites them faster.
-    this.ctx = canvas.getContext('2d', { alpha: false })!;
+    // Two stacked canvases: the static picture (opaque, redrawn only on change) under a
+    // transparent one for the moving parts. The compositor overlays them, so a frame never copies
+    // the static picture (a canvas-to-canvas drawImage costs tens of ms in software rendering).
+    this.ctx = canvas.getContext('2d')!;
     this.layer = document.createElement('canvas');
+    this.layer.className = 'yard-static';
+    this.layer.setAttribute('aria-hidden', 'true');
+    canvas.parentElement!.insertBefore(this.layer, canvas);
     this.lctx = this.layer.getContext('2d', { alpha: false })!;
     new ResizeObserver(() => this.resize()).observe(canvas);
     this.resize();
@@ -138,6 +146,7 @@ export class Yard {
   setScene(s: Scenario | null, fit = true) {
     this.scene = s;
     this.grid = null;
+    this.treeBitmap = null;
     if (s) this.buildGrid(s);
     if (fit) this.fit();
     this.invalidate();
@@ -150,6 +159,7 @@ export class Yard {
   setTree(edges: TreeEdge[] | null) {
     this.tree = edges;
     this.treePath = null;
+    this.treeBitmap = null;
     if (edges) {
       const f = new Path2D(),
         r = new Path2D();
@@ -290,7 +300,6 @@ export class Yard {
     const c = this.ctx;
     c.setTransform(1, 0, 0, 1, 0, 0);
     c.clearRect(0, 0, this.canvas.width, this.canvas.height);
-    c.drawImage(this.layer, 0, 0);
     this.drawDynamic(c);
     this.frameDirty = false;
     this.frames++;
@@ -340,6 +349,7 @@ export class Yard {
     const obstacles: { o: StaticObstacle; poly: Point[]; dyn: boolean }[] = [];
     (s.static_obstacles ?? []).forEach((o) => obstacles.push({ o, poly: obstaclePoly(o), dyn: false }));
     (s.dynamic_obstacles ?? []).forEach((o) => obstacles.push({ o, poly: dynamicPoly(o), dyn: true }));
+    this.liveObjects.forEach((o) => obstacles.push({ o, poly: dynamicPoly(o), dyn: true }));
     // Safety zones: the obstacle grown by its margin = the shape stroked with a round pen of
     // twice the margin (a Minkowski sum with a disc).
     for (const { o, poly, dyn } of obstacles) {
@@ -375,13 +385,7 @@ export class Yard {
       }
     }
 
-    if (this.showTree && this.treePath) {
-      c.lineWidth = this.px(1);
-      c.strokeStyle = COLORS.treeForward;
-      c.stroke(this.treePath.f);
-      c.strokeStyle = COLORS.treeReverse;
-      c.stroke(this.treePath.r);
-    }
+    if (this.showTree && this.treePath) this.drawTree(c);
     if (this.showSwept) {
       for (const p of this.planPaths) {
         c.fillStyle = p.dir === 'reverse' ? COLORS.reverseSwept : COLORS.forwardSwept;
@@ -415,6 +419,37 @@ export class Yard {
         c.fillText(o.id, p.x, p.y - 4);
       }
     this.drawScaleBar(c);
+  }
+
+  /** The search tree from a bitmap of the workspace, rasterised again only when the zoom moved
+   *  by more than 1.5x from the bitmap's resolution: thousands of antialiased edges cost far more
+   *  to stroke than one image to place, and panning does not change the zoom. */
+  private drawTree(c: CanvasRenderingContext2D) {
+    const ws = this.scene!.workspace;
+    const w = ws.x_max - ws.x_min,
+      h = ws.y_max - ws.y_min;
+    const want = Math.min(this.scale * this.dpr, 4096 / w, 4096 / h);
+    let b = this.treeBitmap;
+    if (!b || b.ppm < want / 1.5 || b.ppm > want * 1.5) {
+      const canvas = b?.canvas ?? document.createElement('canvas');
+      canvas.width = Math.ceil(w * want);
+      canvas.height = Math.ceil(h * want);
+      const t = canvas.getContext('2d')!;
+      t.setTransform(want, 0, 0, -want, -ws.x_min * want, ws.y_max * want);
+      t.clearRect(ws.x_min, ws.y_min, w, h);
+      t.lineWidth = 1 / want;
+      t.strokeStyle = COLORS.treeForward;
+      t.stroke(this.treePath!.f);
+      t.strokeStyle = COLORS.treeReverse;
+      t.stroke(this.treePath!.r);
+      b = this.treeBitmap = { canvas, ppm: want };
+    }
+    const tl = this.toScreen({ x: ws.x_min, y: ws.y_max });
+    c.save();
+    this.screenTransform(c);
+    c.imageSmoothingEnabled = true;
+    c.drawImage(b.canvas, tl.x, tl.y, w * this.scale, h * this.scale);
+    c.restore();
   }
 
   private drawGridLines(c: CanvasRenderingContext2D) {
