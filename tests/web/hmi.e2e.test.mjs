@@ -52,7 +52,7 @@ describe('depot HMI', { concurrency: false }, () => {
     assert.ok(!(await page.isVisible('#login')));
     // The token is kept for the session: a reload signs in again without asking.
     await page.reload();
-    await waitState(page, (s) => s.role === 'operator', 'sign-in from sessionStorage');
+    await waitState(page, (s) => s.role === 'operator' && s.sceneId, 'sign-in from sessionStorage');
     await waitState(page, (s) => s.link === 'open', 'telemetry connected');
 
     const options = await page.$$eval('#scene-list option', (o) => o.map((x) => ({ v: x.value, t: x.textContent })));
@@ -163,6 +163,21 @@ describe('depot HMI', { concurrency: false }, () => {
     await page.click('#scene-save');
     await waitState(page, (x) => !x.sceneDirty, 'saved after deleting');
     assert.equal(await page.textContent('#scene-error'), '');
+
+    // The case generation tool: seeded random obstacles of every type, clear of slots and start.
+    await page.fill('#gen-seed', '3');
+    await page.fill('#gen-count', '6');
+    await page.click('#gen-random');
+    s = await state(page);
+    assert.equal(s.obstacles, before.obstacles + 6);
+    const first = await page.evaluate(() => JSON.stringify(window.__hmi.app.scene.static_obstacles));
+    await page.click('#gen-random');
+    assert.equal(await page.evaluate(() => JSON.stringify(window.__hmi.app.scene.static_obstacles)), first, 'same seed, same scene');
+    await page.fill('#gen-seed', '4');
+    await page.click('#gen-random');
+    assert.notEqual(await page.evaluate(() => JSON.stringify(window.__hmi.app.scene.static_obstacles)), first);
+    assert.equal((await state(page)).obstacles, before.obstacles + 6, 'generated ones replace generated ones');
+    await screenshot(page, '06b-random-obstacles');
   });
 
   test('no plan: the reason is said in words', async () => {
@@ -257,5 +272,13 @@ describe('depot HMI', { concurrency: false }, () => {
     await page.click('nav.tabs button[data-tab="history"]');
     await page.waitForSelector('#runs tbody tr');
     await screenshot(page, '09-viewer');
+
+    // Tablet, portrait: map above the panel, the emergency stop still in view.
+    await page.setViewportSize({ width: 820, height: 1180 });
+    await page.click('nav.tabs button[data-tab="run"]');
+    assert.ok(await page.isVisible('#estop'));
+    const estop = await page.locator('#estop').boundingBox();
+    assert.ok(estop.y >= 0 && estop.y + estop.height <= 1180 && estop.width >= 120, JSON.stringify(estop));
+    await screenshot(page, '10-tablet-viewer');
   });
 });

@@ -88,7 +88,7 @@ try {
     );
   const full = await measure(true);
   const normal = await measure(false);
-  await screenshot(page, '10-fps-2000-node-tree');
+  await screenshot(page, '11-fps-2000-node-tree');
   await api(daemon, 'POST', '/api/v1/emergency-stop');
   const line = (name, r) =>
     `${name}: ${r.fps.toFixed(1)} FPS (${r.drawn} map redraws in ${r.seconds.toFixed(1)} s, last draw ${r.lastDrawMs.toFixed(1)} ms), telemetry ${r.telemetryHz.toFixed(1)} Hz`;

@@ -131,3 +131,31 @@ export function gridCells(s: Scenario): Uint8Array | null {
   }
   return out;
 }
+
+/** Separating-axis test of two convex polygons (boxes, footprints). */
+export function polygonsOverlap(a: Point[], b: Point[]): boolean {
+  for (const poly of [a, b]) {
+    for (let i = 0; i < poly.length; ++i) {
+      const p = poly[i],
+        q = poly[(i + 1) % poly.length];
+      const nx = q.y - p.y,
+        ny = p.x - q.x;
+      let amin = Infinity,
+        amax = -Infinity,
+        bmin = Infinity,
+        bmax = -Infinity;
+      for (const r of a) {
+        const d = nx * r.x + ny * r.y;
+        amin = Math.min(amin, d);
+        amax = Math.max(amax, d);
+      }
+      for (const r of b) {
+        const d = nx * r.x + ny * r.y;
+        bmin = Math.min(bmin, d);
+        bmax = Math.max(bmax, d);
+      }
+      if (amax < bmin || bmax < amin) return false;
+    }
+  }
+  return true;
+}

@@ -4,9 +4,10 @@
 // DOM, never on pixels).
 import './style.css';
 import { Api, ApiError, type Role } from './api';
-import { deg, rad, wrapAngle } from './geometry';
+import { bodyCorners, boxCorners, deg, polygonsOverlap, rad, slotCorners, truckAxle, wrapAngle, zoneMargin } from './geometry';
 import { Plots } from './plots';
 import { Telemetry, type LinkState } from './telemetry';
+import { OBSTACLE_TYPES } from './types';
 import type {
   DynamicObstacle,
   ObstacleType,
@@ -413,6 +414,40 @@ class App {
     this.markDirty();
   }
 
+  /** The case generation tool (Fig. 6.11): `count` static obstacles of random type, size-typed,
+   *  placed uniformly in the workspace clear of the slots and the start pose (with each type's
+   *  safety zone), from a seeded generator so a seed gives the same scene again. */
+  randomObstacles() {
+    const s = this.scene;
+    if (!s) return;
+    const seed = Math.max(0, Math.floor(parseFloat(($('gen-seed') as HTMLInputElement).value) || 0));
+    const count = Math.min(30, Math.max(1, Math.floor(parseFloat(($('gen-count') as HTMLInputElement).value) || 6)));
+    let state = (seed * 2654435761 + 1) >>> 0;
+    const rnd = () => ((state = (Math.imul(state, 1664525) + 1013904223) >>> 0) / 4294967296);
+    const v = this.yard.vehicle;
+    const keepOut: { x: number; y: number }[][] = s.slots.map((sl) => slotCorners(sl));
+    const a = truckAxle(s.initial, v);
+    keepOut.push(bodyCorners(a.x, a.y, s.initial.beta, v.truck), bodyCorners(s.initial.x, s.initial.y, s.initial.delta, v.trailer));
+    const ws = s.workspace;
+    const out: StaticObstacle[] = [];
+    for (let tries = 0; out.length < count && tries < 2000; ++tries) {
+      const type = OBSTACLE_TYPES[Math.floor(rnd() * OBSTACLE_TYPES.length)];
+      const [length, width] = OBSTACLE_SIZE[type];
+      const b = { x: ws.x_min + rnd() * (ws.x_max - ws.x_min), y: ws.y_min + rnd() * (ws.y_max - ws.y_min), yaw: (rnd() - 0.5) * 2 * Math.PI, length, width };
+      const margin = zoneMargin(s, type) + 1.0;
+      const grown = boxCorners({ ...b, length: length + 2 * margin, width: width + 2 * margin });
+      if (grown.some((p) => p.x < ws.x_min || p.x > ws.x_max || p.y < ws.y_min || p.y > ws.y_max)) continue;
+      if (keepOut.some((k) => polygonsOverlap(k, grown))) continue;
+      out.push({ id: `${type}_r${out.length + 1}`, type, box: b });
+      keepOut.push(grown);
+    }
+    // Generated obstacles replace the previous generated ones; hand-placed ones stay.
+    s.static_obstacles = [...s.static_obstacles!.filter((o) => !/_r\d+$/.test(o.id)), ...out];
+    this.yard.select(null);
+    this.yard.invalidate();
+    this.markDirty();
+  }
+
   deleteSelected() {
     const sel = this.yard.selection;
     const s = this.scene;
@@ -814,6 +849,7 @@ class App {
     $('obs-add').onclick = () => this.addObstacle(false);
     $('obs-add-moving').onclick = () => this.addObstacle(true);
     $('obs-delete').onclick = () => this.deleteSelected();
+    $('gen-random').onclick = () => this.randomObstacles();
     window.addEventListener('keydown', (e) => {
       if (!this.operator || (e.target as HTMLElement).tagName === 'INPUT') return;
       if (e.key === 'Delete' || e.key === 'Backspace') this.deleteSelected();
