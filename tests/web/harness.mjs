@@ -63,6 +63,9 @@ export async function startDaemon(overrides = {}) {
   let exited = null;
   child.on('exit', (code, sig) => (exited = code ?? sig));
   child.on('error', (e) => (exited = e.message));
+  // Never leave a daemon behind, even when the test process is killed (ctest timeout, Ctrl-C).
+  process.on('exit', () => exited === null && child.kill('SIGKILL'));
+  for (const sig of ['SIGTERM', 'SIGINT']) process.once(sig, () => process.exit(130));
   for (let i = 0; i < 300 && !existsSync(portFile); ++i) {
     if (exited !== null) throw new Error(`dockpilotd exited (${exited}):\n${log}`);
     await sleep(50);
