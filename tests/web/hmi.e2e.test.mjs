@@ -56,7 +56,8 @@ describe('depot HMI', { concurrency: false }, () => {
     await waitState(page, (s) => s.link === 'open', 'telemetry connected');
 
     const options = await page.$$eval('#scene-list option', (o) => o.map((x) => ({ v: x.value, t: x.textContent })));
-    const seeded = options.find((o) => /docking station/i.test(o.t));
+    const seeded = options.find((o) => /docking station \(default\)/i.test(o.t));
+    assert.ok(options.some((o) => /lined up at door D3/.test(o.t)), 'both seed scenes stored');
     assert.ok(seeded, `seeded scene listed: ${JSON.stringify(options)}`);
     await page.selectOption('#scene-list', seeded.v);
     await page.click('#scene-load');
@@ -201,7 +202,7 @@ describe('depot HMI', { concurrency: false }, () => {
 
   test('the emergency stop stops the truck', async () => {
     const list = await api(daemon, 'GET', '/api/v1/scenarios');
-    const seeded = list.json.scenarios.find((x) => /docking station/i.test(x.name));
+    const seeded = list.json.scenarios.find((x) => /docking station \(default\)/i.test(x.name));
     await page.click('nav.tabs button[data-tab="scene"]');
     await page.selectOption('#scene-list', seeded.id);
     await page.click('#scene-load');

@@ -260,7 +260,7 @@ class App {
   async refreshScenes(autoload = false) {
     await this.guarded('scene-list-error', async () => {
       const r = await this.api!.get<{ scenarios: ScenarioEntry[] }>('/api/v1/scenarios');
-      this.scenes = r.scenarios;
+      this.scenes = r.scenarios.sort((a, b) => a.name.localeCompare(b.name, 'en') || a.id.localeCompare(b.id));
       const sel = $('scene-list') as HTMLSelectElement;
       sel.innerHTML = '';
       for (const s of this.scenes) sel.add(new Option(`${s.name}`, s.id, false, s.id === this.sceneId));
@@ -817,11 +817,11 @@ class App {
     $('zoom-fit').onclick = () => this.yard.fit();
     $('show-tree').onchange = (e) => {
       this.yard.showTree = (e.target as HTMLInputElement).checked;
-      this.yard.invalidate();
+      this.yard.layersChanged();
     };
     $('show-swept').onchange = (e) => {
       this.yard.showSwept = (e.target as HTMLInputElement).checked;
-      this.yard.invalidate();
+      this.yard.layersChanged();
     };
 
     $('scene-load').onclick = () => {

@@ -138,6 +138,12 @@ export class Yard {
     return sceneVehicle(this.plan?.vehicle ?? this.baseVehicle, this.scene);
   }
 
+  /** After showTree / showSwept changed. */
+  layersChanged() {
+    this.treeBitmap = null;
+    this.invalidate();
+  }
+
   invalidate() {
     this.staticDirty = true;
     this.frameDirty = true;
@@ -153,6 +159,7 @@ export class Yard {
   }
   setPlan(p: PlanDoc | null) {
     this.plan = p;
+    this.treeBitmap = null;
     this.buildPlanPaths();
     this.invalidate();
   }
@@ -385,13 +392,7 @@ export class Yard {
       }
     }
 
-    if (this.showTree && this.treePath) this.drawTree(c);
-    if (this.showSwept) {
-      for (const p of this.planPaths) {
-        c.fillStyle = p.dir === 'reverse' ? COLORS.reverseSwept : COLORS.forwardSwept;
-        c.fill(p.swept, 'nonzero');
-      }
-    }
+    if ((this.showTree && this.treePath) || (this.showSwept && this.planPaths.length)) this.drawBitmapLayer(c);
     c.lineCap = 'round';
     for (const p of this.planPaths) {
       const col = p.dir === 'reverse' ? COLORS.reverse : COLORS.forward;
@@ -421,10 +422,11 @@ export class Yard {
     this.drawScaleBar(c);
   }
 
-  /** The search tree from a bitmap of the workspace, rasterised again only when the zoom moved
-   *  by more than 1.5x from the bitmap's resolution: thousands of antialiased edges cost far more
-   *  to stroke than one image to place, and panning does not change the zoom. */
-  private drawTree(c: CanvasRenderingContext2D) {
+  /** The swept areas and the search tree from a bitmap of the workspace, rasterised again only
+   *  when their content changes or the zoom moved by more than 1.5x from the bitmap's resolution:
+   *  thousands of antialiased tree edges and hundreds of overlapping footprints cost far more to
+   *  rasterise than one image to place, and panning does not change the zoom. */
+  private drawBitmapLayer(c: CanvasRenderingContext2D) {
     const ws = this.scene!.workspace;
     const w = ws.x_max - ws.x_min,
       h = ws.y_max - ws.y_min;
@@ -437,11 +439,18 @@ export class Yard {
       const t = canvas.getContext('2d')!;
       t.setTransform(want, 0, 0, -want, -ws.x_min * want, ws.y_max * want);
       t.clearRect(ws.x_min, ws.y_min, w, h);
-      t.lineWidth = 1 / want;
-      t.strokeStyle = COLORS.treeForward;
-      t.stroke(this.treePath!.f);
-      t.strokeStyle = COLORS.treeReverse;
-      t.stroke(this.treePath!.r);
+      if (this.showSwept)
+        for (const p of this.planPaths) {
+          t.fillStyle = p.dir === 'reverse' ? COLORS.reverseSwept : COLORS.forwardSwept;
+          t.fill(p.swept, 'nonzero');
+        }
+      if (this.showTree && this.treePath) {
+        t.lineWidth = 1 / want;
+        t.strokeStyle = COLORS.treeForward;
+        t.stroke(this.treePath.f);
+        t.strokeStyle = COLORS.treeReverse;
+        t.stroke(this.treePath.r);
+      }
       b = this.treeBitmap = { canvas, ppm: want };
     }
     const tl = this.toScreen({ x: ws.x_min, y: ws.y_max });
