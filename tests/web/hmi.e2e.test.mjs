@@ -158,6 +158,10 @@ describe('depot HMI', { concurrency: false }, () => {
     await page.click('#scene-save');
     await page.waitForFunction(() => document.querySelector('#scene-error').textContent.length > 0);
     assert.match(await page.textContent('#scene-error'), /422.*static_obstacles\/\d+\/box\/width/);
+    // The obstacle the error names is the one selected.
+    const named = /static_obstacles\/(\d+)/.exec(await page.textContent('#scene-error'))[1];
+    assert.equal(await page.evaluate(() => JSON.stringify(window.__hmi.app.yard.selection)), JSON.stringify({ kind: 'static', index: +named }));
+    assert.match(await page.textContent('#sel-id'), /car_/);
     await page.click('#obs-delete');
     s = await state(page);
     assert.equal(s.obstacles, before.obstacles);
@@ -268,6 +272,10 @@ describe('depot HMI', { concurrency: false }, () => {
     for (const sel of ['#plan-btn', '#run-start', '#run-stop', '#scene-save', '#obs-add', '#scene-new'])
       assert.ok(!(await page.isVisible(sel)), `${sel} hidden for a viewer`);
     assert.ok(await page.isVisible('#estop'), 'the emergency stop stays');
+    await page.click('nav.tabs button[data-tab="scene"]');
+    for (const sel of ['#start-x', '#start-hitch', '#slot', '#scene-name'])
+      assert.ok(await page.isDisabled(sel), `${sel} read-only for a viewer`);
+    assert.equal((await state(page)).role, 'viewer');
     assert.ok(await page.isVisible('#yard'));
     assert.match(await page.textContent('#who'), /viewer/);
     await page.click('nav.tabs button[data-tab="history"]');

@@ -124,9 +124,19 @@ class App {
       await f();
     } catch (e) {
       this.showError(errorId, e);
+      this.selectPointer(e);
       if (e instanceof ApiError && e.status === 401) this.signOut('The token is no longer accepted; sign in again.');
     }
   }
+  /** A 422 naming an obstacle (/static_obstacles/3/box/width, /scenario/dynamic_obstacles/0/...)
+   *  selects it on the map, so the operator sees which one the message is about. */
+  selectPointer(e: unknown) {
+    if (!(e instanceof ApiError) || !e.pointer || !this.operator) return;
+    const m = /^(?:\/scenario)?\/(static|dynamic)_obstacles\/(\d+)/.exec(e.pointer);
+    if (m) this.yard.select({ kind: m[1] as 'static' | 'dynamic', index: parseInt(m[2], 10) });
+    else if (/^(?:\/scenario)?\/initial|^\/start/.test(e.pointer)) this.yard.select({ kind: 'start' });
+  }
+
   get operator() {
     return this.role === 'operator';
   }
@@ -152,6 +162,8 @@ class App {
     document.body.className = this.operator ? 'operator' : 'viewer';
     $('who').textContent = `${this.name} (${this.role})`;
     this.yard.editable = this.operator;
+    // Viewers see the scene's values but cannot change them.
+    for (const el of document.querySelectorAll<HTMLInputElement | HTMLSelectElement>('.op-edit')) el.disabled = !this.operator;
     this.telemetry?.close();
     this.telemetry = new Telemetry(token.trim());
     this.telemetry.onLink = (s) => this.onLink(s);
