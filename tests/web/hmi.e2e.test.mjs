@@ -19,7 +19,7 @@ async function lineUpStart(page) {
 }
 
 describe('depot HMI', { concurrency: false }, () => {
-  let daemon, browser, page;
+  let daemon, browser, page, firstPlanId;
 
   before(async () => {
     daemon = await startDaemon();
@@ -76,6 +76,7 @@ describe('depot HMI', { concurrency: false }, () => {
     s = await waitState(page, (x) => x.planStatus && !['queued', 'running'].includes(x.planStatus), 'plan finished', 60000);
     assert.equal(s.planStatus, 'succeeded', `plan: ${await page.textContent('#plan-result')} ${await page.textContent('#plan-error')}`);
     assert.ok(s.maneuversDrawn >= 1, 'the path is drawn');
+    firstPlanId = s.planId;
     assert.ok(await page.isVisible('#plan-result'));
     assert.match(await page.textContent('#plan-result'), /planner used/);
     assert.match(await page.textContent('#plan-maneuvers'), /\d+ \(\d+ forward, \d+ reverse\)/);
@@ -202,6 +203,13 @@ describe('depot HMI', { concurrency: false }, () => {
     assert.match(text, /collides|blocked|No collision-free/);
     assert.ok(!(await page.isEnabled('#run-start')));
     await screenshot(page, '07-no-plan');
+
+    // Select an earlier plan from the list instead (6.4): drawn again, ready to drive.
+    await page.waitForSelector(`#plan-list option[value="${firstPlanId}"]`, { state: 'attached' });
+    await page.selectOption('#plan-list', firstPlanId);
+    const picked = await waitState(page, (x) => x.planId === firstPlanId && x.maneuversDrawn > 0, 'earlier plan selected');
+    assert.equal(picked.planStatus, 'succeeded');
+    assert.ok(await page.isEnabled('#run-start'));
   });
 
   test('the emergency stop stops the truck', async () => {

@@ -177,6 +177,7 @@ class App {
     });
     await this.refreshScenes(true);
     await this.refreshHistory();
+    await this.refreshPlans();
     await this.refreshDynamicObjects();
   }
 
@@ -552,12 +553,36 @@ class App {
       const edges = view.tree && Array.isArray(view.tree.edges) ? view.tree.edges : null;
       this.setPlan(view, edges);
       $('plan-status').textContent = `${job.id}: ${view.status}`;
+      void this.refreshPlans();
       return view;
     } finally {
       this.planning = false;
       progress.hidden = true;
       this.updateButtons();
     }
+  }
+
+  /** Recent plans (newest first), to pick one to show and drive (6.4: select a path). */
+  async refreshPlans() {
+    await this.guarded('plan-list-error', async () => {
+      const r = await this.api!.get<{ plans: { id: string; status: string; planner: string; created_at: string; scenario_id: string | null }[] }>('/api/v1/plans');
+      const sel = $('plan-list') as HTMLSelectElement;
+      sel.innerHTML = '';
+      sel.add(new Option(`(recent plans: ${r.plans.length})`, ''));
+      for (const p of r.plans) {
+        const scene = this.scenes.find((x) => x.id === p.scenario_id)?.name ?? (p.scenario_id ? p.scenario_id : 'inline scene');
+        sel.add(new Option(`${p.created_at.replace(/^.*T/, '').replace(/\..*$/, '')} ${p.planner} ${p.status} - ${scene}`, p.id, false, p.id === this.plan?.id));
+      }
+    });
+  }
+
+  async selectPlan(id: string) {
+    await this.guarded('plan-list-error', async () => {
+      const view = await this.api!.get<PlanView>(`/api/v1/plans/${encodeURIComponent(id)}?tree=true`);
+      if (view.scenario_id && view.scenario_id !== this.sceneId && this.scenes.some((x) => x.id === view.scenario_id)) await this.loadScene(view.scenario_id);
+      this.setPlan(view, view.tree && Array.isArray(view.tree.edges) ? view.tree.edges : null);
+      $('plan-status').textContent = `${view.id}: ${view.status}`;
+    });
   }
 
   async cancelPlan() {
@@ -877,6 +902,11 @@ class App {
 
     $('plan-btn').onclick = () => void this.guarded('plan-error', async () => void (await this.planNow()));
     $('plan-cancel').onclick = () => void this.cancelPlan();
+    $('plan-list-refresh').onclick = () => void this.refreshPlans();
+    $('plan-list').onchange = () => {
+      const id = ($('plan-list') as HTMLSelectElement).value;
+      if (id) void this.selectPlan(id);
+    };
     $('run-start').onclick = () => void this.guarded('run-error', () => this.startRun());
     $('run-stop').onclick = () => void this.guarded('run-error', () => this.stopRun());
     $('run-resume').onclick = () => void this.guarded('run-error', () => this.resume());
