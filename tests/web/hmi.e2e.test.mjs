@@ -296,6 +296,13 @@ describe('depot HMI', { concurrency: false }, () => {
     assert.ok(await page.isVisible('#estop'));
     const estop = await page.locator('#estop').boundingBox();
     assert.ok(estop.y >= 0 && estop.y + estop.height <= 1180 && estop.width >= 120, JSON.stringify(estop));
+    // The map refits to the new window (the user had not panned or zoomed in this session).
+    await page.waitForTimeout(300);
+    const yb = await page.locator('#yard').boundingBox();
+    for (const [x, y] of [[0, 0], [70, 50]]) {
+      const p = await page.evaluate(([x, y]) => window.__hmi.test.toScreen(x, y), [x, y]);
+      assert.ok(p.x >= -1 && p.x <= yb.width + 1 && p.y >= -1 && p.y <= yb.height + 1, `workspace corner (${x}, ${y}) in view: ${JSON.stringify(p)} of ${JSON.stringify(yb)}`);
+    }
     await screenshot(page, '10-tablet-viewer');
   });
 });

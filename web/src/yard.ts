@@ -95,6 +95,7 @@ export class Yard {
   private staticDirty = true;
   private frameDirty = true;
   private drag: Drag | null = null;
+  private userMoved = false;
   private pointers = new Map<number, Point>();
   private pinch: { d0: number; s0: number } | null = null;
   private trail: Point[] = [];
@@ -197,6 +198,7 @@ export class Yard {
   fit() {
     const ws = this.scene?.workspace;
     if (!ws || !this.W) return;
+    this.userMoved = false;
     this.cx = (ws.x_min + ws.x_max) / 2;
     this.cy = (ws.y_min + ws.y_max) / 2;
     const sx = this.W / (ws.x_max - ws.x_min + 4),
@@ -227,7 +229,8 @@ export class Yard {
       c.width = Math.round(this.W * this.dpr);
       c.height = Math.round(this.H * this.dpr);
     }
-    if (this.scene && !this.frames) this.fit();
+    // Until the user pans or zooms, the workspace stays fitted to the window (rotating a tablet).
+    if (this.scene && !this.userMoved) this.fit();
     this.invalidate();
   }
 
@@ -695,6 +698,7 @@ export class Yard {
     this.pointers.set(e.pointerId, { x: e.offsetX, y: e.offsetY });
     if (this.pinch && this.pointers.size === 2) {
       const [a, b] = [...this.pointers.values()];
+      this.userMoved = true;
       this.scale = clampScale((this.pinch.s0 * Math.hypot(a.x - b.x, a.y - b.y)) / Math.max(1, this.pinch.d0));
       this.invalidate();
       return;
@@ -704,6 +708,7 @@ export class Yard {
     const w = this.toWorld(e.offsetX, e.offsetY);
     const s = this.scene!;
     if (d.mode === 'pan') {
+      this.userMoved = true;
       this.cx = d.cx - (e.offsetX - d.sx) / this.scale;
       this.cy = d.cy + (e.offsetY - d.sy) / this.scale;
       this.invalidate();
@@ -752,6 +757,7 @@ export class Yard {
 
   private wheel(e: WheelEvent) {
     e.preventDefault();
+    this.userMoved = true;
     const before = this.toWorld(e.offsetX, e.offsetY);
     this.scale = clampScale(this.scale * Math.exp(-e.deltaY * 0.0015));
     const after = this.toWorld(e.offsetX, e.offsetY);
@@ -761,6 +767,7 @@ export class Yard {
   }
 
   zoom(factor: number) {
+    this.userMoved = true;
     this.scale = clampScale(this.scale * factor);
     this.invalidate();
   }
