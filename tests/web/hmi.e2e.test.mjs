@@ -18,6 +18,26 @@ async function lineUpStart(page) {
   await page.fill('#start-hitch', '0');
 }
 
+// Convex polygon geometry for the generator's checks (separating axes).
+const boxPoly = (b) => [[-1, -1], [1, -1], [1, 1], [-1, 1]].map(([a, c]) => ({
+  x: b.x + Math.cos(b.yaw) * a * b.length / 2 - Math.sin(b.yaw) * c * b.width / 2,
+  y: b.y + Math.sin(b.yaw) * a * b.length / 2 + Math.cos(b.yaw) * c * b.width / 2,
+}));
+const polyOf = (o) => (o.box ? boxPoly(o.box) : o.polygon);
+const slotPoly = (sl) => {
+  const back = sl.back_offset ?? 3.6, d = sl.depth / 2 - back;
+  return boxPoly({ x: sl.pose.x + Math.cos(sl.pose.yaw) * d, y: sl.pose.y + Math.sin(sl.pose.yaw) * d, yaw: sl.pose.yaw, length: sl.depth, width: sl.width });
+};
+function overlap(a, b) {
+  for (const poly of [a, b])
+    for (let i = 0; i < poly.length; ++i) {
+      const p = poly[i], q = poly[(i + 1) % poly.length], nx = q.y - p.y, ny = p.x - q.x;
+      const pa = a.map((r) => nx * r.x + ny * r.y), pb = b.map((r) => nx * r.x + ny * r.y);
+      if (Math.max(...pa) < Math.min(...pb) || Math.max(...pb) < Math.min(...pa)) return false;
+    }
+  return true;
+}
+
 describe('depot HMI', { concurrency: false }, () => {
   let daemon, browser, page, firstPlanId;
 
@@ -183,6 +203,14 @@ describe('depot HMI', { concurrency: false }, () => {
     await page.click('#gen-random');
     assert.notEqual(await page.evaluate(() => JSON.stringify(window.__hmi.app.scene.static_obstacles)), first);
     assert.equal((await state(page)).obstacles, before.obstacles + 6, 'generated ones replace generated ones');
+    // None of them touches a slot, the start pose or a hand-placed obstacle.
+    const scene = await page.evaluate(() => window.__hmi.app.scene);
+    const gen = scene.static_obstacles.filter((o) => /_r\d+$/.test(o.id));
+    const kept = scene.static_obstacles.filter((o) => !/_r\d+$/.test(o.id));
+    assert.equal(new Set(gen.map((o) => o.type)).size > 1, true, 'several types');
+    for (const g of gen)
+      for (const k of [...kept.map(polyOf), ...scene.slots.map(slotPoly)])
+        assert.ok(!overlap(boxPoly(g.box), k), `${g.id} overlaps ${JSON.stringify(k)}`);
     await screenshot(page, '06b-random-obstacles');
   });
 

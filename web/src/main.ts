@@ -441,6 +441,18 @@ class App {
     const keepOut: { x: number; y: number }[][] = s.slots.map((sl) => slotCorners(sl));
     const a = truckAxle(s.initial, v);
     keepOut.push(bodyCorners(a.x, a.y, s.initial.beta, v.truck), bodyCorners(s.initial.x, s.initial.y, s.initial.delta, v.trailer));
+    // Hand-placed obstacles stay and are kept clear of too (polygons by their bounding box, which
+    // keeps the overlap test convex).
+    const kept = s.static_obstacles!.filter((o) => !/_r\d+$/.test(o.id));
+    for (const o of kept) {
+      if (o.box) keepOut.push(boxCorners(o.box));
+      else if (o.polygon?.length) {
+        const xs = o.polygon.map((p) => p.x),
+          ys = o.polygon.map((p) => p.y);
+        const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
+        keepOut.push([{ x: x0, y: y0 }, { x: x1, y: y0 }, { x: x1, y: y1 }, { x: x0, y: y1 }]);
+      }
+    }
     const ws = s.workspace;
     const out: StaticObstacle[] = [];
     for (let tries = 0; out.length < count && tries < 2000; ++tries) {
@@ -455,7 +467,7 @@ class App {
       keepOut.push(grown);
     }
     // Generated obstacles replace the previous generated ones; hand-placed ones stay.
-    s.static_obstacles = [...s.static_obstacles!.filter((o) => !/_r\d+$/.test(o.id)), ...out];
+    s.static_obstacles = [...kept, ...out];
     this.yard.select(null);
     this.yard.invalidate();
     this.markDirty();
