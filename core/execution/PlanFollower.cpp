@@ -108,6 +108,8 @@ PlanFollower::~PlanFollower() = default;
 
 // Starts maneuver maneuver_ + 1 (skipping degenerate, zero-length ones); false when none is left.
 bool PlanFollower::begin_maneuver(const FollowerFeedback&) {
+  mo_ = std::max(mo_, overshoot_.value(params_.metrics.on_path_tolerance));
+  overshoot_ = {};
   for (++maneuver_; maneuver_ < static_cast<int>(plan_.maneuvers.size()); ++maneuver_) {
     const Maneuver& m = plan_.maneuvers[static_cast<std::size_t>(maneuver_)];
     ReferencePath path;
@@ -223,12 +225,27 @@ FollowerCommand PlanFollower::step(const FollowerFeedback& fb, double dt) {
     last_steering_ = out.steering;
     iae_ += std::abs(out.lateral_error) * dt;
     drive_time_ += dt;
-    mo_ = std::max(mo_, std::abs(out.lateral_error));
+    overshoot_.add(out.lateral_error);
     phase_t_ += dt;
     diverged_ = std::abs(out.lateral_error) > params_.max_lateral_error;
     drove_ = true;
     return c;
   }
+}
+
+void PlanFollower::Overshoot::add(double e) {
+  if (!started) {
+    started = true;
+    e0 = e;
+  }
+  max_all = std::max(max_all, std::abs(e));
+  crossed = crossed || e * e0 <= 0.0;
+  if (crossed) max_after = std::max(max_after, std::abs(e));
+}
+
+double PlanFollower::Overshoot::value(double on_path_tolerance) const {
+  if (!started) return 0.0;
+  return std::abs(e0) <= on_path_tolerance || !crossed ? max_all : max_after;
 }
 
 ExecutionMetrics PlanFollower::metrics(const TruckAxleState& st, double duration_s) const {
@@ -237,9 +254,16 @@ ExecutionMetrics PlanFollower::metrics(const TruckAxleState& st, double duration
   const PlanSample& goal = plan_.maneuvers.back().samples.back();
   constexpr double deg = 180.0 / std::numbers::pi;
   mt.ef_lat_m = std::abs(last_e_);
+  if (active_ && maneuver_ + 1 == static_cast<int>(plan_.maneuvers.size())) {
+    // From the final pose itself (the truth in simulation), not the last controller update.
+    const TrailerAxleState tr = to_trailer_axle(st, vehicle_);
+    const Point2 g = active_->forward ? Point2{st.x, st.y} : Point2{tr.x, tr.y};
+    const ReferencePath& path = active_->path;
+    mt.ef_lat_m = std::abs(path.project(g.x, g.y, path.length(), 1.0, 2.0).lateral_error);
+  }
   mt.ef_beta_deg = std::abs(wrap_angle(st.beta - goal.beta)) * deg;
   mt.ef_delta_deg = std::abs(wrap_angle(st.delta - goal.delta)) * deg;
-  mt.mo_lat_m = mo_;
+  mt.mo_lat_m = std::max(mo_, overshoot_.value(params_.metrics.on_path_tolerance));
   mt.iae_lat = iae_;
   mt.mae_lat_m = drive_time_ > 0.0 ? iae_ / drive_time_ : 0.0;
   mt.duration_s = duration_s;

@@ -4,6 +4,7 @@
 
 #include "control/ForwardPurePursuit.hpp"
 #include "control/LongitudinalController.hpp"
+#include "control/PathFollowingMetrics.hpp"
 #include "control/ReversePurePursuitLq.hpp"
 #include "model/PlantModel.hpp"
 #include "plan/Plan.hpp"
@@ -31,6 +32,7 @@ struct ExecutionParams {
   double max_lateral_error = 5.0;               ///< [m] the run is aborted beyond this
   double record_every = 0.05;                   ///< [s] spacing of the recorded driven samples
   ParkingSuccessCriteria criteria;
+  MetricsDefinition metrics;  ///< on_path_tolerance decides how MO_lat treats a maneuver's start
 };
 
 /// Phase of the maneuver state machine (6.3.1).
@@ -38,14 +40,20 @@ enum class DrivePhase { SteeringAtStandstill, Driving, Braking };
 
 /// (5.1) over the whole run; angles in degrees as the thesis reports them.
 struct ExecutionMetrics {
-  double ef_lat_m = 0.0;      ///< |e_lat| at the end of the last maneuver
+  /// |e_lat| at the end of the last maneuver, from `final_state` (the guidance point's offset
+  /// from the last maneuver's path, extended along its end tangent)
+  double ef_lat_m = 0.0;
   double ef_beta_deg = 0.0;   ///< |beta - beta_final| at the end
   double ef_delta_deg = 0.0;  ///< |delta - delta_final| at the end
-  double mo_lat_m = 0.0;      ///< largest |e_lat| while driving, over all maneuvers
-  double mae_lat_m = 0.0;     ///< IAE_lat / T (T = driving time)
-  double iae_lat = 0.0;       ///< [m s] sum over maneuvers of the integral of |e_lat| dt
-  double duration_s = 0.0;    ///< [s] total run time including standstill steering
-  bool success = false;       ///< completed and all criteria of 5.1 met
+  /// (5.1): the largest MO_lat_k over the maneuvers. MO_lat_k is the largest |e_lat| from the
+  /// rise time on: for a maneuver that starts on the path (|e_lat| <= on_path_tolerance) the
+  /// whole maneuver; for one that starts off it (the junction residual) the part after the
+  /// first crossing of the path, or the whole maneuver when it never crosses (no rise).
+  double mo_lat_m = 0.0;
+  double mae_lat_m = 0.0;   ///< IAE_lat / T (T = driving time)
+  double iae_lat = 0.0;     ///< [m s] sum over maneuvers of the integral of |e_lat| dt
+  double duration_s = 0.0;  ///< [s] total run time including standstill steering
+  bool success = false;     ///< completed and all criteria of 5.1 met
 };
 
 enum class ExecutionStatus { Completed, Jackknife, Diverged, Timeout, InvalidPlan };
@@ -136,6 +144,13 @@ class PlanFollower {
   double last_e_ = 0.0;
   double last_steering_ = 0.0;
   double iae_ = 0.0, drive_time_ = 0.0, mo_ = 0.0;
+  // MO_lat_k of the maneuver being driven (see ExecutionMetrics::mo_lat_m).
+  struct Overshoot {
+    bool started = false, crossed = false;
+    double e0 = 0.0, max_all = 0.0, max_after = 0.0;
+    void add(double e);
+    double value(double on_path_tolerance) const;
+  } overshoot_;
 };
 
 }  // namespace dockpilot

@@ -67,11 +67,12 @@ double plan_hitch_at(const Maneuver& m, const std::vector<double>& g, double s) 
 }  // namespace
 
 ConnectionResult ClosedLoopConnection::connect(const Plan& plan, const TrailerAxleState& actual,
-                                               const StateValidityChecker* checker) const {
+                                               const StateValidityChecker* checker,
+                                               std::size_t maneuver) const {
   ConnectionResult res;
   res.plan = plan;
-  if (!plan.solved() || plan.maneuvers.empty()) return res;
-  const Maneuver& m0 = plan.maneuvers.front();
+  if (!plan.solved() || maneuver >= plan.maneuvers.size()) return res;
+  const Maneuver& m0 = plan.maneuvers[maneuver];
   ReferencePath path;
   try {
     path = reference_path(m0);
@@ -213,7 +214,7 @@ ConnectionResult ClosedLoopConnection::connect(const Plan& plan, const TrailerAx
       from_s = p.s;
     }
   }
-  res.plan.maneuvers.front() = std::move(merged);
+  res.plan.maneuvers[maneuver] = std::move(merged);
   res.status = ConnectionStatus::Connected;
   res.length = travel;
   res.merge_s = merge_s;

@@ -86,9 +86,13 @@ class ClosedLoopConnection {
   explicit ClosedLoopConnection(const VehicleParams& vehicle,
                                 ClosedLoopConnectionParams params = {});
 
-  /// Connects `actual` (trailer-axle form) to `plan`. `checker` may be null (no collision check).
+  /// Connects `actual` (trailer-axle form) to maneuver `maneuver` of `plan` (0: the vehicle's
+  /// pose to the plan's start; k > 0: the end pose of maneuver k - 1 to maneuver k, for a
+  /// planner that leaves its residual at a maneuver junction, as IAM does at P2). "First
+  /// maneuver" in this class's comments means that maneuver; the others are kept. `checker` may
+  /// be null (no collision check). A maneuver index beyond the plan is InvalidPlan.
   ConnectionResult connect(const Plan& plan, const TrailerAxleState& actual,
-                           const StateValidityChecker* checker) const;
+                           const StateValidityChecker* checker, std::size_t maneuver = 0) const;
 
   const ClosedLoopConnectionParams& params() const { return params_; }
 

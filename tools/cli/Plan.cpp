@@ -82,7 +82,9 @@ int run_plan(const std::vector<std::string>& args) {
     result.vehicle = sc.vehicle;
     nlohmann::json j = io::plan_to_json(result);
     if (!raw && result.solved()) {
-      j["connection"] = {{"status", to_string(pp.connection)}, {"length_m", pp.connection_length}};
+      j["connection"] = {{"status", to_string(pp.connection)},
+                         {"length_m", pp.connection_length},
+                         {"junctions_connected", pp.junctions_connected}};
       j["smoothing"] = to_string(pp.smoothing);
     }
     const std::string text = j.dump(1) + "\n";

@@ -59,6 +59,12 @@ TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateVali
   return out;
 }
 
+SpeedLimits post_process_speed_limits() {
+  SpeedLimits l;
+  l.steering_rate_fraction = 0.4;
+  return l;
+}
+
 PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
                            const TrailerAxleState& vehicle_pose) {
   PostProcessed out;
@@ -73,11 +79,19 @@ PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
   out.drivable = c.status == ConnectionStatus::NotNeeded ||
                  c.status == ConnectionStatus::Connected ||
                  c.status == ConnectionStatus::NotConverged;
+  const ClosedLoopConnection junction(raw.vehicle);
+  for (std::size_t k = 1; out.drivable && k < c.plan.maneuvers.size(); ++k) {
+    const PlanSample& end = c.plan.maneuvers[k - 1].samples.back();
+    ConnectionResult j = junction.connect(c.plan, end.trailer_state(), &chk, k);
+    if (j.status != ConnectionStatus::Connected) continue;
+    ++out.junctions_connected;
+    c.plan = std::move(j.plan);
+  }
   BetaSplineSmoother sm(raw.vehicle);
   SmoothingResult r = sm.smooth(c.plan, &chk);
   out.smoothing = r.status;
   out.plan = std::move(r.plan);  // the checked raw plan when rejected
-  apply_speed_profile(out.plan, SpeedLimits{});
+  apply_speed_profile(out.plan, post_process_speed_limits());
   return out;
 }
 

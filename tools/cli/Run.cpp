@@ -132,6 +132,7 @@ int run_run(const std::vector<std::string>& args) {
     j["plan"] = io::plan_to_json(pp.plan);
     j["connection"] = {{"status", to_string(pp.connection)},
                        {"length_m", pp.connection_length},
+                       {"junctions_connected", pp.junctions_connected},
                        {"start",
                         {{"beta", actual.beta},
                          {"delta", actual.delta},

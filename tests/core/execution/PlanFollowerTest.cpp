@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "trajectory/SpeedProfile.hpp"
 
@@ -89,7 +90,7 @@ TEST(PlanFollower, DrivesBothManeuversWithTheStateMachineAndStopsInTheGoal) {
   EXPECT_NEAR(end.x, goal.x_trailer, 0.1);
   EXPECT_NEAR(end.y, goal.y_trailer, 0.1);
   const ExecutionMetrics m = f.metrics(truck.plant.truth(), truck.plant.time());
-  EXPECT_GT(m.mo_lat_m, 0.25);  // the initial offset counts
+  EXPECT_GT(m.mo_lat_m, 0.0);
   EXPECT_LT(m.ef_lat_m, 0.10);
   EXPECT_GT(m.iae_lat, 0.0);
   EXPECT_NEAR(m.duration_s, steps * dt, 1e-6);
@@ -97,6 +98,66 @@ TEST(PlanFollower, DrivesBothManeuversWithTheStateMachineAndStopsInTheGoal) {
   const FollowerCommand hold = f.step(truck.feedback(), dt);
   EXPECT_EQ(hold.gear, 0);
   EXPECT_EQ(hold.accel, 0.0);
+}
+
+// Drives the straight plan from `start` and returns the metrics and the e_lat of every driving
+// command, per maneuver.
+struct DrivenErrors {
+  ExecutionMetrics m;
+  std::vector<std::vector<double>> e;
+};
+DrivenErrors drive_errors(const VehicleParams& v, const TruckAxleState& start) {
+  const Plan plan = forward_then_reverse(v, 30.0);
+  ExecutionParams ep;
+  ep.plant = PlantOptions{};
+  PlanFollower f(v, ep, plan);
+  Truck truck(v, start);
+  DrivenErrors out;
+  out.e.resize(plan.maneuvers.size());
+  for (int i = 0; i < 200000 && !f.finished(); ++i) {
+    const FollowerCommand c = f.step(truck.feedback(), 0.01);
+    if (f.finished()) break;
+    if (c.phase != DrivePhase::SteeringAtStandstill)
+      out.e[static_cast<std::size_t>(c.maneuver)].push_back(c.e_lat);
+    truck.apply(c);
+  }
+  EXPECT_EQ(f.status(), ExecutionStatus::Completed);
+  out.m = f.metrics(truck.plant.truth(), truck.plant.time());
+  return out;
+}
+
+double max_abs(const std::vector<double>& e, std::size_t from = 0) {
+  double m = 0.0;
+  for (std::size_t i = from; i < e.size(); ++i) m = std::max(m, std::abs(e[i]));
+  return m;
+}
+
+TEST(PlanFollower, MoLatCountsFromTheRiseOfEachManeuverAsIn51) {
+  const VehicleParams v;
+  // On the path: MO_lat is the largest |e_lat| of any maneuver.
+  const DrivenErrors on = drive_errors(v, {0.0, 0.0, 0.0, 0.0});
+  ASSERT_EQ(on.e.size(), 2u);
+  ASSERT_LE(std::abs(on.e[0].front()), 0.05);
+  EXPECT_NEAR(on.m.mo_lat_m, std::max(max_abs(on.e[0]), max_abs(on.e[1])), 1e-12);
+  // 0.6 m off: the pull-in is not an overshoot; MO_lat of the forward maneuver is the largest
+  // |e_lat| after the first crossing of the path (or the whole maneuver if it never crosses).
+  const DrivenErrors off = drive_errors(v, {0.0, 0.0, 0.0, 0.6});
+  const auto& e = off.e[0];
+  ASSERT_GT(e.front(), 0.5);
+  std::size_t cross = e.size();
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (e[i] * e.front() <= 0.0) {
+      cross = i;
+      break;
+    }
+  const double mo_fwd = cross < e.size() ? max_abs(e, cross) : max_abs(e);
+  // The reverse maneuver starts where the forward one stopped, on the path.
+  ASSERT_LE(std::abs(off.e[1].front()), 0.05);
+  EXPECT_NEAR(off.m.mo_lat_m, std::max(mo_fwd, max_abs(off.e[1])), 1e-12);
+  ASSERT_LT(cross, e.size());  // the pure pursuit overshoots the line a little
+  EXPECT_LT(off.m.mo_lat_m, 0.3);
+  // ef_lat is the final pose's offset from the last maneuver's path (here the line y = 0).
+  EXPECT_LT(off.m.ef_lat_m, 0.10);
 }
 
 TEST(PlanFollower, AStuckTruckTimesOut) {

@@ -170,6 +170,35 @@ TEST(ClosedLoopConnection, ReverseConnectionMatchesTheHitchAngleToo) {
   }
 }
 
+TEST(ClosedLoopConnection, ConnectsALaterManeuverFromThePreviousEndPose) {
+  // IAM's residual sits at the junction: the reverse maneuver is connected from where the
+  // forward one ends (here 0.25 m and a hitch mismatch away from the reverse start).
+  const VehicleParams vp;
+  Plan p = reverse_plan(vp);  // straight back from the origin, hitch angle 0 throughout
+  p.maneuvers.insert(p.maneuvers.begin(),
+                     drive({0, 0, -30.0, 0}, Direction::Forward, {{0.0, 30.0}}, vp));
+  const BoxChecker chk = open_yard(vp);
+  TruckAxleState end = p.maneuvers[0].samples.back().truck_state();
+  end.y += 0.25;
+  end.delta += 0.03;
+  const TrailerAxleState a = to_trailer_axle(end, vp);
+  const ClosedLoopConnection c(vp);
+  const ConnectionResult r = c.connect(p, a, &chk, 1);
+  ASSERT_EQ(r.status, ConnectionStatus::Connected);
+  // Maneuver 0 untouched, maneuver 1 starts at the given pose and merges onto its path.
+  ASSERT_EQ(r.plan.maneuvers[0].samples.size(), p.maneuvers[0].samples.size());
+  EXPECT_EQ(r.plan.maneuvers[0].samples.back().y_truck, p.maneuvers[0].samples.back().y_truck);
+  const Maneuver& m = r.plan.maneuvers[1];
+  EXPECT_NEAR(m.samples.front().x_trailer, a.x, 1e-9);
+  EXPECT_NEAR(m.samples.front().y_trailer, a.y, 1e-9);
+  const PlanSample& mp = m.samples[r.simulated_samples - 1];
+  const PathProjection pr =
+      reference_path(p.maneuvers[1]).project_global(mp.x_trailer, mp.y_trailer);
+  EXPECT_LE(std::abs(pr.lateral_error), c.params().merge_lateral + 1e-9);
+  EXPECT_EQ(m.samples.back().x_trailer, p.maneuvers[1].samples.back().x_trailer);
+  EXPECT_EQ(c.connect(p, a, &chk, 2).status, ConnectionStatus::InvalidPlan);
+}
+
 TEST(ClosedLoopConnection, RefusesAConnectionThroughAnObstacle) {
   const VehicleParams vp;
   const Plan p = forward_plan(vp);
