@@ -39,7 +39,7 @@ export async function startDaemon(overrides = {}) {
       migrations: path.join(ROOT, 'migrations'),
       web: path.join(ROOT, 'web/dist'),
     },
-    seed_scenarios: [path.join(ROOT, 'data/scenes/docking_station.json'), path.join(ROOT, 'data/scenes/docking_station_lined_up.json')],
+    seed_scenarios: [path.join(ROOT, 'data/scenes/docking_station.json'), path.join(ROOT, 'data/scenes/docking_station_yard_entrance.json')],
     telemetry: { rate_hz: 20, store_flush_interval_s: 0.1 },
     planner: { threads: 2, default_budget_s: 5, max_budget_s: 60 },
     control: { period_s: 0.01, forward_speed: 2.0, reverse_speed: 1.0, decel: 0.8 },

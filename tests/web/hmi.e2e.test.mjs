@@ -77,7 +77,7 @@ describe('depot HMI', { concurrency: false }, () => {
 
     const options = await page.$$eval('#scene-list option', (o) => o.map((x) => ({ v: x.value, t: x.textContent })));
     const seeded = options.find((o) => /docking station \(default\)/i.test(o.t));
-    assert.ok(options.some((o) => /lined up at door D3/.test(o.t)), 'both seed scenes stored');
+    assert.ok(options.some((o) => /from the yard entrance/.test(o.t)), 'both seed scenes stored');
     assert.ok(seeded, `seeded scene listed: ${JSON.stringify(options)}`);
     await page.selectOption('#scene-list', seeded.v);
     await page.click('#scene-load');

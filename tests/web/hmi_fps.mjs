@@ -46,7 +46,12 @@ try {
   const page = await (await browser.newContext({ viewport: { width: 1400, height: 900 } })).newPage();
   await signIn(page, daemon.url, OPERATOR);
   await waitState(page, (s) => s.role === 'operator' && s.sceneId && s.link === 'open', 'sign-in');
-  const scene = (await api(daemon, 'GET', `/api/v1/scenarios/${(await page.evaluate(() => window.__hmi.state.sceneId))}`)).json.scenario;
+  // The multi-maneuver scene: a forward and a reverse maneuver with their swept areas on the map.
+  const entry = (await api(daemon, 'GET', '/api/v1/scenarios')).json.scenarios.find((x) => /yard entrance/.test(x.name));
+  await page.selectOption('#scene-list', entry.id);
+  await page.click('#scene-load');
+  await waitState(page, (s) => s.sceneId === entry.id, 'scene loaded');
+  const scene = (await api(daemon, 'GET', `/api/v1/scenarios/${entry.id}`)).json.scenario;
   await page.click('nav.tabs button[data-tab="run"]');
   await page.selectOption('#planner', 'clrrt');
   await page.fill('#budget', '20');
