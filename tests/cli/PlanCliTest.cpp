@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -31,6 +32,26 @@ TEST(PlanCli, WritesThePlanWithTheFixedFieldNames) {
   EXPECT_EQ(j["maneuvers"][0]["samples"].back()["v"], 0.0);
   EXPECT_GT(j["maneuvers"][1]["samples"].back()["t"].get<double>(), 10.0);
   std::filesystem::remove(out);
+}
+
+TEST(PlanCli, TheJunctionResidualIsConnectedAway) {
+  // IAM leaves its M1/M2 residual at P2: the raw plan's reverse maneuver starts with the trailer
+  // tens of centimetres from where the forward maneuver leaves it; post-processing connects it.
+  auto trailer_gap = [](const nlohmann::json& plan) {
+    const auto& a = plan["maneuvers"][0]["samples"].back();
+    const auto& b = plan["maneuvers"][1]["samples"].front();
+    return std::hypot(a["x_trailer"].get<double>() - b["x_trailer"].get<double>(),
+                      a["y_trailer"].get<double>() - b["y_trailer"].get<double>());
+  };
+  const CliRun raw = run_cli("plan " + kScene + " --planner iam --raw");
+  ASSERT_EQ(raw.code, 0) << raw.output;
+  const CliRun pp = run_cli("plan " + kScene + " --planner iam");
+  ASSERT_EQ(pp.code, 0) << pp.output;
+  const auto jr = nlohmann::json::parse(raw.output), jp = nlohmann::json::parse(pp.output);
+  EXPECT_GT(trailer_gap(jr), 0.05);
+  EXPECT_EQ(jp["connection"]["status"], "not_needed");  // IAM starts exactly at the truck
+  EXPECT_EQ(jp["connection"]["junctions_connected"], 1);
+  EXPECT_LT(trailer_gap(jp), 0.02);
 }
 
 TEST(PlanCli, CascadeLoadsTheRepositorySelector) {
