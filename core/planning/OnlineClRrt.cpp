@@ -399,6 +399,16 @@ std::optional<OnlineClRrt::Conflict> OnlineClRrt::first_conflict(const Plan& pla
   return std::nullopt;
 }
 
+bool OnlineClRrt::standing_safe(const TruckAxleState& s, double from_s) const {
+  if (!objects_ || objects_->dynamic_count() == 0) return true;
+  const BodyRects b = footprint_.pose(s);
+  const double grow = 0.5 * objects_->max_dynamic_speed() * params_.time_step;
+  const double end = from_s + params_.horizon;
+  for (double t = from_s; t <= end + 1e-9; t += params_.time_step)
+    if (objects_->dynamic_collides(b, t, grow)) return false;
+  return true;
+}
+
 void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
                        OnlineStats& stats) {
   auto& found = search_->solutions();
@@ -541,8 +551,16 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
       if (room >= d_comfort) {
         v.action = OnlineAction::SmoothStop;
         v.reason = OnlineReason::PredictedCollision;
+        // The truck will stand where it stops: take the first stop point from the comfortable
+        // one on that no object is predicted to reach while it stands (an object's lane is no
+        // place to wait in), else the comfortable one.
         v.stop_distance = d_comfort;
-        v.decel = params_.comfort_decel;
+        for (double d = d_comfort; d <= room + 1e-9; d += params_.check_spacing)
+          if (standing_safe(pose_ahead(d), now_s + std::sqrt(2.0 * d / params_.comfort_decel))) {
+            v.stop_distance = d;
+            break;
+          }
+        v.decel = std::min(params_.comfort_decel, v2 / (2.0 * std::max(v.stop_distance, 1e-6)));
       } else {
         v.action = OnlineAction::EmergencyStop;
         v.reason = OnlineReason::NoFeasibleTrajectory;
@@ -553,8 +571,11 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
     }
   }
 
-  // 5. Expansion towards where the truck will stand.
-  if (v.action != OnlineAction::Switched) {
+  // 5. Expansion towards where the truck will stand. While the current trajectory is fine and
+  // the store is full, the frame's budget is not spent (the candidates would only go stale).
+  const bool needed = conflict || standing ||
+                      static_cast<int>(candidates_.size()) < params_.max_candidates;
+  if (v.action != OnlineAction::Switched && needed) {
     search_->set_goal(to_trailer_axle(goal, vehicle_));
     grow(params_.iterations_per_update, should_stop, v.stats);
   }

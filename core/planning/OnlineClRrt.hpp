@@ -23,9 +23,18 @@ class ClRrtSearch;
 
 /// Parameters of OnlineClRrt (4.3.3). Defaults in brackets; lengths [m], times [s].
 struct OnlineClRrtParams {
-  /// Tree growth (Tables 4.1, 6.2, 6.3) and the initialisation's outer loop (Table 6.1:
-  /// iterations_per_tree per tree, restarted while nothing is found).
-  ClRrtParams planner;
+  /// Tree growth (Tables 4.1, 6.2) and the initialisation's outer loop (Table 6.1:
+  /// iterations_per_tree per tree, restarted while nothing is found). The goal tolerances are
+  /// tighter than Table 6.3's [0.25 m / 0.08 / 0.12 rad forward, 0.3 m / 0.1 / 0.15 rad
+  /// reverse]: a new trajectory starts where the truck stands, possibly between obstacles, and
+  /// its start residual is left to the controller with nothing in between to absorb it.
+  ClRrtParams planner = tight_goal();
+  static ClRrtParams tight_goal() {
+    ClRrtParams p;
+    p.goal_forward = {0.25, 0.08, 0.12};
+    p.goal_reverse = {0.3, 0.10, 0.15};
+    return p;
+  }
   /// Expansion iterations per update while a trajectory exists [25]: bounds the work of one
   /// control frame (also bounded by the caller's should_stop).
   int iterations_per_update = 25;
@@ -226,6 +235,9 @@ class OnlineClRrt {
   void track(const OnlineTruckState& truck);
   /// Pose at `distance` [m] of truck travel ahead of the cursor on the current trajectory.
   TruckAxleState pose_ahead(double distance) const;
+  /// No object predicted within its zone of the truck standing at s from from_s [s] on, over
+  /// the horizon.
+  bool standing_safe(const TruckAxleState& s, double from_s) const;
   bool near(const TruckAxleState& a, const TruckAxleState& b, Direction dir) const;
   Plan make_plan(const std::vector<ClRrtManeuver>& maneuvers) const;
   std::int64_t cell_key(double x, double y) const;

@@ -1,6 +1,7 @@
 #include "scene/ScenarioGenerator.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <initializer_list>
 #include <numbers>
@@ -676,6 +677,97 @@ std::vector<GeneratedCase> ScenarioGenerator::standard_set(std::uint64_t seed,
     for (auto& c : cases) all.push_back(std::move(c));
   }
   return all;
+}
+
+void add_moving_objects(Scenario& s, std::uint64_t seed, const MovingObjectParams& p) {
+  const ParkingSlot* target = nullptr;
+  for (const ParkingSlot& sl : s.slots)
+    if (sl.id == s.target_slot) target = &sl;
+  if (target == nullptr)
+    throw std::invalid_argument("/target_slot: no slot with id '" + s.target_slot + "'");
+  PortableRandom rng(sub_seed(seed, {0x6d6f76, 0}));
+  const Workspace& w = s.workspace;
+  // The slot row's near edge: lanes stay on the yard side of every slot.
+  double row_edge = w.y_max;
+  for (const ParkingSlot& sl : s.slots)
+    for (const Point2& c : slot_corners(sl)) row_edge = std::min(row_edge, c.y);
+  double start_lo = std::numeric_limits<double>::infinity();
+  double start_hi = -std::numeric_limits<double>::infinity();
+  for (const auto& body : {truck_corners(s.initial, s.vehicle), trailer_corners(s.initial, s.vehicle)})
+    for (const Point2& c : body) {
+      start_lo = std::min(start_lo, c.y);
+      start_hi = std::max(start_hi, c.y);
+    }
+  struct Kind {
+    ObstacleType type;
+    const char* name;
+    double length, width, v_min, v_max;
+  };
+  const Kind car{ObstacleType::Car, "car", 4.5, 1.9, p.car_speed_min, p.car_speed_max};
+  const Kind truck{ObstacleType::Truck, "truck", 16.5, 2.55, p.truck_speed_min, p.truck_speed_max};
+  const Kind ped{ObstacleType::Pedestrian, "pedestrian", 0.6, 0.6, p.pedestrian_speed_min,
+                 p.pedestrian_speed_max};
+  auto count = [&](int lo, int hi) {
+    return lo + static_cast<int>(rng.index(static_cast<std::uint64_t>(std::max(0, hi - lo) + 1)));
+  };
+  const int n_cars = count(p.cars_min, p.cars_max);
+  const int n_trucks = count(p.trucks_min, p.trucks_max);
+  const int n_peds = count(p.pedestrians_min, p.pedestrians_max);
+  double first_car = rng.uniform(p.arrival_min, p.arrival_max);
+  int serial = 0;
+  auto place = [&](const Kind& k, double arrival) {
+    const double half = 0.5 * k.width + s.safety.margin(k.type) + p.lane_clearance;
+    // Prefer lanes between the truck and the slot row (the truck must cross them), else any
+    // lane of the yard clear of the truck's initial footprints.
+    double y = 0.0;
+    bool ok = false;
+    for (int attempt = 0; attempt < 40 && !ok; ++attempt) {
+      const bool between = attempt < 20 && start_hi + half < row_edge - half;
+      const double lo = between ? start_hi + half : w.y_min + half;
+      const double hi = row_edge - half;
+      if (!(hi > lo)) break;
+      y = rng.uniform(lo, hi);
+      ok = y - half > start_hi || y + half < start_lo;
+    }
+    if (!ok) return;
+    const double dir = rng.bernoulli(0.5) ? 1.0 : -1.0;
+    const double v0 = rng.uniform(k.v_min, k.v_max);
+    const double v1 = v0 * rng.uniform(1.0 - p.speed_change, 1.0 + p.speed_change);
+    const double t_change = rng.uniform(0.0, arrival + 10.0);
+    const double x_cross = target->pose.x;
+    // x(t) along the lane; speed v0 until t_change, v1 after; x(arrival) = x_cross.
+    auto travelled = [&](double t) { return t <= t_change ? v0 * t : v0 * t_change + v1 * (t - t_change); };
+    const double x_at0 = x_cross - dir * travelled(arrival);
+    const double far = std::max(std::abs(w.x_max - x_at0), std::abs(x_at0 - w.x_min)) + k.length + 10.0;
+    DynamicObstacle o;
+    o.id = std::string(k.name) + std::to_string(++serial);
+    o.type = k.type;
+    o.shape = OrientedBox{{0.0, 0.0, 0.0}, k.length, k.width};
+    const double yaw = dir > 0 ? 0.0 : kPi;
+    for (double t = 0.0;; t += p.pose_step) {
+      const double x = x_at0 + dir * travelled(t);
+      o.prediction.push_back({t, {x, y, yaw}});
+      if (travelled(t) > far) break;
+    }
+    o.pose = o.prediction.front().pose;
+    s.dynamic_obstacles.push_back(std::move(o));
+  };
+  for (int i = 0; i < n_cars; ++i) place(car, i == 0 ? first_car : rng.uniform(p.arrival_min, p.arrival_max));
+  for (int i = 0; i < n_trucks; ++i)
+    place(truck, first_car + rng.uniform(p.truck_after_min, p.truck_after_max));
+  for (int i = 0; i < n_peds; ++i) place(ped, rng.uniform(p.arrival_min, p.arrival_max));
+}
+
+std::vector<GeneratedCase> ScenarioGenerator::dynamic_set(std::uint64_t seed, int count,
+                                                          const MovingObjectParams& moving,
+                                                          const ScenarioGeneratorParams& base) {
+  std::vector<GeneratedCase> out = ScenarioGenerator(base).generate(Layout::Docking, seed, count);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    add_moving_objects(out[k].scenario, sub_seed(seed, {0x64796e, k}), moving);
+    out[k].name = "dynamic_s" + std::to_string(seed) + "_" + std::to_string(k + 1);
+    out[k].scenario.name = out[k].name;
+  }
+  return out;
 }
 
 }  // namespace dockpilot

@@ -72,6 +72,30 @@ struct ScenarioGeneratorParams {
   MazeLayoutParams maze;
 };
 
+/// Moving objects of the dynamic scenes (thesis 6.1.2.4, Figs. 6.9 / 6.10): passenger cars, then
+/// trucks, and pedestrians crossing the yard on straight lanes along x between the truck's
+/// initial pose and the slot row, so that the truck's way to its slot crosses them. Speeds [m/s],
+/// times [s], lengths [m].
+struct MovingObjectParams {
+  int cars_min = 1, cars_max = 2;
+  int trucks_min = 0, trucks_max = 1;
+  int pedestrians_min = 0, pedestrians_max = 2;
+  double car_speed_min = 3.0, car_speed_max = 7.0;
+  double truck_speed_min = 2.0, truck_speed_max = 4.0;
+  double pedestrian_speed_min = 0.8, pedestrian_speed_max = 1.5;
+  /// When a car reaches the slot's x; trucks come `truck_after_min..max` later than the first
+  /// car (the order of Fig. 6.10), pedestrians anywhere in [arrival_min, arrival_max].
+  double arrival_min = 3.0, arrival_max = 30.0;
+  double truck_after_min = 8.0, truck_after_max = 30.0;
+  /// The actual motion is not constant-velocity: at a random instant each object's speed
+  /// changes by a factor in [1 - speed_change, 1 + speed_change].
+  double speed_change = 0.3;
+  double pose_step = 0.5;  ///< spacing of the timed poses of the actual motion
+  /// Lanes keep this far (beyond the object's half width and safety zone) from the truck's
+  /// initial footprints and from the slot row.
+  double lane_clearance = 2.0;
+};
+
 /// One generated case with a stable file stem, e.g. "docking_s7_p2_e05_c1".
 struct GeneratedCase {
   std::string name;
@@ -102,11 +126,24 @@ class ScenarioGenerator {
   static std::vector<GeneratedCase> standard_set(std::uint64_t seed,
                                                  const ScenarioGeneratorParams& base = {});
 
+  /// The dynamic test set: the first `count` docking cases of `seed`, each with moving objects
+  /// (add_moving_objects with a per-case seed); names "dynamic_s<seed>_<k>".
+  static std::vector<GeneratedCase> dynamic_set(std::uint64_t seed, int count,
+                                                const MovingObjectParams& moving = {},
+                                                const ScenarioGeneratorParams& base = {});
+
   const ScenarioGeneratorParams& params() const { return p_; }
 
  private:
   ScenarioGeneratorParams p_;
 };
+
+/// Adds moving objects (MovingObjectParams) to a docking scene, deterministically for `seed`.
+/// Each object's DynamicObstacle::prediction is its actual motion (timed poses from t = 0 until
+/// it has left the workspace, held there after); simulations hand the planner their own
+/// perception of it. Objects whose lane cannot be placed are left out. Throws
+/// std::invalid_argument for a scene without its target slot.
+void add_moving_objects(Scenario& s, std::uint64_t seed, const MovingObjectParams& p = {});
 
 /// Conservative free-space test used by the generator: both footprints at P lie inside the
 /// workspace shrunk by `clearance`, farther than zone + clearance from every static obstacle

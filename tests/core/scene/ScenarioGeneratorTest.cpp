@@ -212,3 +212,71 @@ TEST(ScenarioGenerator, StandardSetStartAndGoalAreValidForTheTwoLevelChecker) {
 
 }  // namespace
 }  // namespace dockpilot
+
+namespace dockpilot {
+namespace {
+
+TEST(ScenarioGenerator, DynamicSetObjectsCrossTheYardClearOfTheTruckAndTheSlots) {
+  const auto a = ScenarioGenerator::dynamic_set(4, 12);
+  const auto b = ScenarioGenerator::dynamic_set(4, 12);
+  ASSERT_EQ(a.size(), 12u);
+  std::set<ObstacleType> types;
+  int crossing_between = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const Scenario& s = a[k].scenario;
+    ASSERT_FALSE(s.dynamic_obstacles.empty()) << a[k].name;
+    ASSERT_EQ(s.dynamic_obstacles.size(), b[k].scenario.dynamic_obstacles.size());
+    const ParkingSlot* target = nullptr;
+    for (const ParkingSlot& sl : s.slots)
+      if (sl.id == s.target_slot) target = &sl;
+    ASSERT_NE(target, nullptr);
+    double row_edge = s.workspace.y_max;
+    for (const ParkingSlot& sl : s.slots)
+      for (const Point2& c : slot_corners(sl)) row_edge = std::min(row_edge, c.y);
+    const auto tk = truck_corners(s.initial, s.vehicle);
+    const auto tr = trailer_corners(s.initial, s.vehicle);
+    const std::vector<Point2> truck(tk.begin(), tk.end()), trailer(tr.begin(), tr.end());
+    double start_hi = -1e9;
+    for (const Point2& c : truck) start_hi = std::max(start_hi, c.y);
+    for (const Point2& c : trailer) start_hi = std::max(start_hi, c.y);
+    for (std::size_t i = 0; i < s.dynamic_obstacles.size(); ++i) {
+      const DynamicObstacle& o = s.dynamic_obstacles[i];
+      types.insert(o.type);
+      // Same seed, same motion.
+      ASSERT_EQ(o.prediction.size(), b[k].scenario.dynamic_obstacles[i].prediction.size());
+      EXPECT_EQ(o.prediction.back().pose.x, b[k].scenario.dynamic_obstacles[i].prediction.back().pose.x);
+      ASSERT_GE(o.prediction.size(), 2u);
+      const double margin = s.safety.margin(o.type);
+      bool passes_slot_x = false;
+      for (std::size_t j = 0; j < o.prediction.size(); ++j) {
+        const TimedPose& p = o.prediction[j];
+        if (j > 0) {
+          EXPECT_GT(p.t, o.prediction[j - 1].t);
+          const double x0 = o.prediction[j - 1].pose.x - target->pose.x, x1 = p.pose.x - target->pose.x;
+          passes_slot_x = passes_slot_x || x0 * x1 <= 0.0;
+        }
+        // Never within its zone of the truck's initial footprints, never in the slot row.
+        const std::vector<Point2> body = shape_polygon(o.shape, p.pose);
+        EXPECT_GT(polygon_distance(body, truck), margin);
+        EXPECT_GT(polygon_distance(body, trailer), margin);
+        for (const Point2& c : body) EXPECT_LT(c.y, row_edge);
+      }
+      EXPECT_TRUE(passes_slot_x) << o.id;
+      // It leaves the workspace by the end of its motion.
+      const Pose2 end = o.prediction.back().pose;
+      EXPECT_TRUE(end.x < s.workspace.x_min || end.x > s.workspace.x_max) << o.id;
+      if (o.prediction.front().pose.y > start_hi) ++crossing_between;
+    }
+  }
+  EXPECT_TRUE(types.count(ObstacleType::Car));
+  EXPECT_TRUE(types.count(ObstacleType::Truck));
+  EXPECT_TRUE(types.count(ObstacleType::Pedestrian));
+  EXPECT_GT(crossing_between, 12);  // most lanes lie between the truck and its slot
+  // Another seed, other objects.
+  const auto c = ScenarioGenerator::dynamic_set(5, 12);
+  EXPECT_NE(c[0].scenario.dynamic_obstacles.front().prediction.front().pose.y,
+            a[0].scenario.dynamic_obstacles.front().prediction.front().pose.y);
+}
+
+}  // namespace
+}  // namespace dockpilot
