@@ -9,6 +9,8 @@
 #include "planning/ClRrtSearch.hpp"
 #include "planning/PortableRandom.hpp"
 #include "scene/SceneGeometry.hpp"
+#include "trajectory/BetaSplineSmoother.hpp"
+#include "trajectory/ClosedLoopConnection.hpp"
 
 namespace dockpilot {
 namespace {
@@ -239,11 +241,20 @@ int OnlineClRrt::sample_tree(const TruckAxleState& truck) {
   return removed;
 }
 
-Plan OnlineClRrt::make_plan(const std::vector<ClRrtManeuver>& maneuvers) const {
+Plan OnlineClRrt::make_plan(const std::vector<ClRrtManeuver>& maneuvers,
+                            const TruckAxleState& start) const {
   ClRrtResult r;
   r.status = ClRrtStatus::Solved;
   r.maneuvers = maneuvers;
   Plan plan = ClRrtPathPlanner::to_plan(r, vehicle_, "online_clrrt");
+  if (params_.post_process) {
+    // The offline chain (1.4): closed-loop connection from where the truck stands (4.5), then
+    // the beta-spline smoothing with its re-check (4.6); both keep the plan when they fail.
+    const ConnectionResult c = ClosedLoopConnection(vehicle_).connect(
+        plan, to_trailer_axle(start, vehicle_), &static_checker_);
+    if (c.status == ConnectionStatus::Connected) plan = c.plan;
+    plan = BetaSplineSmoother(vehicle_).smooth(plan, &static_checker_).plan;
+  }
   apply_speed_profile(plan, params_.speed);
   return plan;
 }
@@ -427,7 +438,7 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
     ClRrtSearch::Solution best = std::move(sol);
     if (optimize_) best = search_->optimize(std::move(best), should_stop);
     OnlineCandidate c;
-    c.plan = make_plan(search_->to_maneuvers(best));
+    c.plan = make_plan(search_->to_maneuvers(best), search_->goal());
     c.start = search_->goal();
     c.cost = best.cost;
     if (c.plan.maneuvers.empty()) continue;
@@ -573,8 +584,8 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
 
   // 5. Expansion towards where the truck will stand. While the current trajectory is fine and
   // the store is full, the frame's budget is not spent (the candidates would only go stale).
-  const bool needed = conflict || standing ||
-                      static_cast<int>(candidates_.size()) < params_.max_candidates;
+  const bool needed =
+      conflict || standing || static_cast<int>(candidates_.size()) < params_.max_candidates;
   if (v.action != OnlineAction::Switched && needed) {
     search_->set_goal(to_trailer_axle(goal, vehicle_));
     grow(params_.iterations_per_update, should_stop, v.stats);

@@ -76,7 +76,9 @@ struct OnlineClRrtParams {
   double stop_margin = 1.5;
   /// [m/s] below this the truck counts as standing [0.05].
   double standstill_speed = 0.05;
-  /// Speed profile (4.7) of new trajectories.
+  /// New trajectories go through the offline chain: closed-loop connection from the truck's
+  /// pose (4.5) and beta-spline smoothing (4.6) [true]; then the speed profile (4.7).
+  bool post_process = true;
   SpeedLimits speed;
 };
 
@@ -239,7 +241,7 @@ class OnlineClRrt {
   /// the horizon.
   bool standing_safe(const TruckAxleState& s, double from_s) const;
   bool near(const TruckAxleState& a, const TruckAxleState& b, Direction dir) const;
-  Plan make_plan(const std::vector<ClRrtManeuver>& maneuvers) const;
+  Plan make_plan(const std::vector<ClRrtManeuver>& maneuvers, const TruckAxleState& start) const;
   std::int64_t cell_key(double x, double y) const;
 
   /// The tree's checker: the static environment, and the objects' effective zones of this frame

@@ -1,9 +1,9 @@
 #include "scene/ScenarioGenerator.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -693,7 +693,8 @@ void add_moving_objects(Scenario& s, std::uint64_t seed, const MovingObjectParam
     for (const Point2& c : slot_corners(sl)) row_edge = std::min(row_edge, c.y);
   double start_lo = std::numeric_limits<double>::infinity();
   double start_hi = -std::numeric_limits<double>::infinity();
-  for (const auto& body : {truck_corners(s.initial, s.vehicle), trailer_corners(s.initial, s.vehicle)})
+  for (const auto& body :
+       {truck_corners(s.initial, s.vehicle), trailer_corners(s.initial, s.vehicle)})
     for (const Point2& c : body) {
       start_lo = std::min(start_lo, c.y);
       start_hi = std::max(start_hi, c.y);
@@ -705,8 +706,8 @@ void add_moving_objects(Scenario& s, std::uint64_t seed, const MovingObjectParam
   };
   const Kind car{ObstacleType::Car, "car", 4.5, 1.9, p.car_speed_min, p.car_speed_max};
   const Kind truck{ObstacleType::Truck, "truck", 16.5, 2.55, p.truck_speed_min, p.truck_speed_max};
-  const Kind ped{ObstacleType::Pedestrian, "pedestrian", 0.6, 0.6, p.pedestrian_speed_min,
-                 p.pedestrian_speed_max};
+  const Kind ped{ObstacleType::Pedestrian, "pedestrian",          0.6, 0.6,
+                 p.pedestrian_speed_min,   p.pedestrian_speed_max};
   auto count = [&](int lo, int hi) {
     return lo + static_cast<int>(rng.index(static_cast<std::uint64_t>(std::max(0, hi - lo) + 1)));
   };
@@ -736,9 +737,12 @@ void add_moving_objects(Scenario& s, std::uint64_t seed, const MovingObjectParam
     const double t_change = rng.uniform(0.0, arrival + 10.0);
     const double x_cross = target->pose.x;
     // x(t) along the lane; speed v0 until t_change, v1 after; x(arrival) = x_cross.
-    auto travelled = [&](double t) { return t <= t_change ? v0 * t : v0 * t_change + v1 * (t - t_change); };
+    auto travelled = [&](double t) {
+      return t <= t_change ? v0 * t : v0 * t_change + v1 * (t - t_change);
+    };
     const double x_at0 = x_cross - dir * travelled(arrival);
-    const double far = std::max(std::abs(w.x_max - x_at0), std::abs(x_at0 - w.x_min)) + k.length + 10.0;
+    const double far =
+        std::max(std::abs(w.x_max - x_at0), std::abs(x_at0 - w.x_min)) + k.length + 10.0;
     DynamicObstacle o;
     o.id = std::string(k.name) + std::to_string(++serial);
     o.type = k.type;
@@ -752,7 +756,8 @@ void add_moving_objects(Scenario& s, std::uint64_t seed, const MovingObjectParam
     o.pose = o.prediction.front().pose;
     s.dynamic_obstacles.push_back(std::move(o));
   };
-  for (int i = 0; i < n_cars; ++i) place(car, i == 0 ? first_car : rng.uniform(p.arrival_min, p.arrival_max));
+  for (int i = 0; i < n_cars; ++i)
+    place(car, i == 0 ? first_car : rng.uniform(p.arrival_min, p.arrival_max));
   for (int i = 0; i < n_trucks; ++i)
     place(truck, first_car + rng.uniform(p.truck_after_min, p.truck_after_max));
   for (int i = 0; i < n_peds; ++i) place(ped, rng.uniform(p.arrival_min, p.arrival_max));

@@ -43,7 +43,8 @@ std::vector<DynamicObstacle> perceive(const std::vector<DynamicObstacle>& truth,
       const Pose2 before = pose_at(o, to - h);
       const double vx = (seen.pose.x - before.x) / h, vy = (seen.pose.y - before.y) / h;
       const double wz = wrap_angle(seen.pose.yaw - before.yaw) / h;
-      const int n = std::max(1, static_cast<int>(std::ceil(p.prediction_horizon / p.prediction_step)));
+      const int n =
+          std::max(1, static_cast<int>(std::ceil(p.prediction_horizon / p.prediction_step)));
       for (int k = 0; k <= n; ++k) {
         const double dt = p.prediction_step * k;
         seen.prediction.push_back(
@@ -153,7 +154,8 @@ OnlineSimulationResult OnlineParkingSimulation::run(const Scenario& scene,
           online.update(t, ts, perceive(scene.dynamic_obstacles, t, delay, params_));
       ++res.updates;
       if (v.action != last_action || v.reason != last_reason) {
-        res.events.push_back({t, v.action, v.reason, plant.truth(), plant.speed(), v.conflict_object});
+        res.events.push_back(
+            {t, v.action, v.reason, plant.truth(), plant.speed(), v.conflict_object});
         if (static_cast<int>(res.snapshots.size()) < params_.max_snapshots) {
           OnlineSnapshot snap;
           snap.t = t;
@@ -164,7 +166,8 @@ OnlineSimulationResult OnlineParkingSimulation::run(const Scenario& scene,
           snap.removed = online.last_removed();
           if (online.current())
             for (const Maneuver& m : online.current()->maneuvers)
-              for (const PlanSample& s : m.samples) snap.trajectory.push_back({s.x_truck, s.y_truck});
+              for (const PlanSample& s : m.samples)
+                snap.trajectory.push_back({s.x_truck, s.y_truck});
           res.snapshots.push_back(std::move(snap));
         }
         if (v.action == OnlineAction::SmoothStop && v.reason == OnlineReason::PredictedCollision)
@@ -188,12 +191,12 @@ OnlineSimulationResult OnlineParkingSimulation::run(const Scenario& scene,
             if (follower) absorb(*follower);
             const Plan rest = rest_of(*online.current(), online.progress_maneuver(),
                                       online.progress_sample(), params_.online.speed);
-            maneuver_offset = online.progress_maneuver() +
-                              (rest.maneuvers.size() < online.current()->maneuvers.size() -
-                                                           static_cast<std::size_t>(
-                                                               online.progress_maneuver())
-                                   ? 1
-                                   : 0);
+            maneuver_offset =
+                online.progress_maneuver() +
+                (rest.maneuvers.size() < online.current()->maneuvers.size() -
+                                             static_cast<std::size_t>(online.progress_maneuver())
+                     ? 1
+                     : 0);
             follower = std::make_unique<PlanFollower>(vp, ex, rest);
           }
           braking = held = false;
@@ -214,7 +217,8 @@ OnlineSimulationResult OnlineParkingSimulation::run(const Scenario& scene,
       pc.gear = 0;
     } else if (braking && !standing) {
       // Brake along the trajectory: steering from the follower, deceleration from the verdict.
-      const FollowerCommand c = follower->step({plant.measured(), plant.steering(), plant.speed()}, dt);
+      const FollowerCommand c =
+          follower->step({plant.measured(), plant.steering(), plant.speed()}, dt);
       pc.steering = c.steering;
       pc.gear = gear;
       pc.accel = -static_cast<double>(gear) * decel;
@@ -222,7 +226,8 @@ OnlineSimulationResult OnlineParkingSimulation::run(const Scenario& scene,
       held = true;
       pc.gear = 0;
     } else {
-      const FollowerCommand c = follower->step({plant.measured(), plant.steering(), plant.speed()}, dt);
+      const FollowerCommand c =
+          follower->step({plant.measured(), plant.steering(), plant.speed()}, dt);
       if (follower->finished()) {
         absorb(*follower);
         const ExecutionMetrics m = follower->metrics(plant.truth(), plant.time());

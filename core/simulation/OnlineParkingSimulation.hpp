@@ -12,8 +12,8 @@ namespace dockpilot {
 
 /// Parameters of OnlineParkingSimulation (defaults in brackets).
 struct OnlineSimulationParams {
-  OnlineClRrtParams online;  ///< the planner (4.3.3)
-  ExecutionParams execution;  ///< plant (lagged), controllers (chapter 5), criteria (5.1)
+  OnlineClRrtParams online;     ///< the planner (4.3.3)
+  ExecutionParams execution;    ///< plant (lagged), controllers (chapter 5), criteria (5.1)
   double planner_period = 0.1;  ///< [s] perception / OnlineClRrt::update rate [0.1]
   double max_time = 300.0;      ///< [s] the run ends unparked after this [300]
   /// true: the planner is given each object's true future (the thesis's MATLAB set-up,
@@ -46,8 +46,8 @@ struct OnlineSnapshot {
   TruckAxleState truck;
   std::vector<Pose2> objects;  ///< actual poses, in scenario order
   std::vector<ClRrtTreeEdge> tree;
-  std::vector<Point2> removed;    ///< nodes the effective zones removed at this update
-  std::vector<Point2> trajectory; ///< truck rear axle of the current trajectory
+  std::vector<Point2> removed;     ///< nodes the effective zones removed at this update
+  std::vector<Point2> trajectory;  ///< truck rear axle of the current trajectory
 };
 
 /// One recorded instant: the truck (true state) and every object's actual pose.
@@ -63,7 +63,7 @@ struct OnlineSimulationResult {
   /// max_time), or the follower's failure ("jackknife", "diverged").
   std::string outcome;
   bool parked = false;
-  bool success = false;  ///< parked and every criterion of 5.1 met
+  bool success = false;      ///< parked and every criterion of 5.1 met
   ExecutionMetrics metrics;  ///< (5.1) over the whole run (ef_* of the final pose)
   /// Plant steps at which the exact geometric reference (ExactCollisionReference) finds the
   /// truck-trailer within the safety zone of a moving object at its ACTUAL pose, or meeting the
@@ -90,11 +90,12 @@ struct OnlineSimulationResult {
 /// objects moving along their ACTUAL motion, which is the scenario's DynamicObstacle::prediction
 /// (timed poses) on the object's own clock, which pauses while the object yields to the truck
 /// standing in its way (a road user does not drive into a standing vehicle; a moving truck gets
-/// no such courtesy, so every collision counted is one the truck drove into). The planner's verdicts become commands: Switched starts a new PlanFollower on
-/// the new trajectory, SmoothStop / EmergencyStop brake at the verdict's deceleration (steering
-/// still from the follower), Continue after a stop restarts the follower on the rest of the
-/// current trajectory. Every plant step is checked with the exact geometric reference against
-/// the objects' actual poses. Deterministic for a seed; reads no clock.
+/// no such courtesy, so every collision counted is one the truck drove into). The planner's
+/// verdicts become commands: Switched starts a new PlanFollower on the new trajectory, SmoothStop /
+/// EmergencyStop brake at the verdict's deceleration (steering still from the follower), Continue
+/// after a stop restarts the follower on the rest of the current trajectory. Every plant step is
+/// checked with the exact geometric reference against the objects' actual poses. Deterministic for
+/// a seed; reads no clock.
 class OnlineParkingSimulation {
  public:
   explicit OnlineParkingSimulation(const OnlineSimulationParams& params = {});

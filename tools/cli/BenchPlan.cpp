@@ -1,5 +1,8 @@
 // dockpilot bench plan: planners over the standard scenario set; prints a table and writes
 // api/schemas/bench_plan.schema.json. Timing figures are wall-clock on whatever machine runs it.
+#include <fnmatch.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -9,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "BenchPlanPeers.hpp"
 #include "Commands.hpp"
+#include "OmplControlPeer.hpp"
 #include "PlanningPipeline.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "execution/PlanExecutor.hpp"
@@ -20,11 +25,15 @@ namespace dockpilot::cli {
 namespace {
 
 void bench_usage() {
-  std::fprintf(stderr,
-               "usage: dockpilot bench plan --json PATH [--planners iam,cascade,clrrt] [--runs N]\n"
-               "                            [--scenes DIR] [--budget-ms MS] [--no-execute]\n"
-               "  DIR defaults to tests/data/scenarios/standard. Solved IAM plans are smoothed,\n"
-               "  profiled and executed on the lagged plant (run 0 of each case).\n");
+  std::fprintf(
+      stderr,
+      "usage: dockpilot bench plan --json PATH [--planners LIST] [--runs N] [--ompl-runs N]\n"
+      "         [--cases GLOB] [--scenes DIR] [--budget-ms MS] [--markdown PATH]\n"
+      "         [--no-execute]\n"
+      "  LIST defaults to cascade,clrrt,clrrt_midpoint,iam,ompl_rrt,ompl_kpiece1,ompl_sst;\n"
+      "  N = 10 runs per case (seeds 1..N), OMPL rows 2 (--ompl-runs).\n"
+      "  DIR defaults to tests/data/scenarios/standard. Solved IAM plans are smoothed,\n"
+      "  profiled and executed on the lagged plant (run 0 of each case).\n");
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -54,8 +63,11 @@ nlohmann::json dist(const std::vector<double>& v) {
 
 int run_bench_plan(const std::vector<std::string>& args) {
   std::string json_path, scenes = "tests/data/scenarios/standard";
-  std::vector<std::string> planners = {"iam", "cascade"};
-  int runs = 1;
+  std::vector<std::string> planners = {"cascade",  "clrrt",        "clrrt_midpoint", "iam",
+                                       "ompl_rrt", "ompl_kpiece1", "ompl_sst"};
+  int runs = 10;
+  int ompl_runs = 2;  // OMPL rows: fewer runs per case (each spends the whole budget when it fails)
+  std::string glob = "*", markdown_path;
   double budget = 2000.0;
   bool execute = true;
   try {
@@ -84,6 +96,13 @@ int run_bench_plan(const std::vector<std::string>& args) {
         if (runs < 1) throw std::invalid_argument("--runs: must be >= 1");
       } else if (a == "--budget-ms") {
         budget = parse_budget_ms_option(value());
+      } else if (a == "--ompl-runs") {
+        ompl_runs = std::stoi(value());
+        if (ompl_runs < 1) throw std::invalid_argument("--ompl-runs: must be >= 1");
+      } else if (a == "--cases") {
+        glob = value();
+      } else if (a == "--markdown") {
+        markdown_path = value();
       } else if (a == "--no-execute") {
         execute = false;
       } else {
@@ -99,17 +118,52 @@ int run_bench_plan(const std::vector<std::string>& args) {
   try {
     std::vector<std::filesystem::path> files;
     for (const auto& e : std::filesystem::directory_iterator(scenes))
-      if (e.path().extension() == ".json") files.push_back(e.path());
+      if (e.path().extension() == ".json" &&
+          fnmatch(glob.c_str(), e.path().stem().string().c_str(), 0) == 0)
+        files.push_back(e.path());
     std::sort(files.begin(), files.end());
-    if (files.empty()) throw std::runtime_error(scenes + ": no scenario files");
+    if (files.empty()) throw std::runtime_error(scenes + ": no scenario file matches --cases");
     std::vector<Scenario> cases;
-    for (const auto& f : files) cases.push_back(load_scenario_file(f));
+    std::vector<std::pair<std::string, Scenario>> named;
+    for (const auto& f : files) {
+      cases.push_back(load_scenario_file(f));
+      named.emplace_back(f.stem().string(), cases.back());
+    }
+    seed_ompl(1);
+    // Solved times per planner and case, for the comparison on the cases both solve.
+    std::map<std::string, std::map<std::string, std::vector<double>>> solved_ms;
+    std::map<std::string, int> runs_of;
+    const std::size_t total_attempts = cases.size() * static_cast<std::size_t>(runs);
+    std::size_t done = 0;
 
     nlohmann::json attempts = nlohmann::json::array(), planners_j = nlohmann::json::array();
     int iam_chosen = 0, iam_chosen_solved = 0;
     std::vector<double> ef_lat, ef_b, ef_d, mo, mae;
     int exec_runs = 0, met = 0, met_field = 0;
     for (const auto& pname : planners) {
+      if (pname != "cascade" && pname != "iam") {
+        // Tree planners and OMPL peers: the rows of `dockpilot bench clrrt` (BenchPlanPeers).
+        const bool ompl = pname.rfind("ompl_", 0) == 0;
+        std::vector<PeerAttempt> pa;
+        const auto rows = run_peer_rows({pname}, named, ompl ? ompl_runs : runs, budget, pa);
+        runs_of[pname] = ompl ? ompl_runs : runs;
+        nlohmann::json row = peer_row_json(rows.front());
+        row["runs_per_case"] = runs_of[pname];
+        planners_j.push_back(row);
+        for (const PeerAttempt& a : pa) {
+          if (a.solved) solved_ms[pname][a.case_name].push_back(a.ms);
+          attempts.push_back({{"planner", a.planner},
+                              {"case", a.case_name},
+                              {"run", a.run - 1},
+                              {"solved", a.solved},
+                              {"ms", a.ms},
+                              {"cost", a.solved ? nlohmann::json(a.cost) : nlohmann::json(nullptr)},
+                              {"maneuvers", a.maneuvers}});
+        }
+        continue;
+      }
+      runs_of[pname] = runs;
+      done = 0;
       std::vector<double> ms, costs, nodes;
       int solved = 0, n = 0;
       for (std::size_t c = 0; c < cases.size(); ++c) {
@@ -120,6 +174,15 @@ int run_bench_plan(const std::vector<std::string>& args) {
           const TimedPlan tp =
               plan_with_budget(*planner, sc, chk, static_cast<std::uint64_t>(r + 1), budget);
           ++n;
+          if (isatty(2)) {
+            const int width = 40;
+            const int filled =
+                static_cast<int>(width * ++done / std::max<std::size_t>(1, total_attempts));
+            std::fprintf(stderr, "\r[%-*s] %zu/%zu %-14s", width, std::string(filled, '#').c_str(),
+                         done, total_attempts, pname.c_str());
+            std::fflush(stderr);
+          }
+          if (tp.plan.solved()) solved_ms[pname][files[c].stem().string()].push_back(tp.ms);
           ms.push_back(tp.ms);
           nodes.push_back(tp.plan.stats.nodes);
           if (tp.plan.solved()) {
@@ -173,10 +236,50 @@ int run_bench_plan(const std::vector<std::string>& args) {
            {"p95_ms", quantile(ms, 0.95)},
            {"mean_cost", mean_cost},
            {"max_cost", costs.empty() ? 0.0 : *std::max_element(costs.begin(), costs.end())},
-           {"mean_nodes", mean_nodes}});
+           {"mean_nodes", mean_nodes},
+           {"runs_per_case", runs}});
+      if (isatty(2)) std::fprintf(stderr, "\n");
     }
+    // Cascade against each OMPL planner on the cases both solved at least once: mean over those
+    // cases of each planner's mean solved time.
+    nlohmann::json comparison = nlohmann::json::array();
+    std::string comparison_text;
+    if (solved_ms.count("cascade"))
+      for (const auto& [peer, per_case] : solved_ms) {
+        if (peer.rfind("ompl_", 0) != 0) continue;
+        double ours = 0.0, theirs = 0.0;
+        int common = 0;
+        for (const auto& [case_name, times] : per_case) {
+          auto it = solved_ms["cascade"].find(case_name);
+          if (it == solved_ms["cascade"].end()) continue;
+          double a = 0.0, b = 0.0;
+          for (double t : it->second) a += t / it->second.size();
+          for (double t : times) b += t / times.size();
+          ours += a;
+          theirs += b;
+          ++common;
+        }
+        const double speedup = common > 0 && ours > 0.0 ? theirs / ours : 0.0;
+        comparison.push_back({{"planner", peer},
+                              {"cases_solved", per_case.size()},
+                              {"cases_solved_by_cascade", solved_ms["cascade"].size()},
+                              {"common_cases", common},
+                              {"cascade_mean_ms", common ? ours / common : 0.0},
+                              {"peer_mean_ms", common ? theirs / common : 0.0},
+                              {"speedup", speedup}});
+        char line[256];
+        std::snprintf(
+            line, sizeof line,
+            "cascade vs %s: cases solved %zu vs %zu; on %d common cases %.1f ms vs %.1f ms "
+            "(%.1fx)\n",
+            peer.c_str(), solved_ms["cascade"].size(), per_case.size(), common,
+            common ? ours / common : 0.0, common ? theirs / common : 0.0, speedup);
+        comparison_text += line;
+      }
     nlohmann::json j = {
         {"planners", planners_j},
+        {"budget_ms", budget},
+        {"comparison", comparison},
         {"selector", {{"iam_chosen", iam_chosen}, {"iam_chosen_and_solved", iam_chosen_solved}}},
         {"execution",
          {{"runs", exec_runs},
@@ -188,14 +291,27 @@ int run_bench_plan(const std::vector<std::string>& args) {
           {"mo_lat_m", dist(mo)},
           {"mae_lat_m", dist(mae)}}},
         {"attempts", attempts}};
-    std::printf("%-10s %6s %8s %9s %9s %9s %9s %9s\n", "planner", "cases", "attempts", "success",
-                "mean_ms", "p50_ms", "p95_ms", "mean_cost");
-    for (const auto& p : planners_j)
-      std::printf("%-10s %6d %8d %8.1f%% %9.2f %9.2f %9.2f %9.1f\n",
-                  p["name"].get<std::string>().c_str(), p["cases"].get<int>(),
-                  p["attempts"].get<int>(), 100.0 * p["success_rate"].get<double>(),
-                  p["mean_ms"].get<double>(), p["p50_ms"].get<double>(), p["p95_ms"].get<double>(),
-                  p["mean_cost"].get<double>());
+    std::string md =
+        "| planner | runs/case | success | mean ms | p50 ms | p95 ms | mean cost | max cost | mean "
+        "nodes |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& p : planners_j) {
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "| %s | %d | %.1f %% (%d) | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f |\n",
+                    p["name"].get<std::string>().c_str(), p["runs_per_case"].get<int>(),
+                    100.0 * p["success_rate"].get<double>(), p["attempts"].get<int>(),
+                    p["mean_ms"].get<double>(), p["p50_ms"].get<double>(),
+                    p["p95_ms"].get<double>(), p["mean_cost"].get<double>(),
+                    p["max_cost"].get<double>(), p["mean_nodes"].get<double>());
+      md += line;
+    }
+    std::printf("%zu cases, budget %.0f ms per attempt (wall time)\n\n%s\n%s", cases.size(), budget,
+                md.c_str(), comparison_text.c_str());
+    if (!markdown_path.empty()) {
+      std::ofstream f(markdown_path);
+      if (!f) throw std::runtime_error("--markdown: cannot write " + markdown_path);
+      f << md << "\n" << comparison_text;
+    }
     if (std::find(planners.begin(), planners.end(), "cascade") != planners.end())
       std::printf(
           "selector: IAM chosen in %d cases, IAM solved %d of them (%.1f %%; thesis 85.1 %%)\n",

@@ -43,6 +43,10 @@ const std::vector<Command>& commands() {
       {"generate", "generate parking test cases (docking, construction, maze, standard set)",
        run_generate},
       {"simulate", "closed-loop path-following run from a JSON description", run_simulate},
+      {"simulate-online",
+       "online CL-RRT parking among moving objects: simulate-online (SCENARIO.json | --generated "
+       "SEED:K | --suite N) [--svg OUT.svg] [--json OUT.json]",
+       run_simulate_online},
   };
   return table;
 }

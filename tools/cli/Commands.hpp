@@ -16,9 +16,10 @@ struct Command {
 const std::vector<Command>& commands();
 
 // Subcommand entry points (one source file each) are declared here.
-int run_render(const std::vector<std::string>& args);    // Render.cpp
-int run_generate(const std::vector<std::string>& args);  // Generate.cpp
-int run_simulate(const std::vector<std::string>& args);  // Simulate.cpp
+int run_render(const std::vector<std::string>& args);           // Render.cpp
+int run_generate(const std::vector<std::string>& args);         // Generate.cpp
+int run_simulate(const std::vector<std::string>& args);         // Simulate.cpp
+int run_simulate_online(const std::vector<std::string>& args);  // SimulateOnline.cpp
 
 /// `dockpilot bench control [--json PATH] [--svg PATH] [--quick]` (BenchControl.cpp); args
 /// after "control".

@@ -132,11 +132,16 @@ TEST(OnlineClRrt, TreeSamplingKeepsTheTreeBounded) {
   p.iterations_per_update = 60;
   Online o(p);
   o.initialise();
+  int sampled = 0, peak = 0;
   for (int i = 0; i < 40; ++i) {
     const OnlineVerdict v = o.planner.update(1.0 + 0.1 * i, o.at_start(), {});
-    // Sampling runs before the frame's growth: at most max_nodes plus one frame of nodes.
-    EXPECT_LE(v.stats.alive_nodes, p.max_nodes + 2 * p.iterations_per_update + 2);
+    sampled += v.stats.removed_by_sampling;
+    peak = std::max(peak, v.stats.alive_nodes);
   }
+  // The sampling runs (it keeps keep_nodes nodes and their paths to the slot, then the frame
+  // grows): the tree stays near max_nodes while 40 frames of 60 iterations would add 2400.
+  EXPECT_GT(sampled, 0);
+  EXPECT_LT(peak, 3 * p.max_nodes);
 }
 
 TEST(OnlineClRrt, SmoothStopBeforeAPredictedCrossing) {

@@ -244,7 +244,8 @@ TEST(ScenarioGenerator, DynamicSetObjectsCrossTheYardClearOfTheTruckAndTheSlots)
       types.insert(o.type);
       // Same seed, same motion.
       ASSERT_EQ(o.prediction.size(), b[k].scenario.dynamic_obstacles[i].prediction.size());
-      EXPECT_EQ(o.prediction.back().pose.x, b[k].scenario.dynamic_obstacles[i].prediction.back().pose.x);
+      EXPECT_EQ(o.prediction.back().pose.x,
+                b[k].scenario.dynamic_obstacles[i].prediction.back().pose.x);
       ASSERT_GE(o.prediction.size(), 2u);
       const double margin = s.safety.margin(o.type);
       bool passes_slot_x = false;
@@ -252,7 +253,8 @@ TEST(ScenarioGenerator, DynamicSetObjectsCrossTheYardClearOfTheTruckAndTheSlots)
         const TimedPose& p = o.prediction[j];
         if (j > 0) {
           EXPECT_GT(p.t, o.prediction[j - 1].t);
-          const double x0 = o.prediction[j - 1].pose.x - target->pose.x, x1 = p.pose.x - target->pose.x;
+          const double x0 = o.prediction[j - 1].pose.x - target->pose.x,
+                       x1 = p.pose.x - target->pose.x;
           passes_slot_x = passes_slot_x || x0 * x1 <= 0.0;
         }
         // Never within its zone of the truck's initial footprints, never in the slot row.
