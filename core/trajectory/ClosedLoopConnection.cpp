@@ -35,6 +35,8 @@ ClosedLoopConnection::ClosedLoopConnection(const VehicleParams& vehicle,
 
 namespace {
 
+constexpr double kMinMergeGap = 0.05;  // [m] truck travel from the merging pose to the rest
+
 Point2 guidance(const PlanSample& p, bool fwd) {
   return fwd ? Point2{p.x_truck, p.y_truck} : Point2{p.x_trailer, p.y_trailer};
 }
@@ -162,6 +164,12 @@ ConnectionResult ClosedLoopConnection::connect(const Plan& plan, const TrailerAx
   // past the merging point.
   std::size_t k = 0;
   while (k < garc.size() && garc[k] <= merge_s + 1e-9) ++k;
+  // A rest sample almost on top of the merging pose would make a curvature step over a
+  // vanishing distance (the speed profile's lateral-jerk bound then crawls): skip it.
+  while (k < m0.samples.size() &&
+         std::hypot(m0.samples[k].x_truck - states.back().x,
+                    m0.samples[k].y_truck - states.back().y) < kMinMergeGap)
+    ++k;
   if (k >= m0.samples.size() || garc.back() - merge_s < params_.min_remaining) {
     res.status = ConnectionStatus::NotConverged;
     return res;
@@ -171,10 +179,10 @@ ConnectionResult ClosedLoopConnection::connect(const Plan& plan, const TrailerAx
   double arc = 0.0;
   for (std::size_t i = 0; i < states.size(); ++i) {
     if (i > 0) arc += std::hypot(states[i].x - states[i - 1].x, states[i].y - states[i - 1].y);
-    // The last simulated pose leaves along the plan: it takes the curvature of the plan's piece
-    // it merges into.
-    const double K =
-        i < steering.size() ? std::tan(steering[i]) / vehicle_.L2 : m0.samples[k - 1].curvature;
+    // The merging pose keeps the steering the controller held last: a step to the plan's
+    // curvature there would happen over one simulation step (0.06 m), where the speed profile's
+    // steering-rate bound would crawl; over the gap to the rest it is gentler.
+    const double K = std::tan(i < steering.size() ? steering[i] : steer) / vehicle_.L2;
     merged.samples.push_back(make_sample(states[i], vehicle_, arc, K));
   }
   const HitchAngleSolution hitch(vehicle_);

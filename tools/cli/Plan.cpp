@@ -84,7 +84,8 @@ int run_plan(const std::vector<std::string>& args) {
     if (!raw && result.solved()) {
       j["connection"] = {{"status", to_string(pp.connection)},
                          {"length_m", pp.connection_length},
-                         {"junctions_connected", pp.junctions_connected}};
+                         {"junctions_connected", pp.junctions_connected},
+                         {"dropped_unsmoothable", pp.connection_dropped}};
       j["smoothing"] = to_string(pp.smoothing);
     }
     const std::string text = j.dump(1) + "\n";

@@ -46,6 +46,9 @@ struct PostProcessed {
   /// Maneuver junctions where the next maneuver was connected from the previous one's end pose
   /// (the residual IAM leaves at P2).
   int junctions_connected = 0;
+  /// The start connection was made but could not be smoothed, and the plan without it could:
+  /// that one is used (connection_length 0; the controller absorbs the start error).
+  bool connection_dropped = false;
   SmoothingStatus smoothing = SmoothingStatus::Rejected;
   /// False when the plan must not be driven from `vehicle_pose`: unsolved, or the steering
   /// connection from the vehicle collides or jackknifes.

@@ -133,6 +133,7 @@ int run_run(const std::vector<std::string>& args) {
     j["connection"] = {{"status", to_string(pp.connection)},
                        {"length_m", pp.connection_length},
                        {"junctions_connected", pp.junctions_connected},
+                       {"dropped_unsmoothable", pp.connection_dropped},
                        {"start",
                         {{"beta", actual.beta},
                          {"delta", actual.delta},
