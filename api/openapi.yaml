@@ -99,12 +99,21 @@ components:
       properties:
         id: {type: string}
         plan_id: {type: string}
-        status: {type: string, enum: [active, parked, failed, stopped, emergency_stopped, aborted]}
+        status:
+          type: string
+          enum: [active, parked, failed, stopped, emergency_stopped, safety_stopped, aborted]
+          description: >-
+            parked: completed within the success criteria of 5.1; failed: completed outside them
+            or the controller gave up (jackknife, diverged, timeout); stopped: operator stop;
+            emergency_stopped: API emergency stop; safety_stopped: stale feedback (> 100 ms),
+            checksum or alive-counter error, a fault reported by the truck, driver override or a
+            hitch angle beyond gamma_max (reason names it); aborted: daemon shutdown or crash.
         reason: {type: string, nullable: true}
+        candump: {type: string, nullable: true, description: "URL of the run's candump log (CAN trucks)"}
         metrics:
           type: object
           nullable: true
-          description: metrics of thesis 5.1 when the run ended
+          description: metrics of thesis 5.1 when the run ended (core ExecutionMetrics, as `dockpilot run`)
           properties:
             ef_lat_m: {type: number}
             ef_beta_deg: {type: number}
@@ -112,6 +121,25 @@ components:
             mo_lat_m: {type: number}
             mae_lat_m: {type: number}
             iae_lat: {type: number}
+            duration_s: {type: number}
+            success: {type: boolean}
+            execution_status: {type: string, description: "completed | jackknife | diverged | timeout | interrupted"}
+            control_loop:
+              type: object
+              description: control-loop period during the run [ms], jitter = |period - nominal|
+              properties:
+                periods: {type: integer}
+                deadline_misses: {type: integer}
+                period_p50_ms: {type: number}
+                period_p99_ms: {type: number}
+                period_max_ms: {type: number}
+                jitter_p99_ms: {type: number}
+            safety:
+              type: object
+              description: safety or emergency stop; fault_to_stop_ms from the fault's evidence (bad frame's arrival, feedback timeout) to the stop command on the bus
+              properties:
+                reason: {type: string}
+                fault_to_stop_ms: {type: number}
             success: {type: boolean}
         started_at: {type: string}
         ended_at: {type: string, nullable: true}
@@ -295,6 +323,13 @@ paths:
           content: {application/json: {schema: {type: object}}}
         '404': {$ref: '#/components/responses/NotFound'}
         '422': {$ref: '#/components/responses/Invalid'}
+  /api/v1/runs/{id}/candump:
+    parameters: [{$ref: '#/components/parameters/id'}]
+    get:
+      summary: The run's CAN log (candump -l format, replayable with can-utils' canplayer)
+      responses:
+        '200': {description: every frame sent and received during the run, content: {text/plain: {schema: {type: string}}}}
+        '404': {$ref: '#/components/responses/NotFound'}
   /api/v1/runs/{id}/stop:
     parameters: [{$ref: '#/components/parameters/id'}]
     post:
@@ -306,7 +341,7 @@ paths:
         '409': {$ref: '#/components/responses/Conflict'}
   /api/v1/emergency-stop:
     post:
-      summary: Emergency stop (any valid token); zero speed on the next control period
+      summary: Emergency stop (any valid token); sent onto the bus at once (CAN) and commanded every period until the truck stands still
       responses:
         '202': {description: stopping}
         '401': {$ref: '#/components/responses/Unauthorized'}

@@ -10,6 +10,13 @@
 namespace dockpilot::server {
 
 using nlohmann::json;
+static json truck_state_json(const TruckState& t) {
+  return {{"ready", t.ready},
+          {"fault", t.fault.empty() ? json(nullptr) : json(t.fault)},
+          {"driver_override", t.driver_override},
+          {"speed", t.speed},
+          {"steering", t.steering}};
+}
 
 static int limit_param(const Request& req, int fallback, int max) {
   std::string s = req.query_or("limit", "");
@@ -38,7 +45,8 @@ void App::register_misc_routes() {
                                    {"schema_version", store_->schema_version()},
                                    {"uptime_s", up},
                                    {"active_run", run ? json(*run) : json(nullptr)},
-                                   {"truck", config_.can.transport}});
+                                   {"truck", config_.can.transport},
+                                   {"truck_state", truck_state_json(control_->truck_state())}});
       });
 
   // Who the token belongs to: the HMI signs in with it and hides operator controls from viewers.

@@ -1,20 +1,68 @@
-// Routes: /api/v1/runs (start, list, get with metrics, telemetry, stop).
+// Routes: /api/v1/runs (start, list, get with metrics, telemetry, candump log, stop).
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
-#include "daemon/ManeuverPath.hpp"
+#include "io/PlanJson.hpp"
+#include "trajectory/SpeedProfile.hpp"
 
 namespace dockpilot::server {
 
 using nlohmann::json;
 
 static json run_json(const RunRow& r) {
-  return {{"id", r.id},
-          {"plan_id", r.plan_id},
-          {"status", r.status},
-          {"reason", r.reason.empty() ? json(nullptr) : json(r.reason)},
-          {"metrics", r.metrics.empty() ? json(nullptr) : json::parse(r.metrics)},
-          {"started_at", r.started_at},
-          {"ended_at", r.ended_at.empty() ? json(nullptr) : json(r.ended_at)}};
+  return {
+      {"id", r.id},
+      {"plan_id", r.plan_id},
+      {"status", r.status},
+      {"reason", r.reason.empty() ? json(nullptr) : json(r.reason)},
+      {"metrics", r.metrics.empty() ? json(nullptr) : json::parse(r.metrics)},
+      {"started_at", r.started_at},
+      {"ended_at", r.ended_at.empty() ? json(nullptr) : json(r.ended_at)},
+      {"candump", r.candump.empty() ? json(nullptr) : json("/api/v1/runs/" + r.id + "/candump")}};
+}
+
+// The plan as core's PlanFollower drives it. A plan without a speed profile (every v = 0, e.g.
+// from a planner whose post-processing is not wired yet) gets core's jerk-optimal profile with
+// the configured cruise caps, as `dockpilot run` would after post-processing.
+static Plan executable_plan(const json& stored, const VehicleParams& vehicle, double v_forward,
+                            double v_reverse, bool& profiled) {
+  Plan plan;
+  try {
+    // Only the maneuvers (and the status) matter for driving; planners report their own stats.
+    json copy = stored;
+    copy["stats"] = io::plan_to_json(Plan{}).at("stats");
+    plan = io::plan_from_json(copy);
+  } catch (const std::exception& e) {
+    throw ApiError{409, "plan_not_executable", e.what(), "/plan_id"};
+  }
+  if (!plan.solved() || plan.maneuvers.empty())
+    throw ApiError{409, "plan_not_executable", "the plan has no maneuvers", "/plan_id"};
+  bool drivable = false;
+  for (const auto& m : plan.maneuvers) {
+    try {
+      (void)reference_path(m);
+      drivable = true;
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  if (!drivable)
+    throw ApiError{409, "plan_not_executable",
+                   "no maneuver has two distinct samples: nothing to drive", "/plan_id"};
+  plan.vehicle = vehicle;
+  profiled = false;
+  for (const auto& m : plan.maneuvers) {
+    for (const auto& s : m.samples) profiled |= s.v != 0.0;
+  }
+  if (!profiled) {
+    SpeedLimits limits;
+    limits.v_forward = v_forward;
+    limits.v_reverse = v_reverse;
+    apply_speed_profile(plan, limits);
+  }
+  return plan;
 }
 
 static std::int64_t int_param(const Request& req, const std::string& key, std::int64_t fallback,
@@ -48,23 +96,37 @@ void App::register_run_routes() {
                          "plan " + plan_id + " is " + plan->status + ", not succeeded", "/plan_id"};
         if (control_->active_run())
           throw ApiError{409, "run_active", "run " + *control_->active_run() + " is active", ""};
-        ExecutablePlan exec;
-        try {
-          exec = executable_plan_from_json(json::parse(plan->result), control_->vehicle());
-        } catch (const std::exception& e) {
-          throw ApiError{409, "plan_not_executable", e.what(), "/plan_id"};
-        }
+        bool profiled = false;
+        Plan exec = executable_plan(json::parse(plan->result), control_->vehicle(),
+                                    config_.forward_speed, config_.reverse_speed, profiled);
         RunRow row;
         row.id = new_id("run-");
         row.plan_id = plan_id;
         row.status = "active";
         row.started_at = Store::now_iso();
+        std::string candump_abs;
+        if (config_.can.candump && control_->transport() != "sim") {
+          // Beside the database: <db>.candump/<run id>.log, stored relative to the db directory.
+          const std::filesystem::path db(config_.db_path);
+          const std::string dir = db.filename().string() + ".candump";
+          std::error_code ec;
+          std::filesystem::create_directories(db.parent_path() / dir, ec);
+          if (ec)
+            throw ApiError{500, "internal", "cannot create the candump directory: " + ec.message(),
+                           ""};
+          row.candump = dir + "/" + row.id + ".log";
+          candump_abs = (db.parent_path() / row.candump).string();
+        }
         // Row first, so a crash right after the start still leaves a run to mark aborted.
         store_->insert_run(row);
-        if (!control_->start_run(row.id, std::move(exec))) {
-          store_->end_run(row.id, "aborted", "another run started at the same moment");
-          throw ApiError{409, "run_active", "another run is active", ""};
+        if (auto why = control_->start_run(row.id, std::move(exec), candump_abs)) {
+          store_->end_run(row.id, "aborted", "not started: " + *why);
+          const bool active = why->rfind("run ", 0) == 0;
+          throw ApiError{409, active ? "run_active" : "truck_not_ready", *why, ""};
         }
+        if (!profiled)
+          store_->add_event(row.id, "speed_profile",
+                            "plan " + plan_id + " had no speed profile: core's profile applied");
         store_->add_event(row.id, "run_started", "plan " + plan_id + " by " + who.name);
         Response r = json_response(201, run_json(row));
         r.headers.emplace_back("Location", "/api/v1/runs/" + row.id);
@@ -112,6 +174,32 @@ void App::register_run_routes() {
         json next = samples.size() == static_cast<std::size_t>(limit) ? json(samples.back().seq + 1)
                                                                       : json(nullptr);
         return json_response(200, {{"run_id", p.at("id")}, {"samples", arr}, {"next_seq", next}});
+      });
+
+  router_.add(
+      "GET", "/api/v1/runs/{id}/candump", Role::Viewer,
+      [this](const Request&, const PathParams& p, const Principal&) {
+        auto row = store_->get_run(p.at("id"));
+        if (!row) throw ApiError{404, "not_found", "no run " + p.at("id"), ""};
+        if (row->candump.empty())
+          throw ApiError{404, "no_candump",
+                         "run " + row->id +
+                             " has no CAN log (it ran on the in-process "
+                             "simulated truck, or logging was off)",
+                         ""};
+        const auto path = std::filesystem::path(config_.db_path).parent_path() / row->candump;
+        std::ifstream in(path, std::ios::binary);
+        if (!in)
+          throw ApiError{404, "no_candump", "the CAN log of run " + row->id + " is missing", ""};
+        std::ostringstream ss;
+        ss << in.rdbuf();
+        Response r;
+        r.status = 200;
+        r.content_type = "text/plain; charset=utf-8";
+        r.body = ss.str();
+        r.headers.emplace_back("Content-Disposition",
+                               "attachment; filename=\"" + row->id + ".candump\"");
+        return r;
       });
 
   router_.add("POST", "/api/v1/runs/{id}/stop", Role::Operator,

@@ -59,11 +59,15 @@ App::App(const Config& config)
         std::to_string(writer_->errors()) + "\n";
   });
 
-  ControlLoop::Params cp{config_.control_period_s, config_.forward_speed, config_.reverse_speed,
-                         config_.decel};
-  control_ = std::make_unique<ControlLoop>(cp, config_.vehicle, config_.plant, config_.sim_initial,
-                                           metrics_, *writer_,
-                                           [this](json e) { queue_event(std::move(e)); });
+  ControlLoop::Params cp;
+  cp.period_s = config_.control_period_s;
+  cp.decel = config_.decel;
+  cp.safety_decel = config_.safety_decel;
+  cp.realtime_priority = config_.realtime_priority;
+  // The standstill steering waits out the truck's dead time: the simulated truck's is known.
+  if (config_.can.transport == "sim") cp.execution.plant.dead_time = config_.plant.dead_time;
+  control_ = std::make_unique<ControlLoop>(cp, config_.vehicle, make_truck(config_), metrics_,
+                                           *writer_, [this](json e) { queue_event(std::move(e)); });
 
   std::map<std::string, std::shared_ptr<Planner>> planners;
   planners["direct"] = std::make_shared<DirectPlanner>();

@@ -14,7 +14,8 @@ list(REMOVE_ITEM DOCKPILOT_DAEMON_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/AsioImpl.c
      ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(dockpilot_daemon STATIC ${DOCKPILOT_DAEMON_SOURCES})
 target_include_directories(dockpilot_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dockpilot_daemon PUBLIC dockpilot_core dockpilot_io dockpilot_asio nlohmann_json::nlohmann_json
+target_link_libraries(dockpilot_daemon PUBLIC dockpilot_core dockpilot_io dockpilot_can dockpilot_asio
+                      nlohmann_json::nlohmann_json
                       SQLiteCpp spdlog::spdlog)
 target_compile_options(dockpilot_daemon PRIVATE ${DOCKPILOT_WARNINGS})
 

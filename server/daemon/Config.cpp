@@ -139,12 +139,20 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
   }
   if (j.contains("control")) {
     const json& k = get_object(j, "control", "");
-    check_keys(k, "/control", {"period_s", "forward_speed", "reverse_speed", "decel"});
+    check_keys(k, "/control",
+               {"period_s", "forward_speed", "reverse_speed", "decel", "safety_decel",
+                "realtime_priority"});
     c.control_period_s = positive(k, "/control", "period_s", c.control_period_s);
     if (c.control_period_s > 0.1) throw_invalid("/control/period_s", "must be <= 0.1 s");
     c.forward_speed = positive(k, "/control", "forward_speed", c.forward_speed);
     c.reverse_speed = positive(k, "/control", "reverse_speed", c.reverse_speed);
     c.decel = positive(k, "/control", "decel", c.decel);
+    c.safety_decel = positive(k, "/control", "safety_decel", c.safety_decel);
+    if (c.safety_decel > 8.0) throw_invalid("/control/safety_decel", "must be <= 8 m/s^2");
+    const double prio = get_number_or(k, "realtime_priority", "/control", c.realtime_priority);
+    if (prio != std::floor(prio) || prio < 0 || prio > 99)
+      throw_invalid("/control/realtime_priority", "must be an integer in [0, 99]");
+    c.realtime_priority = static_cast<int>(prio);
   }
 
   if (!j.contains("vehicle")) throw_invalid("/vehicle", "is required");
@@ -179,16 +187,42 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
 
   if (!j.contains("can")) throw_invalid("/can", "is required");
   const json& can = get_object(j, "can", "");
-  check_keys(can, "/can", {"transport", "interface", "local", "remote"});
+  check_keys(can, "/can",
+             {"transport", "interface", "local", "remote", "feedback_timeout_s", "candump"});
   c.can.transport = get_string(can, "transport", "/can");
   c.can.interface = get_string_or(can, "interface", "/can", "");
   c.can.local = get_string_or(can, "local", "/can", "");
   c.can.remote = get_string_or(can, "remote", "/can", "");
-  if (c.can.transport == "udp" || c.can.transport == "socketcan")
-    throw_invalid("/can/transport",
-                  "'" + c.can.transport + "' is not available in this build yet; use \"sim\"");
-  if (c.can.transport != "sim")
-    throw_invalid("/can/transport", "must be \"sim\", \"udp\" or \"socketcan\"");
+  c.can.feedback_timeout_s = positive(can, "/can", "feedback_timeout_s", c.can.feedback_timeout_s);
+  if (c.can.feedback_timeout_s > 0.5)
+    throw_invalid("/can/feedback_timeout_s", "must be <= 0.5 s (a stale truck must stop)");
+  if (c.can.feedback_timeout_s < 2 * c.control_period_s)
+    throw_invalid("/can/feedback_timeout_s", "must be at least two control periods");
+  if (can.contains("candump")) {
+    if (!can.at("candump").is_boolean()) throw_invalid("/can/candump", "must be true or false");
+    c.can.candump = can.at("candump").get<bool>();
+  }
+  if (c.can.transport == "unix") {
+    if (c.can.local.empty()) throw_invalid("/can/local", "is required with transport \"unix\"");
+    if (c.can.remote.empty()) throw_invalid("/can/remote", "is required with transport \"unix\"");
+    c.can.local = resolve(base, c.can.local);
+    c.can.remote = resolve(base, c.can.remote);
+    if (c.can.local == c.can.remote) throw_invalid("/can/remote", "must differ from /can/local");
+    if (c.can.interface.empty()) c.can.interface = "dpbus0";
+  } else if (c.can.transport == "socketcan") {
+    if (c.can.interface.empty())
+      throw_invalid("/can/interface", "is required with transport \"socketcan\" (e.g. can0)");
+  } else if (c.can.transport != "sim") {
+    throw_invalid("/can/transport", "must be \"sim\", \"unix\" or \"socketcan\"");
+  }
+  if (c.can.transport != "sim") {
+    // The message set's ranges (SteeringCommand.TargetAngle, RateLimit).
+    if (c.vehicle.alpha_max > 1.0)
+      throw_invalid("/vehicle/alpha_max", "must be <= 1 rad with a CAN truck (message range)");
+    if (c.vehicle.alpha_rate_max > 2.0)
+      throw_invalid("/vehicle/alpha_rate_max",
+                    "must be <= 2 rad/s with a CAN truck (message range)");
+  }
 }
 
 Config load_config(const std::vector<std::string>& args) {

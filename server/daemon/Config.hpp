@@ -17,13 +17,18 @@ struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// CAN transport settings ("can" in the file). Only "sim" (the in-process simulated truck) is
-/// implemented in this build; "udp" and "socketcan" are recognised and refused at start-up.
+/// The truck ("can" in the file): "sim" is the in-process plant model; "unix" talks the CAN
+/// message set (api/can/dockpilot.dbc) as struct can_frame datagrams over AF_UNIX sockets (to
+/// dockpilot-trucksim); "socketcan" opens a PF_CAN raw socket on a named interface (a real bus).
 struct CanConfig {
-  std::string transport;  ///< "sim" | "udp" | "socketcan" (required)
-  std::string interface;  ///< socketcan: interface name (vcan0, can0)
-  std::string local;      ///< udp: local HOST:PORT
-  std::string remote;     ///< udp: trucksim HOST:PORT
+  std::string transport;  ///< "sim" | "unix" | "socketcan" (required)
+  /// socketcan: interface to bind (required, e.g. can0, vcan0); unix: the name written into the
+  /// candump logs (default "dpbus0").
+  std::string interface;
+  std::string local;                ///< unix: this daemon's socket path (required)
+  std::string remote;               ///< unix: the truck's socket path (required)
+  double feedback_timeout_s = 0.1;  ///< [s] older feedback stops the truck (issue 7: 100 ms)
+  bool candump = true;              ///< log every frame of each run beside the database
 };
 
 /// Everything dockpilotd needs. Required in the file: "tokens", "vehicle", "can"; the rest have
@@ -61,9 +66,14 @@ struct Config {
 
   // Control loop ("control").
   double control_period_s = 0.01;  ///< [s] 100 Hz
-  double forward_speed = 1.0;      ///< [m/s] cruise speed of forward maneuvers
-  double reverse_speed = 0.6;      ///< [m/s] cruise speed (magnitude) of reverse maneuvers
-  double decel = 0.5;              ///< [m/s^2] controlled-stop deceleration
+  /// [m/s] cruise cap of forward maneuvers (direct planner; speed profile of plans without one)
+  double forward_speed = 1.0;
+  double reverse_speed = 0.6;  ///< [m/s] same, magnitude, reverse maneuvers
+  double decel = 0.5;          ///< [m/s^2] controlled-stop deceleration (operator stop)
+  double safety_decel = 2.0;   ///< [m/s^2] controlled stop on a fault
+  /// SCHED_FIFO priority of the control and CAN threads (0 = normal scheduling; refused by the
+  /// OS without CAP_SYS_NICE: logged, the daemon carries on).
+  int realtime_priority = 20;
 
   VehicleParams vehicle;         ///< "vehicle" (required, every field)
   PlantOptions plant;            ///< "sim/plant" options of the simulated truck

@@ -1,5 +1,6 @@
 #include "daemon/ControlLoop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -7,6 +8,7 @@
 #include <SQLiteCpp/SQLiteCpp.h>
 #include <spdlog/spdlog.h>
 
+#include "can/RealtimeThread.hpp"
 #include "daemon/Store.hpp"
 
 namespace dockpilot::server {
@@ -14,44 +16,75 @@ namespace dockpilot::server {
 using nlohmann::json;
 using clock_type = std::chrono::steady_clock;
 
-json RunMetrics::to_json() const {
-  return {{"ef_lat_m", ef_lat_m}, {"ef_beta_deg", ef_beta_deg}, {"ef_delta_deg", ef_delta_deg},
-          {"mo_lat_m", mo_lat_m}, {"mae_lat_m", mae_lat_m},     {"iae_lat", iae_lat},
-          {"success", success}};
+namespace {
+
+double ms_between(SteadyTime a, SteadyTime b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+RunPhase run_phase(DrivePhase p) {
+  switch (p) {
+    case DrivePhase::SteeringAtStandstill:
+      return RunPhase::SteeringAtStandstill;
+    case DrivePhase::Driving:
+      return RunPhase::Driving;
+    case DrivePhase::Braking:
+      return RunPhase::Braking;
+  }
+  return RunPhase::Driving;
+}
+
+int sign(double v) {
+  return v > 0.0 ? 1 : v < 0.0 ? -1 : 0;
+}
+
+}  // namespace
+
+json execution_metrics_json(const ExecutionMetrics& m) {
+  return {{"ef_lat_m", m.ef_lat_m},         {"ef_beta_deg", m.ef_beta_deg},
+          {"ef_delta_deg", m.ef_delta_deg}, {"mo_lat_m", m.mo_lat_m},
+          {"mae_lat_m", m.mae_lat_m},       {"iae_lat", m.iae_lat},
+          {"duration_s", m.duration_s},     {"success", m.success}};
 }
 
 struct ControlLoop::ActiveRun {
   std::shared_ptr<const std::string> id;
-  ExecutablePlan plan;
-  std::size_t maneuver = 0;
-  RunPhase phase = RunPhase::SteeringAtStandstill;
-  double hint_s = 0.0;
-  double t = 0.0;           // [s] since the run started
-  double maneuver_t = 0.0;  // [s] since the current maneuver started moving
+  Plan plan;
+  std::string candump_path;
+  std::unique_ptr<PlanFollower> follower;
+  double t = 0.0;  // [s] since the run started
   std::int64_t seq = 0;
-  double v_cmd = 0.0;
-  double steering_cmd = 0.0;
-  double e_lat = 0.0;
-  // Error statistics while moving.
-  double max_abs_e = 0.0, sum_abs_e = 0.0, iae = 0.0;
-  std::int64_t n_e = 0;
+  int maneuver = 0;
+  RunPhase phase = RunPhase::SteeringAtStandstill;
+  FollowerCommand fc;
+  bool completed = false;  // the follower ended Completed: finish after this period's sample
   // Stopping.
   bool stopping = false;
-  bool emergency = false;
+  StopKind kind = StopKind::Operator;
   std::string end_status, end_reason;
+  SteadyTime stop_deadline{};
+  // Fault-to-stop-command latency of a safety or emergency stop.
+  bool latency_pending = false;
+  SteadyTime evidence{};
+  double fault_to_stop_ms = -1.0;
+  // Control-loop period statistics during the run.
+  std::vector<float> periods_ms;
+  std::uint64_t misses_at_start = 0;
 };
 
-ControlLoop::ControlLoop(Params params, const VehicleParams& vehicle, const PlantOptions& plant,
-                         const TrailerAxleState& initial, Metrics& metrics, TelemetryWriter& writer,
-                         EventSink on_event)
+ControlLoop::ControlLoop(Params params, const VehicleParams& vehicle, std::unique_ptr<Truck> truck,
+                         Metrics& metrics, TelemetryWriter& writer, EventSink on_event)
     : params_(params),
       metrics_(metrics),
       writer_(writer),
       on_event_(std::move(on_event)),
+      truck_(std::move(truck)),
+      transport_(truck_->transport()),
       vehicle_(vehicle),
-      plant_options_(plant) {
-  plant_options_.dt = params_.period_s;
-  plant_ = std::make_unique<PlantModel>(vehicle_, plant_options_, to_truck_axle(initial, vehicle_));
+      limiter_(vehicle.alpha_max, vehicle.alpha_rate_max) {
+  params_.execution.plant.dt = params_.period_s;
+  // Before the thread runs (a simulated truck is ready at once; a CAN truck once it is heard).
+  truck_state_ = truck_->read(clock_type::now());
 }
 
 ControlLoop::~ControlLoop() {
@@ -72,20 +105,42 @@ void ControlLoop::shutdown(const std::string& reason) {
   thread_.join();
 }
 
-bool ControlLoop::start_run(const std::string& run_id, ExecutablePlan plan) {
+std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Plan plan,
+                                                  const std::string& candump_path) {
   std::lock_guard lock(mutex_);
-  if (run_active_) return false;
+  if (run_active_) return "run " + (view_ ? view_->run_id : std::string("?")) + " is active";
+  if (plan.maneuvers.empty() || plan.maneuvers.front().samples.empty())
+    return "the plan has no maneuvers";
+  const TruckState& st = truck_state_;
+  if (!st.ready) return "the truck is not ready: no feedback from it yet";
+  if (!st.fault.empty()) return "the truck is not ready: " + st.fault;
+  if (st.driver_override) return "the truck is not ready: the driver has taken over";
+  if (transport_ != "sim") {
+    // A real truck starts where it is: the plan must start there.
+    const PlanSample& s0 = plan.maneuvers.front().samples.front();
+    const double d = std::hypot(st.pose.x - s0.x_truck, st.pose.y - s0.y_truck);
+    const double dh = std::max(std::abs(wrap_angle(st.pose.beta - s0.beta)),
+                               std::abs(wrap_angle(st.pose.delta - s0.delta)));
+    if (d > params_.max_start_offset || dh > params_.max_start_heading) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "the truck is %.2f m and %.1f deg away from the plan's start (limits %.2f m, "
+                    "%.1f deg)",
+                    d, dh * 180.0 / std::numbers::pi, params_.max_start_offset,
+                    params_.max_start_heading * 180.0 / std::numbers::pi);
+      return std::string(buf);
+    }
+  }
   auto r = std::make_unique<ActiveRun>();
   r->id = std::make_shared<const std::string>(run_id);
   r->plan = std::move(plan);
+  r->candump_path = candump_path;
+  const int n = static_cast<int>(r->plan.maneuvers.size());
   pending_ = std::move(r);
   run_active_ = true;
   stop_requested_.store(false);
-  estop_requested_.store(false);
-  view_ = RunView{
-      run_id, 0, static_cast<int>(pending_->plan.maneuvers.size()), RunPhase::SteeringAtStandstill,
-      0.0,    0};
-  return true;
+  view_ = RunView{run_id, 0, n, RunPhase::SteeringAtStandstill, 0.0, 0};
+  return std::nullopt;
 }
 
 bool ControlLoop::stop_run(const std::string& reason) {
@@ -102,6 +157,8 @@ void ControlLoop::emergency_stop(const std::string& who) {
     stop_reason_ = "emergency stop by " + who;
   }
   estop_requested_.store(true);
+  // Onto the bus now; the next period takes over (and ends the run).
+  truck_->emergency_now();
 }
 
 std::optional<std::string> ControlLoop::active_run() const {
@@ -113,6 +170,11 @@ std::optional<std::string> ControlLoop::active_run() const {
 TelemetrySample ControlLoop::latest() const {
   std::lock_guard lock(mutex_);
   return latest_;
+}
+
+TruckState ControlLoop::truck_state() const {
+  std::lock_guard lock(mutex_);
+  return truck_state_;
 }
 
 std::optional<ControlLoop::RunView> ControlLoop::run_view() const {
@@ -128,13 +190,15 @@ VehicleParams ControlLoop::vehicle() const {
 bool ControlLoop::set_vehicle(const VehicleParams& v) {
   std::lock_guard lock(mutex_);
   if (run_active_) return false;
-  // Applied by the control thread on its next period (it owns plant_).
+  // Applied by the control thread on its next period (it owns the truck).
   vehicle_ = v;
   pending_vehicle_ = v;
   return true;
 }
 
 void ControlLoop::thread_main() {
+  if (auto why = can::set_realtime_priority(params_.realtime_priority); !why.empty())
+    spdlog::warn("control loop: normal scheduling ({})", why);
   const auto period = std::chrono::duration_cast<clock_type::duration>(
       std::chrono::duration<double>(params_.period_s));
   auto next = clock_type::now();
@@ -145,10 +209,12 @@ void ControlLoop::thread_main() {
   for (;;) {
     std::this_thread::sleep_until(next);
     const auto start = clock_type::now();
+    double measured = params_.period_s;
     if (!first) {
       const auto p =
           std::chrono::duration_cast<std::chrono::nanoseconds>(start - last_start).count();
-      metrics_.control_period_seconds.observe(static_cast<double>(p) * 1e-9);
+      measured = static_cast<double>(p) * 1e-9;
+      metrics_.control_period_seconds.observe(measured);
       auto prev = metrics_.control_max_period_ns.load();
       while (static_cast<std::uint64_t>(p) > prev &&
              !metrics_.control_max_period_ns.compare_exchange_weak(prev,
@@ -166,20 +232,22 @@ void ControlLoop::thread_main() {
         std::lock_guard lock(mutex_);
         reason = quit_reason_;
       }
-      if (run_) begin_stop("aborted", reason, false);
+      if (run_) begin_stop(StopKind::Operator, "aborted", reason, truck_state_, start);
     }
-    tick(params_.period_s);
+    tick(start, measured);
     metrics_.control_ticks.fetch_add(1, std::memory_order_relaxed);
     if (quitting) {
       // Leave once the truck stands still (the run then has ended), or after the deadline.
-      const bool standstill = std::abs(plant_->speed()) < 1e-3;
       bool pending;
+      TruckState st;
       {
         std::lock_guard lock(mutex_);
         pending = pending_ != nullptr;
+        st = truck_state_;
       }
+      const bool standstill = std::abs(st.speed) < params_.standstill_speed;
       if ((standstill && !run_ && !pending) || clock_type::now() > quit_deadline) {
-        if (run_) finish("aborted", "daemon stopped before the truck came to rest");
+        if (run_) finish("aborted", "daemon stopped before the truck came to rest", st);
         break;
       }
     }
@@ -194,49 +262,78 @@ void ControlLoop::thread_main() {
   }
 }
 
-void ControlLoop::begin_stop(const std::string& status, const std::string& reason, bool emergency) {
-  if (!run_ || (run_->stopping && !(emergency && !run_->emergency))) return;
-  run_->stopping = true;
-  run_->emergency = emergency || run_->emergency;
-  run_->end_status = status;
-  run_->end_reason = reason;
-  run_->phase = RunPhase::Stopping;
+void ControlLoop::begin_stop(StopKind kind, const std::string& status, const std::string& reason,
+                             const TruckState& st, SteadyTime evidence) {
+  if (!run_) return;
+  auto& r = *run_;
+  // A stop only escalates (operator < safety < emergency); the first reason of a kind stays.
+  if (r.stopping && kind <= r.kind) return;
+  r.stopping = true;
+  r.kind = kind;
+  r.end_status = status;
+  r.end_reason = reason;
+  r.phase = RunPhase::Stopping;
+  const double decel = kind == StopKind::Emergency ? params_.estop_decel
+                       : kind == StopKind::Safety  ? params_.safety_decel
+                                                   : params_.decel;
+  // Without trustworthy speed feedback the stop is timed: the braking time from the last known
+  // speed plus a margin.
+  r.stop_deadline =
+      clock_type::now() + std::chrono::duration_cast<clock_type::duration>(
+                              std::chrono::duration<double>(std::abs(st.speed) / decel + 2.0));
+  if (kind != StopKind::Operator) {
+    r.latency_pending = true;
+    r.evidence = evidence;
+  }
   on_event_({{"type", "event"},
-             {"kind", emergency ? "emergency_stop" : "stopping"},
-             {"run_id", *run_->id},
+             {"kind", kind == StopKind::Emergency ? "emergency_stop"
+                      : kind == StopKind::Safety  ? "safety_stop"
+                                                  : "stopping"},
+             {"run_id", *r.id},
+             {"status", status},
              {"message", reason}});
+  spdlog::warn("run {}: stopping ({}): {}", *r.id, status, reason);
 }
 
-void ControlLoop::finish(const std::string& status, const std::string& reason) {
+void ControlLoop::finish(const std::string& status, const std::string& reason,
+                         const TruckState& st) {
   auto& r = *run_;
-  const auto& goal = r.plan.goal;
-  const VehicleParams vehicle = plant_->params();
-  const TruckAxleState truck = plant_->measured();
-  const TrailerAxleState trailer = plant_->measured_trailer();
-  RunMetrics m;
-  const bool last_reverse = r.plan.maneuvers.back().reverse;
-  double gx, gy, px, py;
-  if (last_reverse) {
-    gx = goal.x, gy = goal.y, px = trailer.x, py = trailer.y;
-  } else {
-    TruckAxleState g = to_truck_axle(goal, vehicle);
-    gx = g.x, gy = g.y, px = truck.x, py = truck.y;
-  }
-  // Lateral offset from the goal's axis (goal trailer heading delta).
-  m.ef_lat_m = std::abs(-(px - gx) * std::sin(goal.delta) + (py - gy) * std::cos(goal.delta));
-  m.ef_beta_deg = std::abs(wrap_angle(truck.beta - goal.beta)) * 180.0 / std::numbers::pi;
-  m.ef_delta_deg = std::abs(wrap_angle(truck.delta - goal.delta)) * 180.0 / std::numbers::pi;
-  m.mo_lat_m = r.max_abs_e;
-  m.mae_lat_m = r.n_e ? r.sum_abs_e / static_cast<double>(r.n_e) : 0.0;
-  m.iae_lat = r.iae;
-  m.success = m.ef_lat_m < 0.10 && m.ef_beta_deg < 3.0 && m.ef_delta_deg < 3.0 &&
-              m.mo_lat_m < 0.4 && m.mae_lat_m < 0.10;
+  truck_->stop_log();
+  const ExecutionMetrics em = r.follower->metrics(st.pose, r.t);
   std::string final_status = status, final_reason = reason;
   if (status == "completed") {
-    final_status = m.success ? "parked" : "failed";
-    if (!m.success) final_reason = "plan completed outside the success criteria of 5.1";
+    final_status = em.success ? "parked" : "failed";
+    if (!em.success) final_reason = "plan completed outside the success criteria of 5.1";
   }
-  const json mj = m.to_json();
+  json mj = execution_metrics_json(em);
+  mj["execution_status"] =
+      r.follower->finished() ? to_string(r.follower->status()) : std::string("interrupted");
+  // Control-loop period during the run [ms]: jitter = |period - nominal|.
+  {
+    std::vector<float> p = r.periods_ms;
+    json cl{{"periods", p.size()},
+            {"deadline_misses", metrics_.control_deadline_misses.load() - r.misses_at_start}};
+    if (!p.empty()) {
+      const double nominal = params_.period_s * 1e3;
+      std::vector<float> jit(p.size());
+      for (std::size_t i = 0; i < p.size(); ++i)
+        jit[i] = static_cast<float>(std::abs(p[i] - nominal));
+      auto pct = [](std::vector<float>& v, double q) {
+        const auto k = static_cast<std::size_t>(std::min<double>(
+            static_cast<double>(v.size()) - 1.0, std::floor(q * static_cast<double>(v.size()))));
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+        return static_cast<double>(v[k]);
+      };
+      cl["period_p50_ms"] = pct(p, 0.50);
+      cl["period_p99_ms"] = pct(p, 0.99);
+      cl["period_max_ms"] = static_cast<double>(*std::max_element(p.begin(), p.end()));
+      cl["jitter_p99_ms"] = pct(jit, 0.99);
+    }
+    mj["control_loop"] = cl;
+  }
+  if (r.fault_to_stop_ms >= 0.0) {
+    mj["safety"] = {{"reason", r.end_reason}, {"fault_to_stop_ms", r.fault_to_stop_ms}};
+  }
   const std::string id = *r.id;
   const std::string ended = Store::now_iso();
   writer_.push_action([id, final_status, final_reason, mj, ended](SQLite::Database& db) {
@@ -272,141 +369,179 @@ void ControlLoop::finish(const std::string& status, const std::string& reason) {
   view_.reset();
 }
 
-void ControlLoop::tick(double dt) {
-  // 1. Commands from the API.
+void ControlLoop::tick(SteadyTime now, double measured_period) {
+  const double dt = params_.period_s;
+  // 1. Requests from the API.
+  VehicleParams vehicle;
   {
     std::lock_guard lock(mutex_);
     if (pending_vehicle_ && !run_) {
-      plant_ = std::make_unique<PlantModel>(*pending_vehicle_, plant_options_, plant_->truth());
+      truck_->set_vehicle(*pending_vehicle_);
+      limiter_ = SteeringLimiter(pending_vehicle_->alpha_max, pending_vehicle_->alpha_rate_max);
       pending_vehicle_.reset();
     }
+    vehicle = vehicle_;
     if (pending_) {
       run_ = std::move(pending_);
-      // Simulated truck: it is placed at the plan's start (a real truck starts where it is).
-      const auto& m0 = run_->plan.maneuvers.front();
-      plant_ = std::make_unique<PlantModel>(
-          vehicle_, plant_options_, to_truck_axle(m0.start, vehicle_), plant_->steering(), 0.0);
+      auto& r = *run_;
+      const PlanSample& s0 = r.plan.maneuvers.front().samples.front();
+      // The simulated truck is placed at the plan's start (a real truck starts where it is).
+      truck_->place(s0.trailer_state(), s0.steering);
+      truck_->clear_faults();
+      r.follower = std::make_unique<PlanFollower>(vehicle_, params_.execution, r.plan);
+      r.misses_at_start = metrics_.control_deadline_misses.load();
+      r.periods_ms.reserve(1 << 16);
       metrics_.runs_started.fetch_add(1);
       on_event_({{"type", "event"},
                  {"kind", "run_started"},
-                 {"run_id", *run_->id},
-                 {"maneuvers", run_->plan.maneuvers.size()}});
+                 {"run_id", *r.id},
+                 {"maneuvers", r.plan.maneuvers.size()}});
     }
   }
-  const TruckAxleState truck = plant_->measured();
-  const TrailerAxleState trailer = plant_->measured_trailer();
-  const double steering = plant_->steering();
-  const double speed = plant_->speed();
-  PlantCommand cmd;
-  cmd.steering = steering;
-  cmd.speed = 0.0;
-
+  if (run_ && run_->seq == 0 && !run_->candump_path.empty()) {
+    try {
+      truck_->start_log(run_->candump_path);
+    } catch (const std::exception& e) {
+      spdlog::error("run {}: no candump log: {}", *run_->id, e.what());
+    }
+  }
+  const TruckState st = truck_->read(now);
   if (run_) {
-    auto& r = *run_;
-    if (estop_requested_.exchange(false)) {
-      std::string why;
-      {
-        std::lock_guard lock(mutex_);
-        why = stop_reason_;
-      }
-      begin_stop("emergency_stopped", why, true);
-    }
-    if (stop_requested_.exchange(false)) {
-      std::string why;
-      {
-        std::lock_guard lock(mutex_);
-        why = stop_reason_;
-      }
-      begin_stop("stopped", why, false);
-    }
-    const auto& path = r.plan.maneuvers[r.maneuver];
-    const double gx = path.reverse ? trailer.x : truck.x;
-    const double gy = path.reverse ? trailer.y : truck.y;
-    const auto proj = path.project(gx, gy, r.hint_s);
-    r.e_lat = proj.e_lat;
+    if (run_->seq == 0) limiter_.reset(st.steering);
+    run_->periods_ms.push_back(static_cast<float>(measured_period * 1e3));
+  }
 
-    if (r.stopping) {
-      cmd.steering = r.steering_cmd;
-      if (r.emergency) {
-        r.v_cmd = 0.0;
+  // 2. Stops: API, then safety.
+  if (estop_requested_.exchange(false)) {
+    std::string why;
+    {
+      std::lock_guard lock(mutex_);
+      why = stop_reason_;
+    }
+    if (run_) {
+      begin_stop(StopKind::Emergency, "emergency_stopped", why, st, now);
+    } else {
+      estop_active_ = true;
+      estop_deadline_ = now + std::chrono::seconds(10);
+    }
+  }
+  if (run_ && stop_requested_.exchange(false)) {
+    std::string why;
+    {
+      std::lock_guard lock(mutex_);
+      why = stop_reason_;
+    }
+    begin_stop(StopKind::Operator, "stopped", why, st, now);
+  }
+  if (run_ && !(run_->stopping && run_->kind != StopKind::Operator)) {
+    const double gamma = hitch_angle(st.pose.beta, st.pose.delta);
+    if (!st.fault.empty()) {
+      begin_stop(StopKind::Safety, "safety_stopped", "safety: " + st.fault, st, st.fault_at);
+    } else if (st.driver_override) {
+      begin_stop(StopKind::Safety, "safety_stopped", "safety: driver override", st, st.fault_at);
+    } else if (!st.ready) {
+      begin_stop(StopKind::Safety, "safety_stopped", "safety: feedback missing", st, now);
+    } else if (std::abs(gamma) > vehicle.gamma_max) {
+      char buf[120];
+      std::snprintf(buf, sizeof buf, "safety: hitch angle %.1f deg beyond gamma_max %.1f deg",
+                    gamma * 180.0 / std::numbers::pi, vehicle.gamma_max * 180.0 / std::numbers::pi);
+      begin_stop(StopKind::Safety, "safety_stopped", buf, st, now);
+    }
+  }
+
+  // 3. The command.
+  TruckCommand cmd;
+  cmd.steering_rate = vehicle.alpha_rate_max;
+  cmd.steering = st.steering;
+  double v_ref = 0.0;
+  if (run_ && !run_->stopping) {
+    auto& r = *run_;
+    const FollowerCommand fc = r.follower->step({st.pose, st.steering, st.speed}, dt);
+    if (r.follower->finished()) {
+      if (r.follower->status() == ExecutionStatus::Completed) {
+        r.completed = true;
       } else {
-        const double mag = std::max(0.0, std::abs(r.v_cmd) - params_.decel * dt);
-        r.v_cmd = std::copysign(mag, r.v_cmd);
-      }
-      cmd.speed = r.v_cmd;
-    } else if (r.phase == RunPhase::SteeringAtStandstill) {
-      r.steering_cmd = std::clamp(path.initial_steering, -plant_->params().alpha_max,
-                                  plant_->params().alpha_max);
-      cmd.steering = r.steering_cmd;
-      r.v_cmd = 0.0;
-      if (std::abs(steering - r.steering_cmd) < 0.005 && std::abs(speed) < 1e-3) {
-        r.phase = RunPhase::Driving;
-        r.hint_s = path.project(gx, gy, 0.0, 1.0).s;
-        r.maneuver_t = 0.0;
+        begin_stop(StopKind::Safety, "failed",
+                   std::string("controller: ") + to_string(r.follower->status()), st, now);
+        r.latency_pending = false;  // not a fault of the feedback: no latency figure
       }
     } else {
-      r.hint_s = std::max(r.hint_s, proj.s);
-      const double remaining = path.length() - proj.s;
-      InterimTracker tracker(plant_->params());
-      r.steering_cmd = tracker.steering(path, truck, proj);
-      const double cruise = path.reverse ? params_.reverse_speed : params_.forward_speed;
-      const double v_brake = std::sqrt(2.0 * params_.decel * std::max(remaining, 0.0));
-      double target = std::min(cruise, std::max(v_brake, 0.05));
-      if (remaining <= 0.005) target = 0.0;
-      // Ramp up at the braking deceleration too (comfort), down as the braking curve says.
-      const double mag = std::min(target, std::abs(r.v_cmd) + params_.decel * dt);
-      r.v_cmd = path.reverse ? -mag : mag;
-      r.phase = v_brake < cruise ? RunPhase::Braking : RunPhase::Driving;
-      cmd.steering = r.steering_cmd;
-      cmd.speed = r.v_cmd;
-      r.maneuver_t += dt;
-      const double abs_e = std::abs(proj.e_lat);
-      r.max_abs_e = std::max(r.max_abs_e, abs_e);
-      r.sum_abs_e += abs_e;
-      r.iae += abs_e * dt;
-      ++r.n_e;
-      const double gamma = hitch_angle(truck.beta, truck.delta);
-      if (std::abs(gamma) > plant_->params().gamma_max) {
-        begin_stop("failed", "hitch angle beyond gamma_max", false);
-      } else if (abs_e > 2.0) {
-        begin_stop("failed", "lateral error above 2 m", false);
-      } else if (r.maneuver_t > 3.0 * path.length() / cruise + 30.0) {
-        begin_stop("failed", "maneuver took too long", false);
-      } else if (target == 0.0 && std::abs(speed) < 1e-3) {
-        // Maneuver done: next one, or the run is complete.
-        if (r.maneuver + 1 < r.plan.maneuvers.size()) {
-          ++r.maneuver;
-          r.phase = RunPhase::SteeringAtStandstill;
-          r.hint_s = 0.0;
-          on_event_({{"type", "event"},
-                     {"kind", "maneuver"},
-                     {"run_id", *r.id},
-                     {"maneuver", r.maneuver}});
-        } else {
-          r.phase = RunPhase::Done;
-        }
+      if (fc.maneuver != r.maneuver) {
+        on_event_({{"type", "event"},
+                   {"kind", "maneuver"},
+                   {"run_id", *r.id},
+                   {"maneuver", fc.maneuver}});
       }
+      r.maneuver = fc.maneuver;
+      r.phase = run_phase(fc.phase);
+      r.fc = fc;
+      cmd.mode = TruckMode::Driving;
+      cmd.steering = fc.steering;
+      cmd.steering_enable = true;
+      cmd.gear = fc.gear;
+      cmd.accel = fc.gear * fc.accel;  // along the direction of travel
+      v_ref = fc.v_ref;
     }
-    if (r.stopping) cmd.speed = r.v_cmd;
+    if (r.completed) {
+      cmd.mode = TruckMode::Driving;
+      cmd.steering = last_cmd_.steering;
+      cmd.steering_enable = true;
+      cmd.gear = 0;
+      r.phase = RunPhase::Done;
+    }
+  }
+  if (run_ && run_->stopping) {
+    auto& r = *run_;
+    const double decel = r.kind == StopKind::Emergency ? params_.estop_decel
+                         : r.kind == StopKind::Safety  ? params_.safety_decel
+                                                       : params_.decel;
+    cmd.mode = r.kind == StopKind::Safety ? TruckMode::Fault : TruckMode::Stopping;
+    cmd.emergency_stop = r.kind == StopKind::Emergency;
+    cmd.steering = last_cmd_.steering;  // hold the wheels
+    cmd.steering_enable = !st.driver_override;
+    cmd.gear = last_cmd_.gear != 0 ? last_cmd_.gear : sign(st.speed);
+    cmd.accel = -decel;
+  } else if (!run_) {
+    limiter_.reset(st.steering);
+    cmd.mode = st.fault.empty() ? TruckMode::Idle : TruckMode::Fault;
+    cmd.steering_enable = false;
+    if (estop_active_) {
+      cmd.mode = TruckMode::Stopping;
+      cmd.emergency_stop = true;
+      cmd.gear = last_cmd_.gear != 0 ? last_cmd_.gear : sign(st.speed);
+      cmd.accel = -params_.estop_decel;
+      if ((std::abs(st.speed) < params_.standstill_speed && st.fault.empty()) ||
+          now > estop_deadline_)
+        estop_active_ = false;
+    }
+  }
+  // The vehicle is never commanded beyond its steering angle and rate bounds.
+  cmd.steering = limiter_.apply(cmd.steering, dt);
+  truck_->command(cmd);
+  last_cmd_ = cmd;
+  if (run_ && run_->latency_pending) {
+    run_->latency_pending = false;
+    run_->fault_to_stop_ms = ms_between(run_->evidence, clock_type::now());
+    spdlog::info("run {}: stop command {:.3f} ms after the fault evidence", *run_->id,
+                 run_->fault_to_stop_ms);
   }
 
-  plant_->step(cmd);
-
+  // 4. Telemetry.
   TelemetrySample s;
-  s.truck = truck;
-  s.trailer = trailer;
-  s.steering = steering;
+  s.truck = st.pose;
+  s.trailer = to_trailer_axle(st.pose, vehicle);
+  s.steering = st.steering;
   s.steering_cmd = cmd.steering;
-  s.v = speed;
-  s.v_cmd = cmd.speed;
+  s.v = st.speed;
+  s.v_cmd = v_ref;
   if (run_) {
     auto& r = *run_;
     s.seq = r.seq++;
     s.t = r.t;
     r.t += dt;
-    s.maneuver = static_cast<int>(r.maneuver);
+    s.maneuver = r.maneuver;
     s.phase = r.phase;
-    s.e_lat = r.e_lat;
+    s.e_lat = r.fc.e_lat;
     writer_.push(r.id, s);
   } else {
     s.seq = idle_seq_++;
@@ -414,6 +549,7 @@ void ControlLoop::tick(double dt) {
   {
     std::lock_guard lock(mutex_);
     latest_ = s;
+    truck_state_ = st;
     if (run_ && view_) {
       view_->maneuver = s.maneuver;
       view_->phase = s.phase;
@@ -421,11 +557,19 @@ void ControlLoop::tick(double dt) {
       view_->samples = s.seq + 1;
     }
   }
-  if (run_) {
-    if (run_->phase == RunPhase::Done) {
-      finish("completed", "");
-    } else if (run_->stopping && std::abs(plant_->speed()) < 1e-3 && std::abs(run_->v_cmd) < 1e-9) {
-      finish(run_->end_status, run_->end_reason);
+
+  // 5. End of the run.
+  if (!run_) return;
+  if (run_->completed && !run_->stopping) {
+    finish("completed", "", st);
+  } else if (run_->stopping) {
+    const bool fresh_standstill =
+        st.speed_age_s < 3.0 * dt && std::abs(st.speed) < params_.standstill_speed;
+    if (fresh_standstill) {
+      finish(run_->end_status, run_->end_reason, st);
+    } else if (now > run_->stop_deadline) {
+      finish(run_->end_status,
+             run_->end_reason + " (standstill not confirmed by the truck's feedback)", st);
     }
   }
 }

@@ -7,51 +7,53 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "daemon/InterimTracker.hpp"
-#include "daemon/ManeuverPath.hpp"
+#include "control/SteeringLimiter.hpp"
 #include "daemon/Metrics.hpp"
 #include "daemon/TelemetrySample.hpp"
 #include "daemon/TelemetryWriter.hpp"
-#include "model/PlantModel.hpp"
+#include "daemon/Truck.hpp"
+#include "execution/PlanFollower.hpp"
 
 namespace dockpilot::server {
 
-/// Metrics of a parking run (5.1). Lateral error at the truck rear axle forward, the trailer
-/// axle in reverse.
-struct RunMetrics {
-  double ef_lat_m = 0.0;      ///< final lateral error
-  double ef_beta_deg = 0.0;   ///< final truck heading error
-  double ef_delta_deg = 0.0;  ///< final trailer heading error
-  double mo_lat_m = 0.0;      ///< maximum |lateral error|
-  double mae_lat_m = 0.0;     ///< mean |lateral error|
-  double iae_lat = 0.0;       ///< integral of |lateral error| dt [m s]
-  bool success = false;       ///< ef_lat < 0.10, ef_beta < 3, ef_delta < 3, MO < 0.4, MAE < 0.10
-  nlohmann::json to_json() const;
-};
+/// (5.1) metrics of a run as stored and served: core's ExecutionMetrics (the same figures as
+/// `dockpilot run`), plus how the run ended.
+nlohmann::json execution_metrics_json(const ExecutionMetrics& m);
 
 /// The dedicated control thread: at a steady period (monotonic clock, overruns counted) it reads
-/// the truck state, runs the maneuver state machine and the tracker for the active run, and
-/// commands the truck, which here is the in-process PlantModel (until the CAN path exists).
-/// Every sample of a run goes to the TelemetryWriter queue; the latest sample is published for
-/// the WebSocket broadcaster. The loop never touches disk or network itself.
+/// the truck, runs the safety checks, then core's PlanFollower (maneuver state machine of 6.3.1,
+/// forward/reverse controllers and longitudinal control of chapter 5) for the active run, and
+/// commands the truck - the in-process plant ("sim") or a truck on CAN. Every sample of a run goes
+/// to the TelemetryWriter queue; the latest sample is published for the WebSocket broadcaster. The
+/// loop never touches disk or the network API itself.
+///
+/// Safety (issue 7): feedback older than the truck's timeout, a checksum or alive-counter error, a
+/// fault the truck reports, a driver override or |hitch angle| > gamma_max bring the truck to a
+/// controlled stop at safety_decel and end the run as "safety_stopped" with the reason; steering
+/// commands pass a SteeringLimiter (angle and rate bounds of the vehicle) before every send.
 class ControlLoop {
  public:
   struct Params {
-    double period_s = 0.01;
-    double forward_speed = 1.0;  ///< [m/s]
-    double reverse_speed = 0.6;  ///< [m/s]
-    double decel = 0.5;          ///< [m/s^2] controlled stop
+    double period_s = 0.01;           ///< [s] 100 Hz
+    double decel = 0.5;               ///< [m/s^2] operator's controlled stop
+    double safety_decel = 2.0;        ///< [m/s^2] controlled stop on a fault
+    double estop_decel = 3.0;         ///< [m/s^2] emergency stop (the truck may brake harder)
+    double standstill_speed = 0.005;  ///< [m/s] |v| below this (fresh feedback) is a standstill
+    double max_start_offset = 1.0;    ///< [m] a real truck this far from the plan start: refused
+    double max_start_heading = 0.2;   ///< [rad] same for the heading
+    int realtime_priority = 0;        ///< SCHED_FIFO priority of the control thread, 0 = none
+    ExecutionParams execution;        ///< controllers, state machine, 5.1 criteria
   };
   /// Called on the control thread for run events (started, maneuver switch, stop, end); must
   /// be quick (queue the event).
   using EventSink = std::function<void(nlohmann::json)>;
 
-  ControlLoop(Params params, const VehicleParams& vehicle, const PlantOptions& plant,
-              const TrailerAxleState& initial, Metrics& metrics, TelemetryWriter& writer,
-              EventSink on_event);
+  ControlLoop(Params params, const VehicleParams& vehicle, std::unique_ptr<Truck> truck,
+              Metrics& metrics, TelemetryWriter& writer, EventSink on_event);
   ~ControlLoop();
 
   void start();
@@ -59,12 +61,16 @@ class ControlLoop {
   /// `reason`, and joins the thread.
   void shutdown(const std::string& reason);
 
-  /// Starts executing `plan` as run `run_id`. False when a run is already active.
-  bool start_run(const std::string& run_id, ExecutablePlan plan);
+  /// Starts executing `plan` (solved, with a speed profile) as run `run_id`; `candump_path`
+  /// non-empty: every CAN frame of the run is logged there. Returns why not when the run cannot
+  /// start: a run is active, or the truck is not ready (no or faulty feedback, driver override,
+  /// a real truck away from the plan's start).
+  std::optional<std::string> start_run(const std::string& run_id, Plan plan,
+                                       const std::string& candump_path);
   /// Controlled stop of the active run; false when none is active.
   bool stop_run(const std::string& reason);
-  /// Immediate zero-speed command, taken on the next period; ends the active run as
-  /// "emergency_stopped".
+  /// Emergency stop: onto the bus at once (CAN) and commanded every period until the truck stands
+  /// still; ends the active run as "emergency_stopped".
   void emergency_stop(const std::string& who);
 
   std::optional<std::string> active_run() const;
@@ -72,6 +78,10 @@ class ControlLoop {
   VehicleParams vehicle() const;
   /// Replaces the vehicle (the simulated truck keeps its pose); false while a run is active.
   bool set_vehicle(const VehicleParams& v);
+  /// "sim", "unix" or "socketcan".
+  std::string transport() const { return transport_; }
+  /// The truck's state at the last period (for /health and the run-start checks).
+  TruckState truck_state() const;
 
   /// Live state of the active run for GET /runs/{id}.
   struct RunView {
@@ -86,29 +96,36 @@ class ControlLoop {
 
  private:
   struct ActiveRun;
+  enum class StopKind { Operator = 0, Safety = 1, Emergency = 2 };
   void thread_main();
-  void tick(double dt);
-  void finish(const std::string& status, const std::string& reason);
-  void begin_stop(const std::string& status, const std::string& reason, bool emergency);
+  void tick(SteadyTime now, double measured_period);
+  void finish(const std::string& status, const std::string& reason, const TruckState& st);
+  void begin_stop(StopKind kind, const std::string& status, const std::string& reason,
+                  const TruckState& st, SteadyTime evidence);
 
   Params params_;
   Metrics& metrics_;
   TelemetryWriter& writer_;
   EventSink on_event_;
+  std::unique_ptr<Truck> truck_;
+  std::string transport_;
 
-  mutable std::mutex mutex_;  // guards pending_, vehicle_ change, latest_, view_
+  mutable std::mutex mutex_;  // guards pending_, vehicle_ change, latest_, view_, truck_state_
   std::unique_ptr<ActiveRun> pending_;
   VehicleParams vehicle_;
   std::optional<VehicleParams> pending_vehicle_;
-  std::unique_ptr<PlantModel> plant_;
-  PlantOptions plant_options_;
   TelemetrySample latest_;
+  TruckState truck_state_;
   std::optional<RunView> view_;
   bool run_active_ = false;  // guarded by mutex_: true from start_run until finish
 
   // Control-thread state.
   std::unique_ptr<ActiveRun> run_;
   std::int64_t idle_seq_ = 0;
+  SteeringLimiter limiter_;
+  TruckCommand last_cmd_;
+  bool estop_active_ = false;  // emergency stop without a run: braking until standstill
+  SteadyTime estop_deadline_{};
 
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> estop_requested_{false};

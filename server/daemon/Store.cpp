@@ -215,11 +215,13 @@ std::vector<PlanRow> Store::list_plans(int limit) {
 void Store::insert_run(const RunRow& r) {
   std::lock_guard lock(mutex_);
   SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
-  SQLite::Statement q(*db_, "INSERT INTO runs(id, plan_id, status, started_at) VALUES(?, ?, ?, ?)");
+  SQLite::Statement q(
+      *db_, "INSERT INTO runs(id, plan_id, status, started_at, candump) VALUES(?, ?, ?, ?, ?)");
   q.bind(1, r.id);
   q.bind(2, r.plan_id);
   q.bind(3, r.status);
   q.bind(4, r.started_at);
+  bind_text_or_null(q, 5, r.candump);
   q.exec();
   tx.commit();
 }
@@ -238,14 +240,15 @@ void Store::end_run(const std::string& id, const std::string& status, const std:
 
 static RunRow read_run(SQLite::Statement& q) {
   return RunRow{col_text(q, 0), col_text(q, 1), col_text(q, 2), col_text(q, 3),
-                col_text(q, 4), col_text(q, 5), col_text(q, 6)};
+                col_text(q, 4), col_text(q, 5), col_text(q, 6), col_text(q, 7)};
 }
 
 std::optional<RunRow> Store::get_run(const std::string& id) {
   std::lock_guard lock(mutex_);
   SQLite::Statement q(
       *db_,
-      "SELECT id, plan_id, status, reason, metrics, started_at, ended_at FROM runs WHERE id = ?");
+      "SELECT id, plan_id, status, reason, metrics, started_at, ended_at, candump FROM runs "
+      "WHERE id = ?");
   q.bind(1, id);
   if (!q.executeStep()) return std::nullopt;
   return read_run(q);
@@ -254,8 +257,8 @@ std::optional<RunRow> Store::get_run(const std::string& id) {
 std::vector<RunRow> Store::list_runs(int limit) {
   std::lock_guard lock(mutex_);
   SQLite::Statement q(*db_,
-                      "SELECT id, plan_id, status, reason, metrics, started_at, ended_at FROM runs "
-                      "ORDER BY started_at DESC, id LIMIT ?");
+                      "SELECT id, plan_id, status, reason, metrics, started_at, ended_at, candump "
+                      "FROM runs ORDER BY started_at DESC, id LIMIT ?");
   q.bind(1, limit);
   std::vector<RunRow> out;
   while (q.executeStep()) out.push_back(read_run(q));

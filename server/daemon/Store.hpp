@@ -26,6 +26,7 @@ struct PlanRow {
 
 struct RunRow {
   std::string id, plan_id, status, reason, metrics, started_at, ended_at;
+  std::string candump;  ///< the run's candump log, relative to the database's directory ("" none)
 };
 
 struct EventRow {

@@ -24,6 +24,7 @@
 
 #include "TruckSim.hpp"
 #include "can/CanTransport.hpp"
+#include "can/RealtimeThread.hpp"
 
 namespace {
 
@@ -51,6 +52,8 @@ const char* kUsage = R"(usage: dockpilot-trucksim [options]
   --control-socket PATH            AF_UNIX datagram socket taking "KIND on|off|SECONDS"
   --candump PATH                   log every frame sent and received (candump -l format)
   --duration S                     exit after S seconds (default: run until SIGINT/SIGTERM)
+  --realtime-priority N            SCHED_FIFO priority 1..99 of the 100 Hz loop (default 0: normal
+                                   scheduling); keeps the period on a loaded machine
 )";
 
 struct Options {
@@ -69,6 +72,7 @@ struct Options {
   std::string control_socket;
   std::string candump;
   double duration = std::numeric_limits<double>::infinity();
+  int realtime_priority = 0;
 };
 
 struct UsageError {
@@ -207,6 +211,11 @@ Options parse(int argc, char** argv) {
       o.control_socket = v;
     } else if (a == "--candump") {
       o.candump = v;
+    } else if (a == "--realtime-priority") {
+      const double p = number(a, v);
+      require(p >= 0 && p <= 99 && p == std::floor(p),
+              "--realtime-priority: must be an integer in [0, 99]");
+      o.realtime_priority = static_cast<int>(p);
     } else if (a == "--duration") {
       o.duration = number(a, v);
       require(o.duration > 0, "--duration: must be > 0");
@@ -274,6 +283,8 @@ class Runner {
     signals_.async_wait([this](const boost::system::error_code& ec, int) {
       if (!ec) finish();
     });
+    if (auto why = can::set_realtime_priority(opt_.realtime_priority); !why.empty())
+      std::cerr << "trucksim: normal scheduling (" << why << ")\n";
     start_ = std::chrono::steady_clock::now();
     next_ = start_ + period_;
     arm();

@@ -96,7 +96,9 @@ TEST_F(ApiFixture, ServedRoutesEqualTheSpecRoutes) {
 TEST_F(ApiFixture, HealthIsPublicMetricsNeedAToken) {
   json h = call_json("GET", "/api/v1/health", 200, nullptr, "");
   EXPECT_EQ(h["status"], "ok");
-  EXPECT_EQ(h["schema_version"], 3);
+  // The newest migration in the tree.
+  EXPECT_EQ(h["schema_version"],
+            load_migrations(std::string(DOCKPILOT_SOURCE_DIR) + "/migrations").size());
   EXPECT_EQ(call("GET", "/metrics", "", "").status, 401);
   Response m = call("GET", "/metrics", "", kViewerToken);
   EXPECT_EQ(m.status, 200);
@@ -291,10 +293,17 @@ TEST_F(ApiFixture, RunsConflictAndEmergencyStop) {
   ASSERT_EQ(samples.size(), ended["telemetry_samples"].get<std::size_t>());
   for (std::size_t i = 0; i < samples.size(); ++i)
     ASSERT_EQ(samples[i]["seq"].get<std::size_t>(), i);
-  // A sample holds the state measured at its period and the command issued then: the stop is
-  // commanded at once (zero speed), the truck was moving when it came.
-  EXPECT_EQ(samples.back()["v_cmd"].get<double>(), 0.0);
-  EXPECT_LT(samples.back()["v"].get<double>(), -0.05);
+  // A sample holds the state measured at its period and the command issued then: the truck was
+  // moving when the stop came, it was braked (no speed reference from then on) and the run ended
+  // at a standstill.
+  std::size_t first_stop = samples.size();
+  for (std::size_t i = 0; i < samples.size() && first_stop == samples.size(); ++i)
+    if (samples[i]["state"] == "stopping") first_stop = i;
+  ASSERT_LT(first_stop, samples.size());
+  EXPECT_LT(samples[first_stop]["v"].get<double>(), -0.05);
+  for (std::size_t i = first_stop; i < samples.size(); ++i)
+    EXPECT_EQ(samples[i]["v_cmd"].get<double>(), 0.0);
+  EXPECT_NEAR(samples.back()["v"].get<double>(), 0.0, 0.01);
   EXPECT_EQ(call("POST", "/api/v1/runs/" + rid + "/stop").status, 409);
   EXPECT_EQ(call("GET", "/api/v1/runs/" + rid + "/telemetry?limit=0").status, 422);
   EXPECT_EQ(call("GET", "/api/v1/runs/nope/telemetry").status, 404);

@@ -87,3 +87,50 @@ TEST(Config, MissingOrInvalidSettingsAreNamed) {
   EXPECT_NE(error_of({"--config", (d.path / "over.json").string()}).find("/vehicle/L1"),
             std::string::npos);
 }
+
+TEST(Config, CanTruckSettingsAreValidatedAndNamed) {
+  TempDir d;
+  auto j = config_json(d.path);
+  j["can"] = {{"transport", "unix"},
+              {"local", "bus/daemon.sock"},
+              {"remote", "/tmp/truck.sock"},
+              {"feedback_timeout_s", 0.08}};
+  const Config c = load(d.path, j);
+  EXPECT_EQ(c.can.transport, "unix");
+  EXPECT_EQ(c.can.local, (d.path / "bus/daemon.sock").lexically_normal().string());  // relative
+  EXPECT_EQ(c.can.remote, "/tmp/truck.sock");
+  EXPECT_EQ(c.can.interface, "dpbus0");
+  EXPECT_DOUBLE_EQ(c.can.feedback_timeout_s, 0.08);
+  EXPECT_TRUE(c.can.candump);
+
+  auto no_remote = j;
+  no_remote["can"].erase("remote");
+  EXPECT_NE(error_of(d.path, no_remote).find("/can/remote: is required"), std::string::npos);
+  auto same = j;
+  same["can"]["remote"] = (d.path / "bus/daemon.sock").string();
+  EXPECT_NE(error_of(d.path, same).find("/can/remote: must differ"), std::string::npos);
+  auto slow = j;
+  slow["can"]["feedback_timeout_s"] = 2.0;
+  EXPECT_NE(error_of(d.path, slow).find("/can/feedback_timeout_s"), std::string::npos);
+  auto not_bool = j;
+  not_bool["can"]["candump"] = "yes";
+  EXPECT_NE(error_of(d.path, not_bool).find("/can/candump"), std::string::npos);
+  auto no_if = j;
+  no_if["can"] = {{"transport", "socketcan"}};
+  EXPECT_NE(error_of(d.path, no_if).find("/can/interface: is required"), std::string::npos);
+  auto wide = j;
+  wide["vehicle"]["alpha_max"] = 1.2;  // beyond SteeringCommand.TargetAngle's range
+  EXPECT_NE(error_of(d.path, wide).find("/vehicle/alpha_max"), std::string::npos);
+  auto brake = j;
+  brake["control"] = {{"safety_decel", 0.0}};
+  EXPECT_NE(error_of(d.path, brake).find("/control/safety_decel"), std::string::npos);
+}
+
+TEST(Config, ShippedExampleConfigurationsLoad) {
+  for (const char* name : {"dockpilotd.example.json", "dockpilotd.trucksim.example.json"}) {
+    const std::string path = std::string(DOCKPILOT_SOURCE_DIR) + "/config/" + name;
+    Config c;
+    EXPECT_NO_THROW(c = load_config({"--config", path})) << name;
+    EXPECT_FALSE(c.can.transport.empty()) << name;
+  }
+}

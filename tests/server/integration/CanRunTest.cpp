@@ -1,0 +1,490 @@
+// dockpilotd driving the real dockpilot-trucksim over the AF_UNIX datagram CAN transport: a full
+// parking run, each injected fault, the emergency stop. Figures (fault-to-stop times, control-loop
+// jitter, run metrics) are printed with "[figures]"; the assertions on times are loose sanity
+// bounds, not timing targets.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+#include "Harness.hpp"
+#include "can/AliveCounterTracker.hpp"
+#include "can/CandumpLog.hpp"
+#include "can/FrameCodec.hpp"
+
+using namespace dockpilot::it;
+using namespace dockpilot::can;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Scenario start (trailer-axle form) shared by the trucksim and the scenario.
+struct Start {
+  double beta, delta, x, y;
+};
+
+/// dockpilot-trucksim on the datagram transport in `dir`, SIGTERM + reaped on destruction.
+class TruckSimProcess {
+ public:
+  TruckSimProcess(const std::filesystem::path& dir, const Start& s) : dir_(dir) {
+    char init[160];
+    std::snprintf(init, sizeof init, "%.9f,%.9f,%.9f,%.9f", s.beta, s.delta, s.x, s.y);
+    std::vector<std::string> args{DOCKPILOT_TRUCKSIM,
+                                  "--transport",
+                                  "datagram",
+                                  "--bus-socket",
+                                  (dir / "truck.sock").string(),
+                                  "--peer-socket",
+                                  (dir / "daemon.sock").string(),
+                                  "--control-socket",
+                                  (dir / "truck.ctl").string(),
+                                  "--candump",
+                                  (dir / "truck.candump").string(),
+                                  "--plant",
+                                  "lagged",
+                                  "--realtime-priority",
+                                  "20",
+                                  "--initial-state",
+                                  init};
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = ::open((dir / "trucksim.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        dup2(fd, 1);
+        dup2(fd, 2);
+      }
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  ~TruckSimProcess() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    for (int i = 0; i < 300; ++i) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) return;
+      std::this_thread::sleep_for(10ms);
+    }
+    ::kill(pid_, SIGKILL);
+    waitpid(pid_, &status, 0);
+  }
+  /// "KIND on|off|SECONDS" on the trucksim's control socket; returns its reply.
+  std::string control(const std::string& text) const {
+    const int s = ::socket(AF_UNIX, SOCK_DGRAM, 0);
+    sockaddr_un me{}, to{};
+    me.sun_family = to.sun_family = AF_UNIX;
+    const std::string mine = (dir_ / "ctl-client").string();
+    ::unlink(mine.c_str());
+    std::strcpy(me.sun_path, mine.c_str());
+    std::strcpy(to.sun_path, (dir_ / "truck.ctl").c_str());
+    ::bind(s, reinterpret_cast<sockaddr*>(&me), sizeof me);
+    timeval tv{2, 0};
+    ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    ::sendto(s, text.data(), text.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+    char buf[256];
+    const ssize_t n = ::recv(s, buf, sizeof buf, 0);
+    ::close(s);
+    return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "(no reply)";
+  }
+  std::string log() const { return slurp(dir_ / "trucksim.log"); }
+  std::filesystem::path candump() const { return dir_ / "truck.candump"; }
+
+ private:
+  std::filesystem::path dir_;
+  pid_t pid_ = -1;
+};
+
+json can_config(const std::filesystem::path& dir) {
+  json c = test_config(dir);
+  c["can"] = {{"transport", "unix"},
+              {"local", (dir / "daemon.sock").string()},
+              {"remote", (dir / "truck.sock").string()},
+              {"interface", "dpbus0"}};
+  return c;
+}
+
+// Docking row (as tests/core/execution): three slots along the top wall facing down, a parked
+// truck beside the target, the truck starting lower left.
+constexpr Start kDockStart{0.0073694960711589985, 0.15420739032300546, 39.434135899552516,
+                           22.51701057174465};
+json dock_scenario() {
+  json slots = json::array();
+  for (int i = 0; i < 3; ++i)
+    slots.push_back({{"id", "S" + std::to_string(i)},
+                     {"pose", {{"x", 47.75 + 4.0 * i}, {"y", 56.4}, {"yaw", -M_PI / 2}}},
+                     {"width", 4.0},
+                     {"depth", 18.0}});
+  return {{"format_version", 1},
+          {"name", "can-dock"},
+          {"workspace", {{"x_min", 0.0}, {"y_min", 0.0}, {"x_max", 100.0}, {"y_max", 60.0}}},
+          {"initial",
+           {{"beta", kDockStart.beta},
+            {"delta", kDockStart.delta},
+            {"x", kDockStart.x},
+            {"y", kDockStart.y}}},
+          {"slots", slots},
+          {"static_obstacles",
+           {{{"id", "parked"},
+             {"type", "truck"},
+             {"box",
+              {{"x", 47.75}, {"y", 52.0}, {"yaw", M_PI / 2}, {"length", 16.0}, {"width", 2.6}}}}}},
+          {"target_slot", "S1"}};
+}
+
+// A straight reverse of 14 m into a slot (the direct planner): the fault runs.
+constexpr Start kLineStart{0.0, 0.0, 34.0, 10.0};
+json line_scenario() {
+  return {{"format_version", 1},
+          {"name", "can-line"},
+          {"workspace", {{"x_min", -10.0}, {"y_min", -20.0}, {"x_max", 90.0}, {"y_max", 40.0}}},
+          {"initial",
+           {{"beta", kLineStart.beta},
+            {"delta", kLineStart.delta},
+            {"x", kLineStart.x},
+            {"y", kLineStart.y}}},
+          {"slots",
+           {{{"id", "A"},
+             {"pose", {{"x", 20.0}, {"y", 10.0}, {"yaw", 0.0}}},
+             {"width", 3.5},
+             {"depth", 18.0}}}},
+          {"target_slot", "A"}};
+}
+
+std::string make_plan(unsigned short port, const json& scenario, const std::string& planner) {
+  auto sc = http(port, "POST", "/api/v1/scenarios", scenario.dump());
+  EXPECT_EQ(sc.status, 201) << sc.body;
+  auto pl = http(port, "POST", "/api/v1/plans",
+                 json{{"scenario_id", sc.json()["id"]}, {"planner", planner}, {"seed", 1}}.dump());
+  EXPECT_EQ(pl.status, 202) << pl.body;
+  const std::string id = pl.json()["id"];
+  for (int i = 0; i < 3000; ++i) {
+    json p = http(port, "GET", "/api/v1/plans/" + id).json();
+    if (p["status"] != "queued" && p["status"] != "running") {
+      EXPECT_EQ(p["status"], "succeeded") << p.dump().substr(0, 2000);
+      break;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return id;
+}
+
+json health(unsigned short port) {
+  return http(port, "GET", "/api/v1/health", "", "").json();
+}
+
+bool wait_truck_ready(unsigned short port, std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    const json h = health(port);
+    if (h["truck_state"]["ready"] == true && h["truck_state"]["fault"].is_null()) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+json wait_run_end(unsigned short port, const std::string& id, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  json r;
+  while (std::chrono::steady_clock::now() < deadline) {
+    r = http(port, "GET", "/api/v1/runs/" + id).json();
+    if (r["status"] != "active") return r;
+    std::this_thread::sleep_for(100ms);
+  }
+  return r;
+}
+
+struct LogFrame {
+  std::int64_t us;
+  CanFrame frame;
+};
+std::vector<LogFrame> parse_log(const std::string& text) {
+  std::vector<LogFrame> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    auto r = parse_candump(line);
+    EXPECT_TRUE(r.ok()) << line << ": " << r.error;
+    if (r.ok() && !r.value.error_frame) out.push_back({r.value.time_us, r.value.frame});
+  }
+  return out;
+}
+
+bool is_truck_frame(std::uint32_t id) {
+  return id == SteeringFeedback::kId || id == VehicleFeedback::kId || id == LocalisationPose::kId ||
+         id == TrailerAngle::kId;
+}
+
+// First Heartbeat the daemon sent at or after `from_us` in state Fault (the safety stop).
+std::int64_t first_fault_heartbeat(const std::vector<LogFrame>& log, std::int64_t from_us) {
+  for (const auto& f : log) {
+    if (f.us < from_us || f.frame.id != Heartbeat::kId) continue;
+    auto hb = decode<Heartbeat>(f.frame);
+    if (hb.ok() && hb.value.state == DaemonState::Fault) return f.us;
+  }
+  return -1;
+}
+
+void print_run_figures(const std::string& what, const json& run) {
+  const json& m = run["metrics"];
+  const json& cl = m["control_loop"];
+  std::cout << "[figures] " << what << ": status " << run["status"] << ", ef_lat " << m["ef_lat_m"]
+            << " m, ef_beta " << m["ef_beta_deg"] << " deg, ef_delta " << m["ef_delta_deg"]
+            << " deg, MO_lat " << m["mo_lat_m"] << " m, MAE_lat " << m["mae_lat_m"]
+            << " m, duration " << m["duration_s"] << " s; control loop " << cl["periods"]
+            << " periods, period p50 " << cl.value("period_p50_ms", -1.0) << " ms, p99 "
+            << cl.value("period_p99_ms", -1.0) << " ms, max " << cl.value("period_max_ms", -1.0)
+            << " ms, jitter p99 " << cl.value("jitter_p99_ms", -1.0) << " ms, deadline misses "
+            << cl["deadline_misses"] << "\n";
+}
+
+}  // namespace
+
+TEST(CanRun, SocketCanWithoutKernelSupportFailsAtStartNamingIt) {
+  TempDir d;
+  json cfg = test_config(d.path);
+  cfg["can"] = {{"transport", "socketcan"}, {"interface", "vcan0"}};
+  std::ofstream(d.path / "sc.json") << cfg.dump();
+  auto [code, out] = run_daemon_once({"--config", (d.path / "sc.json").string()});
+  EXPECT_NE(code, 0);
+  EXPECT_NE(out.find("socketcan interface 'vcan0'"), std::string::npos) << out;
+  cfg["can"] = {{"transport", "unix"}, {"local", (d.path / "a.sock").string()}};
+  std::ofstream(d.path / "nolocal.json") << cfg.dump();
+  auto [code2, out2] = run_daemon_once({"--config", (d.path / "nolocal.json").string()});
+  EXPECT_EQ(code2, 2);
+  EXPECT_NE(out2.find("/can/remote"), std::string::npos) << out2;
+}
+
+TEST(CanRun, ParkingRunOverTheBusMeetsTheSuccessCriteria) {
+  TempDir d;
+  Daemon dm(d.path, can_config(d.path));
+  const auto port = dm.port();
+  const std::string pid = make_plan(port, dock_scenario(), "iam");
+  // No truck on the bus yet: the run is refused, nothing is commanded.
+  auto refused = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  EXPECT_EQ(refused.status, 409) << refused.body;
+  EXPECT_NE(refused.body.find("truck_not_ready"), std::string::npos) << refused.body;
+
+  TruckSimProcess truck(d.path, kDockStart);
+  ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump() << truck.log() << dm.log();
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  ASSERT_EQ(run.status, 201) << run.body;
+  const std::string rid = run.json()["id"];
+  const json r = wait_run_end(port, rid, 240s);
+  print_run_figures("CAN parking run (IAM plan, lagged trucksim)", r);
+  ASSERT_EQ(r["status"], "parked") << r.dump() << "\n" << dm.log();
+  const json& m = r["metrics"];
+  EXPECT_LT(m["ef_lat_m"].get<double>(), 0.10);
+  EXPECT_LT(m["ef_beta_deg"].get<double>(), 3.0);
+  EXPECT_LT(m["ef_delta_deg"].get<double>(), 3.0);
+  EXPECT_LT(m["mo_lat_m"].get<double>(), 0.4);
+  EXPECT_LT(m["mae_lat_m"].get<double>(), 0.10);
+  EXPECT_TRUE(m["success"].get<bool>());
+  EXPECT_EQ(m["execution_status"], "completed");
+  // Loose sanity bound on the period (a shared 2-core machine): the p99 within 5 periods.
+  EXPECT_LT(m["control_loop"]["period_p99_ms"].get<double>(), 50.0);
+
+  // The run's candump log: served, replayable, every command frame at 100 Hz.
+  auto cd = http(port, "GET", "/api/v1/runs/" + rid + "/candump", "", kViewer);
+  ASSERT_EQ(cd.status, 200) << cd.body;
+  EXPECT_EQ(r["candump"], "/api/v1/runs/" + rid + "/candump");
+  const auto daemon_log = parse_log(cd.body);
+  std::map<std::uint32_t, int> n;
+  for (const auto& f : daemon_log) ++n[f.frame.id];
+  const double periods = m["control_loop"]["periods"].get<double>();
+  for (std::uint32_t id : {Heartbeat::kId, SteeringCommand::kId, LongitudinalCommand::kId}) {
+    EXPECT_NEAR(n[id], periods, 3) << std::hex << id;
+  }
+  for (std::uint32_t id :
+       {SteeringFeedback::kId, VehicleFeedback::kId, LocalisationPose::kId, TrailerAngle::kId}) {
+    EXPECT_GT(n[id], 0.9 * periods) << std::hex << id;
+  }
+
+  // What the truck received: never beyond the steering angle and rate limits, and every frame
+  // valid (checksum, counter) - read from the trucksim's own candump log.
+  const double alpha_max = 0.68, rate_max = 0.6, period = 0.01;
+  const double q = 1e-4;  // signal resolution [rad], [rad/s]
+  AliveCounterTracker counters;
+  std::optional<double> prev;
+  int steering_frames = 0;
+  for (const auto& f : parse_log(slurp(truck.candump()))) {
+    if (f.frame.id != SteeringCommand::kId) continue;
+    std::uint8_t counter = 0;
+    auto sc = decode<SteeringCommand>(f.frame, &counter);
+    ASSERT_TRUE(sc.ok()) << sc.error;
+    EXPECT_NE(counters.observe(f.frame.id, counter).status, CounterStatus::Repeated);
+    ++steering_frames;
+    EXPECT_LE(std::abs(sc.value.target_angle), alpha_max + q);
+    EXPECT_LE(sc.value.rate_limit, rate_max + q);
+    if (prev) {
+      EXPECT_LE(std::abs(sc.value.target_angle - *prev), rate_max * period + 2 * q);
+    }
+    prev = sc.value.target_angle;
+  }
+  EXPECT_GT(steering_frames, periods * 0.9);
+  EXPECT_EQ(counters.totals(SteeringCommand::kId).lost, 0u);
+}
+
+TEST(CanRun, EachInjectedFaultStopsTheTruckAndTheRunRecordsWhy) {
+  struct Case {
+    const char* fault;
+    const char* reason;  // expected in the run's reason
+  };
+  const Case cases[] = {{"drop-feedback", "feedback older than 100 ms"},
+                        {"freeze-pose", "alive counter error on LocalisationPose"},
+                        {"corrupt-checksum", "checksum error"},
+                        {"driver-override", "driver override"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.fault);
+    TempDir d;
+    TruckSimProcess truck(d.path, kLineStart);
+    Daemon dm(d.path, can_config(d.path));
+    const auto port = dm.port();
+    const std::string pid = make_plan(port, line_scenario(), "direct");
+    ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump() << truck.log();
+    auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+    ASSERT_EQ(run.status, 201) << run.body;
+    const std::string rid = run.json()["id"];
+    // Moving in reverse at > 0.3 m/s, then the fault.
+    bool moving = false;
+    for (int i = 0; i < 1000 && !moving; ++i) {
+      moving = health(port)["truck_state"]["speed"].get<double>() < -0.3;
+      if (!moving) std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_TRUE(moving) << http(port, "GET", "/api/v1/runs/" + rid).body;
+    ASSERT_EQ(truck.control(std::string(c.fault) + " on"), "ok");
+    const json r = wait_run_end(port, rid, 20s);
+    EXPECT_EQ(r["status"], "safety_stopped") << r.dump();
+    EXPECT_NE(r["reason"].get<std::string>().find(c.reason), std::string::npos) << r.dump();
+    // The event log has it too.
+    const std::string events = http(port, "GET", "/api/v1/events?limit=50").body;
+    EXPECT_NE(events.find(c.reason), std::string::npos) << events;
+
+    // The truck comes to rest: clear the fault so the feedback is readable again, then the
+    // speed is zero and stays there.
+    EXPECT_EQ(truck.control(std::string(c.fault) + " off"), "ok");
+    std::this_thread::sleep_for(300ms);
+    const json h1 = health(port);
+    std::this_thread::sleep_for(300ms);
+    const json h2 = health(port);
+    EXPECT_NEAR(h1["truck_state"]["speed"].get<double>(), 0.0, 1e-3) << h1.dump();
+    EXPECT_NEAR(h2["truck_state"]["speed"].get<double>(), 0.0, 1e-3) << h2.dump();
+
+    // Fault to stop command, from the daemon's candump log of the run (arrival times of the
+    // truck's frames, send times of the daemon's).
+    auto cd = http(port, "GET", "/api/v1/runs/" + rid + "/candump", "", kViewer);
+    ASSERT_EQ(cd.status, 200);
+    const auto log = parse_log(cd.body);
+    std::int64_t evidence = -1;
+    const std::string fault = c.fault;
+    if (fault == "drop-feedback") {
+      // The log ends with the run, before the fault is cleared: the last frame of each feedback
+      // message is where it went silent; the first message to exceed the timeout is the evidence.
+      std::map<std::uint32_t, std::int64_t> last;
+      for (const auto& f : log)
+        if (is_truck_frame(f.frame.id)) last[f.frame.id] = f.us;
+      std::int64_t first_silent = INT64_MAX;
+      for (const auto& [id, us] : last) first_silent = std::min(first_silent, us);
+      evidence = first_silent + 100000;  // the 100 ms feedback timeout
+    } else {
+      AliveCounterTracker counters;
+      for (const auto& f : log) {
+        if (!is_truck_frame(f.frame.id)) continue;
+        auto dec = decode_frame(f.frame);
+        bool bad = false;
+        if (fault == "corrupt-checksum") bad = !dec.ok() && dec.status == CanStatus::BadChecksum;
+        if (dec.ok()) {
+          const auto cc = counters.observe(f.frame.id, dec.value.counter);
+          if (fault == "freeze-pose")
+            bad = f.frame.id == LocalisationPose::kId && cc.status == CounterStatus::Repeated;
+          if (fault == "driver-override" && f.frame.id == VehicleFeedback::kId) {
+            VehicleFeedback vf;
+            from_values(dec.value.values, vf);
+            bad = vf.driver_override;
+          }
+        }
+        if (bad) {
+          evidence = f.us;
+          break;
+        }
+      }
+    }
+    ASSERT_GT(evidence, 0) << "no evidence of " << fault << " in the run's candump log";
+    const std::int64_t stop = first_fault_heartbeat(log, evidence - 1000);
+    ASSERT_GT(stop, 0) << "no stop command after the fault";
+    const double measured_ms = static_cast<double>(stop - evidence) / 1e3;
+    const double daemon_ms = r["metrics"]["safety"]["fault_to_stop_ms"].get<double>();
+    std::cout << "[figures] fault " << fault << ": fault evidence -> stop command " << measured_ms
+              << " ms (candump), " << daemon_ms << " ms (daemon's own clock); run " << r["status"]
+              << ": " << r["reason"].get<std::string>() << "\n";
+    print_run_figures(std::string("fault run ") + fault, r);
+    // Sanity bounds only (one period is the target; a loaded 2-core machine can be late).
+    EXPECT_GE(measured_ms, -1.0);
+    EXPECT_LT(measured_ms, 100.0);
+    EXPECT_LT(daemon_ms, 100.0);
+  }
+}
+
+TEST(CanRun, EmergencyStopReachesTheBusAtOnce) {
+  TempDir d;
+  TruckSimProcess truck(d.path, kLineStart);
+  Daemon dm(d.path, can_config(d.path));
+  const auto port = dm.port();
+  const std::string pid = make_plan(port, line_scenario(), "direct");
+  ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump();
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  ASSERT_EQ(run.status, 201) << run.body;
+  const std::string rid = run.json()["id"];
+  bool moving = false;
+  for (int i = 0; i < 1000 && !moving; ++i) {
+    moving = health(port)["truck_state"]["speed"].get<double>() < -0.3;
+    if (!moving) std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(moving);
+  const std::int64_t before_us = unix_time_us();
+  EXPECT_EQ(http(port, "POST", "/api/v1/emergency-stop", "", kViewer).status, 202);
+  const std::int64_t after_us = unix_time_us();
+  const json r = wait_run_end(port, rid, 20s);
+  EXPECT_EQ(r["status"], "emergency_stopped") << r.dump();
+  std::this_thread::sleep_for(200ms);
+  EXPECT_NEAR(health(port)["truck_state"]["speed"].get<double>(), 0.0, 1e-3);
+  // The first Heartbeat with EmergencyStop the truck received (its own candump log).
+  std::int64_t seen = -1;
+  for (const auto& f : parse_log(slurp(truck.candump()))) {
+    if (f.frame.id != Heartbeat::kId || f.us < before_us) continue;
+    auto hb = decode<Heartbeat>(f.frame);
+    if (hb.ok() && hb.value.emergency_stop) {
+      seen = f.us;
+      break;
+    }
+  }
+  ASSERT_GT(seen, 0);
+  std::cout << "[figures] emergency stop: request sent -> EmergencyStop heartbeat received by the "
+            << "truck " << static_cast<double>(seen - before_us) / 1e3 << " ms (HTTP round trip "
+            << static_cast<double>(after_us - before_us) / 1e3 << " ms)\n";
+  EXPECT_LT(seen - before_us, 200000);  // sanity bound; one period is the target
+}
