@@ -133,17 +133,45 @@ CanResult<CandumpRecord> parse_candump(std::string_view line) {
 
 CandumpWriter::CandumpWriter(const std::string& path) : path_(path), out_(path, std::ios::trunc) {
   if (!out_) throw std::runtime_error("candump log '" + path + "': cannot open for writing");
+  flusher_ = std::thread([this] {
+    std::unique_lock lock(mutex_);
+    while (!stop_) {
+      wake_.wait_for(lock, std::chrono::milliseconds(100), [&] { return stop_; });
+      lock.unlock();
+      drain();
+      lock.lock();
+    }
+  });
 }
 
 CandumpWriter::~CandumpWriter() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  flusher_.join();
   flush();
+}
+
+void CandumpWriter::drain() {
+  std::lock_guard file(file_mutex_);
+  std::string text;
+  {
+    std::lock_guard lock(mutex_);
+    text.swap(pending_);
+  }
+  if (text.empty()) return;
+  out_ << text;
+  out_.flush();
 }
 
 void CandumpWriter::write(const CandumpRecord& r) {
   const std::string line = format_candump(r);
   std::lock_guard lock(mutex_);
-  out_ << line << '\n';
-  if (++lines_ % 256 == 0) out_.flush();
+  pending_ += line;
+  pending_ += '\n';
+  ++lines_;
 }
 
 void CandumpWriter::write(std::int64_t time_us, std::string_view interface, const CanFrame& frame) {
@@ -155,8 +183,7 @@ void CandumpWriter::write(std::int64_t time_us, std::string_view interface, cons
 }
 
 void CandumpWriter::flush() {
-  std::lock_guard lock(mutex_);
-  out_.flush();
+  drain();
 }
 
 std::uint64_t CandumpWriter::lines() const {

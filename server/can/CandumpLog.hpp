@@ -1,10 +1,12 @@
 #pragma once
 
+#include <condition_variable>
 #include <cstdint>
 #include <fstream>
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <thread>
 
 #include "can/CanFrame.hpp"
 
@@ -28,7 +30,9 @@ std::string format_candump(const CandumpRecord& r);
 CanResult<CandumpRecord> parse_candump(std::string_view line);
 
 /// Appends records to a log file, one line each; thread-safe (a transport logs from its reader and
-/// its senders). Lines are flushed in blocks and on destruction / flush().
+/// its senders). write() only formats into memory: a background thread of its own writes the
+/// lines to the file every 100 ms, so that the 100 Hz bus threads never wait on the disk. flush()
+/// (and the destructor) write everything pending before returning.
 class CandumpWriter {
  public:
   /// Opens (truncates) the file; throws std::runtime_error naming the path when it cannot.
@@ -42,10 +46,17 @@ class CandumpWriter {
   const std::string& path() const { return path_; }
 
  private:
+  void drain();  // writes the pending lines (file_mutex_ serialises the writers of the file)
+
   std::string path_;
   std::ofstream out_;
-  mutable std::mutex mutex_;
+  std::mutex file_mutex_;
+  mutable std::mutex mutex_;  // pending_, lines_, stop_
+  std::string pending_;
   std::uint64_t lines_ = 0;
+  bool stop_ = false;
+  std::condition_variable wake_;
+  std::thread flusher_;
 };
 
 /// [us] since the Unix epoch, from the system clock (a log timestamp, never a control input).

@@ -56,7 +56,7 @@ CanTruck::~CanTruck() {
   io_.stop();
   if (io_thread_.joinable()) io_thread_.join();
   bus_->stop();  // after the io thread: no handler runs any more
-  stop_log();
+  if (auto finish = stop_log()) finish();
 }
 
 std::string CanTruck::transport() const {
@@ -234,17 +234,20 @@ void CanTruck::emergency_now() {
 }
 
 bool CanTruck::start_log(const std::string& path) {
-  stop_log();
+  if (auto finish = stop_log()) finish();
   log_ = std::make_shared<CandumpWriter>(path);
   bus_->set_log(log_);
   return true;
 }
 
-void CanTruck::stop_log() {
-  if (!log_) return;
+std::function<void()> CanTruck::stop_log() {
+  if (!log_) return {};
   if (bus_) bus_->set_log(nullptr);
-  log_->flush();
-  log_.reset();
+  // Frames handled right now may still hold the writer; the last reference closes it.
+  return [log = std::move(log_)]() mutable {
+    log->flush();
+    log.reset();
+  };
 }
 
 }  // namespace dockpilot::server

@@ -43,7 +43,7 @@ class CanTruck : public Truck {
   bool place(const TrailerAxleState&, double) override { return false; }
   void set_vehicle(const VehicleParams&) override {}
   bool start_log(const std::string& path) override;
-  void stop_log() override;
+  std::function<void()> stop_log() override;
   void emergency_now() override;
   std::string transport() const override;
 

@@ -292,13 +292,16 @@ void ControlLoop::begin_stop(StopKind kind, const std::string& status, const std
              {"run_id", *r.id},
              {"status", status},
              {"message", reason}});
-  spdlog::warn("run {}: stopping ({}): {}", *r.id, status, reason);
+  // Logged by the writer thread: a slow log sink never delays a period.
+  writer_.push_action([msg = "run " + *r.id + ": stopping (" + status +
+                             "): " + reason](SQLite::Database&) { spdlog::warn("{}", msg); });
 }
 
 void ControlLoop::finish(const std::string& status, const std::string& reason,
                          const TruckState& st) {
   auto& r = *run_;
-  truck_->stop_log();
+  // The candump log is completed by the writer thread, before the run's end is recorded.
+  std::function<void()> close_log = truck_->stop_log();
   const ExecutionMetrics em = r.follower->metrics(st.pose, r.t);
   std::string final_status = status, final_reason = reason;
   if (status == "completed") {
@@ -336,7 +339,9 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
   }
   const std::string id = *r.id;
   const std::string ended = Store::now_iso();
-  writer_.push_action([id, final_status, final_reason, mj, ended](SQLite::Database& db) {
+  writer_.push_action([id, final_status, final_reason, mj, ended,
+                       close_log = std::move(close_log)](SQLite::Database& db) {
+    if (close_log) close_log();
     SQLite::Statement u(
         db, "UPDATE runs SET status = ?, reason = ?, metrics = ?, ended_at = ? WHERE id = ?");
     u.bind(1, final_status);
@@ -362,7 +367,8 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
              {"message", final_reason},
              {"metrics", mj}});
   metrics_.runs_finished.fetch_add(1);
-  spdlog::info("run {} ended {} {}", id, final_status, final_reason);
+  writer_.push_action([msg = "run " + id + " ended " + final_status + " " +
+                             final_reason](SQLite::Database&) { spdlog::info("{}", msg); });
   run_.reset();
   std::lock_guard lock(mutex_);
   run_active_ = false;
@@ -522,8 +528,9 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
   if (run_ && run_->latency_pending) {
     run_->latency_pending = false;
     run_->fault_to_stop_ms = ms_between(run_->evidence, clock_type::now());
-    spdlog::info("run {}: stop command {:.3f} ms after the fault evidence", *run_->id,
-                 run_->fault_to_stop_ms);
+    writer_.push_action([id = *run_->id, ms = run_->fault_to_stop_ms](SQLite::Database&) {
+      spdlog::info("run {}: stop command {:.3f} ms after the fault evidence", id, ms);
+    });
   }
 
   // 4. Telemetry.

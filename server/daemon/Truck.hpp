@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -68,7 +69,9 @@ class Truck {
   /// Starts logging every frame sent and received to a candump file (CAN transports); false when
   /// the truck has no frames to log (sim).
   virtual bool start_log(const std::string& path) = 0;
-  virtual void stop_log() {}
+  /// Stops logging at once; returns what completes the file (flush, close) for another thread to
+  /// run - the control thread never waits on the disk. Empty when nothing was logged.
+  virtual std::function<void()> stop_log() { return {}; }
 
   /// Any thread: the emergency stop onto the bus now, not at the next period (CAN); the control
   /// loop keeps commanding it. No-op for the simulated truck (the next period applies it).

@@ -85,8 +85,8 @@ TEST(Store, WalModeAndAbortOfActiveRuns) {
   TempDir d;
   const std::string path = (d.path / "db.sqlite").string();
   Store store(path, load_migrations(kDir));
-  store.insert_run({"r1", "p1", "active", "", "", Store::now_iso(), ""});
-  store.insert_run({"r2", "p1", "parked", "", "", Store::now_iso(), ""});
+  store.insert_run({"r1", "p1", "active", "", "", Store::now_iso(), "", ""});
+  store.insert_run({"r2", "p1", "parked", "", "", Store::now_iso(), "", ""});
   auto db = open_database(path);
   EXPECT_EQ(db->execAndGet("PRAGMA journal_mode").getString(), "wal");
   auto ids = store.abort_active_runs("died");
