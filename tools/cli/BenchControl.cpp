@@ -2,6 +2,7 @@
 // the stability sweeps of Table 5.3, the robustness study of Fig. 5.12/5.13) on the kinematic
 // plant and on PlantOptions::lagged(), prints them beside the thesis figures and optionally
 // writes JSON (api/schemas/bench_control.schema.json) and the reverse region-of-attraction SVG.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -59,10 +60,10 @@ struct CaseSpec {
   double max_time = 0.0;
   bool stop_at_path_end = true;
   std::optional<double> stop_s;
-  bool thesis_case = true;
-  bool mo_after_rise = false;  // compare the MO target with mo_lat_after_rise  // a Table 6.8 row
-                               // (else an extra row, no target)
-  std::function<std::unique_ptr<PathFollowingController>(const VehicleParams&)> make;
+  bool thesis_case = true;  // a Table 6.8 row (else an extra row, no target)
+  /// Builds the controller; the second argument is the plant's steering delay (lag time constant
+  /// plus dead time) [s], which the reverse stabiliser is told (actuator_delay).
+  std::function<std::unique_ptr<PathFollowingController>(const VehicleParams&, double)> make;
   Target target;
 };
 
@@ -124,6 +125,15 @@ ForwardPurePursuitParams figure8_forward_gains() {
   return g;
 }
 
+std::function<std::unique_ptr<PathFollowingController>(const VehicleParams&, double)> reverse_maker(
+    ReversePurePursuitLqParams g) {
+  return [g](const VehicleParams& v, double actuator_delay) {
+    ReversePurePursuitLqParams p = g;
+    p.actuator_delay = actuator_delay;
+    return std::make_unique<ReversePurePursuitLq>(v, p);
+  };
+}
+
 std::vector<CaseSpec> table_6_8_cases() {
   std::vector<CaseSpec> cases;
   // Straight reverse (Pradalier set-up).
@@ -140,7 +150,7 @@ std::vector<CaseSpec> table_6_8_cases() {
     c.speed = -0.5;
     c.max_time = 60.0 / 0.5 + 60.0;
     const auto g = straight_reverse_gains();
-    c.make = [g](const VehicleParams& v) { return std::make_unique<ReversePurePursuitLq>(v, g); };
+    c.make = reverse_maker(g);
     c.target = {-1.0, 0.09, 0.004, "MO<=0.09 ess<=0.004"};
     cases.push_back(std::move(c));
   }
@@ -164,12 +174,10 @@ std::vector<CaseSpec> table_6_8_cases() {
     c.max_time = 500.0;
     c.stop_at_path_end = false;
     const auto g = circle_reverse_gains();
-    c.make = [g](const VehicleParams& v) { return std::make_unique<ReversePurePursuitLq>(v, g); };
+    c.make = reverse_maker(g);
+    // MO_lat by the issue's definition: the start is on the path, so the largest |e_lat| of the
+    // whole run, turn-round included (MO_rise, which leaves it out, is printed beside it).
     c.target = {80.0, 9.9, 0.12, "t<=80 MO<=9.9 ess<=0.12"};
-    // With an on-path start, MO_lat (issue definition) includes the turn-round, which is at
-    // least the diameter of the tightest trailer circle (about 17 m at gamma <= 45 deg): the
-    // 9.9 m target is compared with MO after the rise time instead, (5.1) read literally.
-    c.mo_after_rise = true;
     cases.push_back(std::move(c));
   }
   // One lap is measured; the reference continues 20 m along the last circle so the look-ahead
@@ -188,33 +196,42 @@ std::vector<CaseSpec> table_6_8_cases() {
   const std::vector<E> eights = {{"figure8_reverse_a", 0.1, 0.3, 0.42, 11.8, false},
                                  {"figure8_reverse_b", 0.1, 0.1, 1.0, 8.2, false},
                                  {"figure8_forward", kPi / 6, 0.0, 3.0, 8.6, true}};
-  for (const bool away : {false, true}) {
+  // Readings of P_e (the thesis gives no sign convention): 0 = thesis rows (e_lat to the right,
+  // outside the first circle, heading errors towards the path), 1 = "_away" (mirror: e_lat
+  // inside, heading errors away from the path), 2 = "_inside" (reverse only: e_lat inside the
+  // first circle, heading errors towards the path; the mirror image of starting on the other
+  // lobe).
+  for (const int reading : {0, 1, 2}) {
     for (const E& e : eights) {
+      if (reading == 2 && e.forward) continue;
+      const char* suffix = reading == 0 ? "" : reading == 1 ? "_away" : "_inside";
       CaseSpec c;
-      c.id = e.id + (away ? "_away" : "");
+      c.id = e.id + suffix;
       std::ostringstream d;
       d << "figure eight R20, " << (e.forward ? "forward" : "reverse") << ", P_e = [" << e.b << ", "
-        << e.d << ", " << e.e << "]" << (away ? " away" : "");
+        << e.d << ", " << e.e << "]" << suffix;
       c.description = d.str();
       c.path = eight;
       const Direction dir = e.forward ? Direction::Forward : Direction::Reverse;
-      c.start = state_from_path_error(*eight, 0.0, dir, c.vehicle, e.b, e.d, away ? e.e : -e.e);
+      const double hs = reading == 2 ? -1.0 : 1.0;
+      c.start = state_from_path_error(*eight, 0.0, dir, c.vehicle, hs * e.b, hs * e.d,
+                                      reading == 0 ? -e.e : e.e);
       c.speed = e.forward ? 1.0 : -1.0;
       c.max_time = lap8 + 60.0;
       c.stop_s = lap8;
       if (e.forward) {
         const auto g = figure8_forward_gains();
-        c.make = [g](const VehicleParams& v) { return std::make_unique<ForwardPurePursuit>(v, g); };
+        c.make = [g](const VehicleParams& v, double) {
+          return std::make_unique<ForwardPurePursuit>(v, g);
+        };
       } else {
         const auto g = figure8_reverse_gains();
-        c.make = [g](const VehicleParams& v) {
-          return std::make_unique<ReversePurePursuitLq>(v, g);
-        };
+        c.make = reverse_maker(g);
       }
       std::ostringstream t;
       t << "t<=" << e.t << (e.forward ? "" : " ess<=0.04");
-      if (!away) c.target = {e.t, -1.0, e.forward ? -1.0 : 0.04, t.str()};
-      c.thesis_case = !away;
+      if (reading == 0) c.target = {e.t, -1.0, e.forward ? -1.0 : 0.04, t.str()};
+      c.thesis_case = reading == 0;
       cases.push_back(std::move(c));
     }
   }
@@ -239,7 +256,7 @@ SimulationResult run_case(const CaseSpec& c, PlantKind plant) {
   o.record_trajectory = false;
   o.max_lateral_error = 60.0;
   const ClosedLoopSimulator sim(c.vehicle, o);
-  auto ctl = c.make(c.vehicle);
+  auto ctl = c.make(c.vehicle, o.plant.steering_lag_tau + o.plant.dead_time);
   return sim.run(*ctl, *c.path, c.start, 0.0);
 }
 
@@ -249,9 +266,7 @@ bool meets_target(const CaseSpec& c, const SimulationResult& r) {
   if (!c.thesis_case) return true;
   if (r.status != RunStatus::Converged) return false;
   if (t.t_converge_max >= 0.0 && m.t_converge > t.t_converge_max) return false;
-  if (t.mo_max >= 0.0 && (c.mo_after_rise ? m.mo_lat_after_rise : m.mo_lat) > t.mo_max) {
-    return false;
-  }
+  if (t.mo_max >= 0.0 && m.mo_lat > t.mo_max) return false;
   if (t.ess_max >= 0.0 && m.ess_lat > t.ess_max) return false;
   return true;
 }
@@ -287,6 +302,9 @@ struct SweepResult {
   std::size_t runs = 0;
   std::size_t converged = 0;
   std::size_t jackknife = 0;
+  // Reverse only: the starts strictly inside the hitch bound (|gamma_i| < gamma_max); a start on
+  // the bound itself counts as a jackknife as soon as the hitch moves outwards.
+  std::size_t interior_runs = 0, interior_converged = 0;
   // Reverse only: per (y, delta) cell, converged fraction over gamma (for the SVG).
   std::vector<double> ys, deltas;
   std::vector<double> cell_fraction;  // [iy * n_delta + id]
@@ -366,7 +384,11 @@ SweepResult reverse_sweep(const std::string& id, const ReferencePath& path, Plan
   for (std::size_t i = 0; i < ok.size(); ++i) {
     r.converged += static_cast<std::size_t>(ok[i]);
     r.jackknife += static_cast<std::size_t>(jk[i]);
-    const std::size_t iy = i / (ng * nd), id = i % nd;
+    const std::size_t iy = i / (ng * nd), ig = (i / nd) % ng, id = i % nd;
+    if (std::abs(gs[ig]) < vp.gamma_max - 1e-9) {
+      ++r.interior_runs;
+      r.interior_converged += static_cast<std::size_t>(ok[i]);
+    }
     r.cell_fraction[iy * nd + id] += ok[i] / static_cast<double>(ng);
   }
   return r;
@@ -374,6 +396,45 @@ SweepResult reverse_sweep(const std::string& id, const ReferencePath& path, Plan
 
 // ---------------------------------------------------------------------------------------------
 // Robustness (Fig. 5.12 / 5.13)
+
+// One set-up of the study: plant, reference-hitch limit and the (5.15) gains of the adaptive Q.
+struct RobustnessConfig {
+  std::string id;
+  PlantKind plant;
+  double gamma_ref_fraction;         // 0.8: DockPilot's cascade; 1: the thesis cascade (bound only)
+  ReversePurePursuitLqParams gains;  // (5.15) gains of the adaptive run; L_d is fixed at 8 m
+  std::string text;
+};
+
+// (5.15) re-fitted by the thesis' own procedure (section 5.2.2) on the lagged plant with the
+// thesis cascade: k_L so that Q_l + k_L L_d reaches the best constant Q of the smallest error
+// (12 at e_lat0 = 1.5 m, so Q_u = 11 binds), k_P so that Q at the largest error (4 m) starts
+// near the stable bound of constant Q there (5.0); k_gamma, Q_l, Q_u of Table 5.2.
+ReversePurePursuitLqParams refitted_q_schedule() {
+  ReversePurePursuitLqParams g;
+  g.k_L = 1.4;
+  g.k_p = 1.8;
+  return g;
+}
+
+std::vector<RobustnessConfig> robustness_configs() {
+  const ReversePurePursuitLqParams t52;  // Table 5.2
+  const auto refit = refitted_q_schedule();
+  return {
+      {"product_table52", PlantKind::Kinematic, 0.8, t52,
+       "DockPilot cascade (gamma_ref <= 0.8 gamma_max), (5.15) with Table 5.2 gains"},
+      {"product_table52", PlantKind::Lagged, 0.8, t52,
+       "DockPilot cascade (gamma_ref <= 0.8 gamma_max), (5.15) with Table 5.2 gains"},
+      {"thesis_table52", PlantKind::Kinematic, 1.0, t52,
+       "thesis cascade (gamma_ref limited by the 45 deg bound only), Table 5.2 gains"},
+      {"thesis_table52", PlantKind::Lagged, 1.0, t52,
+       "thesis cascade (gamma_ref limited by the 45 deg bound only), Table 5.2 gains"},
+      {"thesis_refit", PlantKind::Kinematic, 1.0, refit,
+       "thesis cascade, (5.15) re-fitted: k_L 1.4, k_P 1.8 (k_gamma, Q_l, Q_u of Table 5.2)"},
+      {"thesis_refit", PlantKind::Lagged, 1.0, refit,
+       "thesis cascade, (5.15) re-fitted: k_L 1.4, k_P 1.8 (k_gamma, Q_l, Q_u of Table 5.2)"},
+  };
+}
 
 struct RobustnessRow {
   double e0 = 0.0;
@@ -384,18 +445,21 @@ struct RobustnessRow {
   std::vector<double> q_iae;
 };
 
-double robustness_run(double e0, std::optional<double> q, PlantKind plant, bool* converged) {
+double robustness_run(double e0, std::optional<double> q, const RobustnessConfig& cfg,
+                      bool* converged) {
   const VehicleParams vp;
   static const ReferencePath path = paths::straight(0.0, 0.0, 0.0, 100.0);
   SimulationOptions o;
   o.speed = -1.39;
   o.max_time = 100.0 / 1.39 + 60.0;
-  o.plant = plant_options(plant);
+  o.plant = plant_options(cfg.plant);
   o.record_trajectory = false;
   o.start_s = 0.0;
-  ReversePurePursuitLqParams g;  // Table 5.2 with L_d = 8 m (section 5.4.2)
+  ReversePurePursuitLqParams g = cfg.gains;  // L_d = 8 m (section 5.4.2)
   g.L_l = g.L_u = 8.0;
+  g.gamma_ref_fraction = cfg.gamma_ref_fraction;
   g.constant_q = q;
+  // The thesis set-up: the stabiliser is not told the actuator delay (no bandwidth cap on Q).
   ReversePurePursuitLq ctl(vp, g);
   const auto s0 = state_from_path_error(path, 0.0, Direction::Reverse, vp, 0.0, 0.0, e0);
   const auto res = ClosedLoopSimulator(vp, o).run(ctl, path, s0, 0.0);
@@ -403,7 +467,7 @@ double robustness_run(double e0, std::optional<double> q, PlantKind plant, bool*
   return res.metrics.iae_lat;
 }
 
-std::vector<RobustnessRow> robustness_study(PlantKind plant, double q_step) {
+std::vector<RobustnessRow> robustness_study(const RobustnessConfig& cfg, double q_step) {
   std::vector<RobustnessRow> rows;
   for (const double e0 : {1.5, 2.0, 2.5, 3.0, 3.5, 4.0}) {
     RobustnessRow r;
@@ -419,7 +483,7 @@ std::vector<RobustnessRow> robustness_study(PlantKind plant, double q_step) {
     bool c = false;
     const std::optional<double> q =
         iq == nq ? std::nullopt : std::optional<double>(rows[ir].qs[iq]);
-    iae[i] = robustness_run(rows[ir].e0, q, plant, &c);
+    iae[i] = robustness_run(rows[ir].e0, q, cfg, &c);
     ok[i] = c;
   });
   for (std::size_t ir = 0; ir < rows.size(); ++ir) {
@@ -481,11 +545,56 @@ std::string roa_svg(const std::vector<const SweepResult*>& sweeps) {
   return doc.str();
 }
 
+// Fig. 5.12 style: per set-up, IAE_lat over constant Q for each e_lat0 (stable Q only, solid)
+// and the adaptive Q's IAE_lat as a dashed level in the same colour.
+std::string robustness_svg(
+    const std::vector<std::pair<RobustnessConfig, std::vector<RobustnessRow>>>& studies) {
+  const double panel_w = 460, panel_h = 330, pad = 30;
+  const std::size_t cols = 2, rows_n = (studies.size() + cols - 1) / cols;
+  svg::SvgDocument doc(cols * (panel_w + pad) + pad, rows_n * (panel_h + pad) + pad);
+  doc.background("#ffffff");
+  const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
+  for (std::size_t k = 0; k < studies.size(); ++k) {
+    const auto& [cfg, rows] = studies[k];
+    svg::PlotPanel p;
+    p.area = {pad + (k % cols) * (panel_w + pad), pad + (k / cols) * (panel_h + pad), panel_w,
+              panel_h};
+    p.title = cfg.id + " (" + plant_name(cfg.plant) + "): IAE_lat, constant Q vs adaptive (dashed)";
+    p.x_label = "constant Q [-]";
+    p.y_label = "IAE_lat [m s]";
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& r = rows[i];
+      svg::Series c;
+      char name[32];
+      std::snprintf(name, sizeof name, "e_lat0 %.1f m", r.e0);
+      c.name = name;
+      c.colour = colours[i % 6];
+      for (std::size_t j = 0; j < r.qs.size(); ++j) {
+        c.points.push_back({r.qs[j], r.q_converged[j] ? r.q_iae[j] : NAN});
+      }
+      p.series.push_back(c);
+      if (r.adaptive_converged) {
+        svg::Series a;
+        a.name = "";
+        a.colour = c.colour;
+        a.dash = "5,4";
+        a.width = 1.0;
+        a.points = {{r.qs.front(), r.adaptive_iae}, {r.qs.back(), r.adaptive_iae}};
+        p.series.push_back(a);
+      }
+    }
+    p.draw(doc);
+  }
+  return doc.str();
+}
+
 int usage() {
   std::fprintf(stderr,
-               "usage: dockpilot bench control [--json PATH] [--svg PATH] [--quick] [--only WHAT]\n"
+               "usage: dockpilot bench control [--json PATH] [--svg PATH] [--robustness-svg PATH]\n"
+               "                               [--quick] [--only WHAT]\n"
                "  --json PATH  write the figures as JSON (api/schemas/bench_control.schema.json)\n"
                "  --svg PATH   write the reverse region of attraction (y_i vs delta_i) as SVG\n"
+               "  --robustness-svg PATH  write the robustness study (Fig. 5.12 style) as SVG\n"
                "  --quick      coarse sweeps and robustness grid (for smoke tests)\n"
                "  --only WHAT  run only cases, sweeps or robustness\n");
   return 2;
@@ -505,16 +614,18 @@ bool write_file(const std::string& path, const std::string& text) {
 }  // namespace
 
 int run_bench_control(const std::vector<std::string>& args) {
-  std::optional<std::string> json_path, svg_path;
+  std::optional<std::string> json_path, svg_path, rob_svg_path;
   bool quick = false;
   std::string only;  // empty: everything
   for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--json" || args[i] == "--svg") {
+    if (args[i] == "--json" || args[i] == "--svg" || args[i] == "--robustness-svg") {
       if (i + 1 >= args.size() || args[i + 1].empty()) {
         std::fprintf(stderr, "dockpilot bench control: %s: missing PATH\n", args[i].c_str());
         return 2;
       }
-      (args[i] == "--json" ? json_path : svg_path) = args[i + 1];
+      (args[i] == "--json"  ? json_path
+       : args[i] == "--svg" ? svg_path
+                            : rob_svg_path) = args[i + 1];
       ++i;
     } else if (args[i] == "--quick") {
       quick = true;
@@ -610,14 +721,19 @@ int run_bench_control(const std::vector<std::string>& args) {
         "\nStability sweeps (Table 5.3): forward y_i in [-10, 10] m x beta_i in [-90, 90] deg"
         " (v = 1.39 m/s); reverse y_i in [-4, 4] m x gamma_i in [-45, 45] deg x delta_i in "
         "[-60, 60] deg (v = -1.39 m/s, L_d = 10 m)\n");
-    std::printf("%-18s %-9s %6s %9s %9s %9s  %s\n", "sweep", "plant", "runs", "converged",
-                "fraction", "jackknife", "thesis");
+    std::printf("%-18s %-9s %6s %9s %9s %9s %18s  %s\n", "sweep", "plant", "runs", "converged",
+                "fraction", "jackknife", "|gamma_i| < 45deg", "thesis");
     for (const auto& s : sweeps) {
       const bool fwd = s.id.rfind("forward", 0) == 0;
       const double frac = s.runs ? static_cast<double>(s.converged) / s.runs : 0.0;
       if (fwd && s.plant == PlantKind::Kinematic && s.converged != s.runs) all_met = false;
-      std::printf("%-18s %-9s %6zu %9zu %8.1f%% %9zu  %s\n", s.id.c_str(), plant_name(s.plant),
-                  s.runs, s.converged, 100.0 * frac, s.jackknife,
+      char interior[48] = "-";
+      if (!fwd && s.interior_runs > 0) {
+        std::snprintf(interior, sizeof interior, "%zu/%zu %.1f%%", s.interior_converged,
+                      s.interior_runs, 100.0 * s.interior_converged / s.interior_runs);
+      }
+      std::printf("%-18s %-9s %6zu %9zu %8.1f%% %9zu %18s  %s\n", s.id.c_str(), plant_name(s.plant),
+                  s.runs, s.converged, 100.0 * frac, s.jackknife, interior,
                   fwd ? "100 % (whole state space)" : "\"a large fraction\" (Fig. 5.8)");
       out["sweeps"].push_back({{"id", s.id},
                                {"plant", plant_name(s.plant)},
@@ -625,20 +741,27 @@ int run_bench_control(const std::vector<std::string>& args) {
                                {"converged", s.converged},
                                {"jackknife", s.jackknife},
                                {"fraction", frac}});
+      if (!fwd) {
+        out["sweeps"].back()["interior_runs"] = s.interior_runs;
+        out["sweeps"].back()["interior_converged"] = s.interior_converged;
+      }
     }
     std::fflush(stdout);
   }
 
   // Robustness.
+  std::vector<std::pair<RobustnessConfig, std::vector<RobustnessRow>>> studies;
   if (only.empty() || only == "robustness") {
     std::printf(
-        "\nRobustness (Fig. 5.12/5.13): straight reverse, L_d = 8 m, IAE_lat [m s] of the "
-        "adaptive Q (5.15) against constant Q in [0.1, 12]\n");
-    for (const PlantKind pk : {PlantKind::Kinematic, PlantKind::Lagged}) {
-      const auto rows = robustness_study(pk, quick ? 0.5 : 0.1);
-      std::printf("%-9s %6s %12s %10s %12s %16s\n", plant_name(pk), "e_lat0", "adaptive IAE",
-                  "best Q", "best Q IAE", "stable Q range");
-      nlohmann::json jrows = nlohmann::json::array();
+        "\nRobustness (Fig. 5.12/5.13): straight reverse, Table 5.1 truck, v = -1.39 m/s, "
+        "L_d = 8 m, aligned start e_lat0 beside the line; IAE_lat [m s] of the adaptive Q (5.15) "
+        "against every constant Q in [0.1, 12]; a run that jackknifes or does not converge is "
+        "unstable\n");
+    for (const RobustnessConfig& cfg : robustness_configs()) {
+      const auto rows = robustness_study(cfg, quick ? 0.5 : 0.1);
+      std::printf("%s, %s plant: %s\n", cfg.id.c_str(), plant_name(cfg.plant), cfg.text.c_str());
+      std::printf("  %6s %12s %10s %12s %16s\n", "e_lat0", "adaptive IAE", "best Q", "best Q IAE",
+                  "stable Q range");
       for (const auto& r : rows) {
         double best = INFINITY, best_q = NAN, qmin = NAN, qmax = NAN;
         for (std::size_t i = 0; i < r.qs.size(); ++i) {
@@ -650,7 +773,7 @@ int run_bench_control(const std::vector<std::string>& args) {
             best_q = r.qs[i];
           }
         }
-        std::printf("%-9s %6.1f %12s %10s %12s %7s..%-7s\n", "", r.e0,
+        std::printf("  %6.1f %12s %10s %12s %7s..%-7s\n", r.e0,
                     r.adaptive_converged ? fmt(r.adaptive_iae, 2).c_str() : "unstable",
                     fmt(best_q, 1).c_str(), fmt(best, 2).c_str(), fmt(qmin, 1).c_str(),
                     fmt(qmax, 1).c_str());
@@ -659,15 +782,17 @@ int run_bench_control(const std::vector<std::string>& args) {
           qs.push_back(
               {{"q", r.qs[i]}, {"converged", r.q_converged[i] != 0}, {"iae_lat", r.q_iae[i]}});
         }
-        jrows.push_back({{"plant", plant_name(pk)},
-                         {"e_lat0_m", r.e0},
-                         {"adaptive_converged", r.adaptive_converged},
-                         {"adaptive_iae_lat", r.adaptive_iae},
-                         {"best_constant_q",
-                          std::isnan(best_q) ? nlohmann::json(nullptr) : nlohmann::json(best_q)},
-                         {"best_constant_iae_lat",
-                          std::isfinite(best) ? nlohmann::json(best) : nlohmann::json(nullptr)},
-                         {"constant", qs}});
+        out["robustness"].push_back(
+            {{"config", cfg.id},
+             {"plant", plant_name(cfg.plant)},
+             {"e_lat0_m", r.e0},
+             {"adaptive_converged", r.adaptive_converged},
+             {"adaptive_iae_lat", r.adaptive_iae},
+             {"best_constant_q",
+              std::isnan(best_q) ? nlohmann::json(nullptr) : nlohmann::json(best_q)},
+             {"best_constant_iae_lat",
+              std::isfinite(best) ? nlohmann::json(best) : nlohmann::json(nullptr)},
+             {"constant", qs}});
       }
       // A single constant Q matches the adaptive one when it converges for every e_lat0 and its
       // IAE is no worse than the adaptive IAE on every e_lat0.
@@ -690,20 +815,27 @@ int run_bench_control(const std::vector<std::string>& args) {
           best_single_q = rows.front().qs[i];
         }
       }
+      const bool adaptive_all =
+          std::all_of(rows.begin(), rows.end(), [](const auto& r) { return r.adaptive_converged; });
       std::printf(
-          "%-9s best single constant Q stable for all e_lat0: %s (worst IAE ratio to "
-          "adaptive %s); constant Q matching adaptive on every e_lat0: %s\n",
-          "", fmt(best_single_q, 1).c_str(), fmt(best_single_worst, 3).c_str(),
-          matching.empty() ? "none" : std::to_string(matching.size()).c_str());
-      for (auto& j : jrows) out["robustness"].push_back(j);
+          "  best single constant Q stable for all e_lat0: %s (worst IAE ratio to adaptive %s); "
+          "constant Q matching adaptive on every e_lat0: %s; thesis claim %s\n",
+          fmt(best_single_q, 1).c_str(), fmt(best_single_worst, 3).c_str(),
+          matching.empty() ? "none" : std::to_string(matching.size()).c_str(),
+          adaptive_all && matching.empty() ? "reproduced" : "NOT reproduced");
       out["robustness_summary"].push_back(
-          {{"plant", plant_name(pk)},
+          {{"config", cfg.id},
+           {"plant", plant_name(cfg.plant)},
+           {"description", cfg.text},
            {"best_single_q",
             std::isnan(best_single_q) ? nlohmann::json(nullptr) : nlohmann::json(best_single_q)},
            {"best_single_worst_iae_ratio", std::isfinite(best_single_worst)
                                                ? nlohmann::json(best_single_worst)
                                                : nlohmann::json(nullptr)},
-           {"constant_q_matching_adaptive", matching}});
+           {"constant_q_matching_adaptive", matching},
+           {"claim_reproduced", adaptive_all && matching.empty()}});
+      studies.emplace_back(cfg, rows);
+      std::fflush(stdout);
     }
   }
 
@@ -720,6 +852,11 @@ int run_bench_control(const std::vector<std::string>& args) {
                    svg_path->c_str());
       return 1;
     }
+  }
+  if (rob_svg_path && !write_file(*rob_svg_path, robustness_svg(studies))) {
+    std::fprintf(stderr, "dockpilot bench control: --robustness-svg: cannot write '%s'\n",
+                 rob_svg_path->c_str());
+    return 1;
   }
   if (json_path && !write_file(*json_path, out.dump(2) + "\n")) {
     std::fprintf(stderr, "dockpilot bench control: --json: cannot write '%s'\n",
