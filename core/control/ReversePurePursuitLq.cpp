@@ -133,8 +133,12 @@ void ReversePurePursuitLq::compute(const ControlInput& in, const Point2& g,
     constexpr double half = std::numbers::pi / 2;
     if (std::abs(theta_h) <= half) {
       turn_phase_ = TurnRound::None;
-    } else if (turn_phase_ == TurnRound::None) {
-      // The loop turns towards the side the goal is on; the swerve goes the other way first.
+    } else if (turn_phase_ == TurnRound::None &&
+               std::abs(wrap_pi(travel - proj.foot.heading)) > half) {
+      // Facing the wrong way (travel against the path direction): a loop is needed. The loop
+      // turns towards the side the goal is on; the swerve goes the other way first. A goal that
+      // is only behind while the rig still travels along the path (an overshoot) is better
+      // served by the tightest arc towards it (latch_turn below).
       loop_sign_ = theta_h > 0.0 ? 1 : -1;
       turn_phase_ = TurnRound::Swerve;
     }
@@ -147,6 +151,8 @@ void ReversePurePursuitLq::compute(const ControlInput& in, const Point2& g,
       // Moving backwards, a left turn of the travel direction is a right turn of the body frame.
       gamma_ref = (turn_phase_ == TurnRound::Loop ? -loop_sign_ : loop_sign_) * gmax;
       turning_round = true;
+    } else {
+      theta_h = latch_turn(theta_h);
     }
   } else {
     theta_h = latch_turn(theta_h);

@@ -32,12 +32,13 @@ struct ReversePurePursuitLqParams {
   /// The rate is a first-order filtered finite difference with time constant ff_tau [s].
   double gamma_rate_feedforward = 0.0;  ///< [-] 0 = thesis cascade, 1 = full feed-forward
   double ff_tau = 0.2;                  ///< [s]
-  /// Turn-round when the goal point is behind the trailer (|theta_h| > 90 deg, e.g. a start
-  /// facing the wrong way): true = a loop at the tightest reverse turn the hitch can hold, centred
-  /// on the path (first a swerve the other way until the centre of the loop the trailer would
-  /// settle on lies on the path, then the loop), so the excursion is about one turning radius
-  /// instead of a diameter; false = the tightest pure-pursuit arc towards the goal (latch_turn).
-  /// An addition to the thesis.
+  /// Turn-round when the trailer faces the wrong way (the goal point behind it, |theta_h| > 90
+  /// deg, while it travels against the path direction, e.g. the wrong-way circle start):
+  /// true = a loop at the tightest reverse turn the hitch can hold, centred on the path (first a
+  /// swerve the other way until the centre of the loop the trailer would settle on lies on the
+  /// path, then the loop), so the excursion is about one turning radius instead of a diameter;
+  /// false, and for a goal behind while travelling along the path (an overshoot) = the tightest
+  /// pure-pursuit arc towards the goal (latch_turn). An addition to the thesis.
   bool centred_turn_round = true;
   /// Largest reference hitch angle as a share of the steady steering it needs: gamma_ref is also
   /// kept where alpha_e(gamma_ref) <= steering_hold_fraction * alpha_max, so the stabiliser has
