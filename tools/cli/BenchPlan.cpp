@@ -245,8 +245,9 @@ int run_bench_plan(const std::vector<std::string>& args) {
     nlohmann::json comparison = nlohmann::json::array();
     std::string comparison_text;
     if (solved_ms.count("cascade"))
-      for (const auto& [peer, per_case] : solved_ms) {
+      for (const std::string& peer : planners) {
         if (peer.rfind("ompl_", 0) != 0) continue;
+        const auto& per_case = solved_ms[peer];  // empty when it solved nothing
         double ours = 0.0, theirs = 0.0;
         int common = 0;
         for (const auto& [case_name, times] : per_case) {

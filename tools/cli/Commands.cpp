@@ -30,6 +30,10 @@ int run_bench(const std::vector<std::string>& args) {
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"render", "draw a scenario as SVG (workspace, obstacles, slots, vehicle)", run_render},
+      {"render-tree",
+       "CL-RRT tree and plan over the scene (Figs. 4.7, 6.1-6.8): render-tree SCENARIO.json --svg "
+       "OUT.svg [--seed N] [--budget-ms MS]",
+       run_render_tree},
       {"bench",
        "run a benchmark: bench control [--json PATH] [--svg PATH] [--quick]; bench collision "
        "[--json PATH]; bench clrrt; bench plan --json PATH",

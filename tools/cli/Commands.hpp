@@ -20,6 +20,7 @@ int run_render(const std::vector<std::string>& args);           // Render.cpp
 int run_generate(const std::vector<std::string>& args);         // Generate.cpp
 int run_simulate(const std::vector<std::string>& args);         // Simulate.cpp
 int run_simulate_online(const std::vector<std::string>& args);  // SimulateOnline.cpp
+int run_render_tree(const std::vector<std::string>& args);      // RenderTree.cpp
 
 /// `dockpilot bench control [--json PATH] [--svg PATH] [--quick]` (BenchControl.cpp); args
 /// after "control".
