@@ -86,7 +86,7 @@ components:
         status: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
         planner: {type: string, nullable: true}
         scenario_id: {type: string, nullable: true}
-        outcome: {type: string, nullable: true, description: "the planner's own status word (solved, no_plan, planner_unavailable, ...)"}
+        outcome: {type: string, nullable: true, description: "the planner's own status word (solved, no_solution, start_in_collision, time_budget_spent, ...)"}
         reason: {type: string, nullable: true, description: why no plan, in words}
         stats: {type: object, nullable: true}
         plan: {type: object, nullable: true, description: the plan (plan format of issue 4)}
@@ -229,7 +229,7 @@ paths:
           description: vehicle
           content: {application/json: {schema: {$ref: 'schemas/vehicle.schema.json'}}}
     put:
-      summary: Set the vehicle parameters (operator; not while a run is active; not persisted across restarts)
+      summary: Set the vehicle parameters (operator; not while a run is active; stored, so a restart keeps them over the config file's)
       requestBody:
         required: true
         content: {application/json: {schema: {$ref: 'schemas/vehicle.schema.json'}}}
@@ -249,7 +249,7 @@ paths:
           description: plans
           content: {application/json: {schema: {type: object}}}
     post:
-      summary: Submit a planning job (operator); answers at once, the job runs on the planner pool
+      summary: Submit a planning job (operator); answers at once, the job runs on the planner pool; a solved plan is smoothed (4.6) and speed-profiled (4.7)
       requestBody:
         required: true
         content: {application/json: {schema: {$ref: 'schemas/plan_request.schema.json'}}}

@@ -72,7 +72,8 @@ Plan ClRrtPathPlanner::plan(const PlanningRequest& request) {
   }
   const ClRrtPlanner planner(request.scenario.vehicle, params_);
   if (trees_ == 1) {
-    last_ = planner.solve(*problem, request.checker, request.seed, request.should_stop);
+    last_ =
+        planner.solve(*problem, request.checker, request.seed, request.should_stop, record_tree_);
   } else {
     last_ = ParallelClRrt(planner, trees_, threads_)
                 .solve(*problem, request.checker, request.seed, request.should_stop);

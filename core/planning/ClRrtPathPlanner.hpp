@@ -28,6 +28,10 @@ class ClRrtPathPlanner : public Planner {
   /// The last raw result (tree statistics, (4.12) cost, start residual), for benchmarks.
   const ClRrtResult& last_result() const { return last_; }
 
+  /// Keep the last tree grown in last_result().tree, for display (single-tree searches only;
+  /// the parallel search does not record).
+  void set_record_tree(bool on) { record_tree_ = on; }
+
   /// Converts a CL-RRT result into a Plan for `vehicle` (samples with arc length, poses of both
   /// axles, yaw angles, curvature tan(alpha) / L2 (3.1) and steering; t and v stay 0 until a
   /// speed profile is applied).
@@ -38,6 +42,7 @@ class ClRrtPathPlanner : public Planner {
   int trees_;
   int threads_;
   std::string name_;
+  bool record_tree_ = false;
   ClRrtResult last_;
 };
 

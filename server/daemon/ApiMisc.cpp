@@ -73,9 +73,15 @@ void App::register_misc_routes() {
         json body = parse_json_body(req.body);
         validate("vehicle", body);
         VehicleParams v = vehicle_from_json(body, "");
+        const VehicleParams before = control_->vehicle();
         if (!control_->set_vehicle(v))
           throw ApiError{409, "run_active", "the vehicle cannot change while a run is active", ""};
-        store_->add_event("", "vehicle_changed", "by " + who.name);
+        try {  // persisted, so a restart keeps it (migrations/0005_vehicle.sql)
+          store_->save_vehicle(vehicle_to_json(v).dump(), who.name);
+        } catch (...) {
+          control_->set_vehicle(before);  // not stored: not in effect either
+          throw;
+        }
         return json_response(200, vehicle_to_json(v));
       });
 

@@ -6,10 +6,10 @@
 
 #include <spdlog/spdlog.h>
 
-#include "daemon/ClRrtAdapter.hpp"
 #include "daemon/CorePlannerAdapter.hpp"
 #include "daemon/Foxglove.hpp"
-#include "planning/IamPlanner.hpp"
+#include "daemon/VehicleJson.hpp"
+#include "io/SelectorJson.hpp"
 
 namespace dockpilot::server {
 
@@ -66,15 +66,20 @@ App::App(const Config& config)
   cp.realtime_priority = config_.realtime_priority;
   // The standstill steering waits out the truck's dead time: the simulated truck's is known.
   if (config_.can.transport == "sim") cp.execution.plant.dead_time = config_.plant.dead_time;
-  control_ = std::make_unique<ControlLoop>(cp, config_.vehicle, make_truck(config_), metrics_,
+  control_ = std::make_unique<ControlLoop>(cp, initial_vehicle(), make_truck(config_), metrics_,
                                            *writer_, [this](json e) { queue_event(std::move(e)); });
 
   std::map<std::string, std::shared_ptr<Planner>> planners;
   planners["direct"] = std::make_shared<DirectPlanner>();
-  planners["clrrt"] = std::make_shared<ClRrtAdapter>();
-  planners["iam"] = std::make_shared<CorePlannerAdapter>(
-      [](const VehicleParams& v) { return std::make_unique<IamPlanner>(v); });
-  for (const char* name : {"cascade"}) planners[name] = std::make_shared<UnavailablePlanner>(name);
+  io::PlannerOptions core_options;
+  try {  // read once: a bad selector file is a start-up error, not a per-plan one
+    core_options.selector =
+        std::make_shared<const SelectorModel>(io::load_selector_file(io::default_selector_path()));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("cascade selector: ") + e.what());
+  }
+  for (const char* name : {"iam", "cascade", "clrrt"})
+    planners[name] = std::make_shared<CorePlannerAdapter>(name, core_options);
   planners_ = std::make_unique<PlannerPool>(config_.planner_threads, std::move(planners), metrics_,
                                             [this](const PlanJob& j) { on_plan_done(j); });
 
@@ -82,6 +87,20 @@ App::App(const Config& config)
   register_scenario_routes();
   register_plan_routes();
   register_run_routes();
+}
+
+VehicleParams App::initial_vehicle() {
+  const auto stored = store_->stored_vehicle();
+  if (!stored) return config_.vehicle;
+  try {
+    VehicleParams v = vehicle_from_json(json::parse(*stored), "");
+    spdlog::info("vehicle: the one last set through PUT /api/v1/vehicle (stored), not the file's");
+    return v;
+  } catch (const ApiError& e) {
+    throw std::runtime_error("stored vehicle (table vehicle): " + e.pointer + ": " + e.message);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("stored vehicle (table vehicle): ") + e.what());
+  }
 }
 
 App::~App() {

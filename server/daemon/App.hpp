@@ -59,6 +59,8 @@ class App {
   void register_plan_routes();
   void register_run_routes();
 
+  /// The vehicle stored by PUT /api/v1/vehicle, else the configuration file's.
+  VehicleParams initial_vehicle();
   std::string new_id(const std::string& prefix);
   void validate(const std::string& schema, const nlohmann::json& doc) const;
   void on_plan_done(const PlanJob& job);

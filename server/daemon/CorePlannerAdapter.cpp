@@ -1,36 +1,116 @@
 #include "daemon/CorePlannerAdapter.hpp"
 
+#include <chrono>
+#include <stdexcept>
+
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "io/PlanJson.hpp"
 
 namespace dockpilot::server {
 
+using nlohmann::json;
+
+CorePlannerAdapter::CorePlannerAdapter(std::string name, io::PlannerOptions options)
+    : name_(std::move(name)), options_(std::move(options)) {
+  if (!io::is_planner_name(name_))
+    throw std::invalid_argument("CorePlannerAdapter: unknown planner '" + name_ + "'");
+}
+
+static std::string why_not(PlanStatus s, const std::string& planner) {
+  switch (s) {
+    case PlanStatus::StartInCollision:
+      return "the start configuration is in collision or beyond the hitch bound";
+    case PlanStatus::GoalInCollision:
+      return "the slot configuration is in collision";
+    case PlanStatus::NoEscape:
+      return "IAM found no collision-free escape maneuver out of the slot";
+    case PlanStatus::TimeBudgetSpent:
+      return "cancelled or time budget spent before any solution";
+    case PlanStatus::NotSelected:
+      return "the selector chose a planner that is not available";
+    case PlanStatus::InvalidInput:
+      return "the request names no slot of the scenario";
+    default:
+      return "the " + planner + " planner found no path within its bounds";
+  }
+}
+
+static json tree_to_json(const ClRrtResult& r) {
+  json edges = json::array();
+  for (const auto& e : r.tree) {
+    json pts = json::array();
+    for (const auto& p : e.truck) pts.push_back({p.x, p.y});
+    edges.push_back(
+        {{"direction", e.direction == Direction::Forward ? "forward" : "reverse"}, {"truck", pts}});
+  }
+  return {{"nodes", r.stats.nodes}, {"edges", edges}};
+}
+
 PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& should_stop) {
+  using clock = std::chrono::steady_clock;
   Scenario scene = r.scene;
   scene.vehicle = r.vehicle;
   TwoLevelCollisionChecker checker(scene);
-  auto planner = make_(r.vehicle);
+  io::PlannerOptions opts = options_;
+  opts.record_tree = r.want_tree;
+  io::PlannerInstance inst = io::make_planner(name_, r.vehicle, opts);
   PlanningRequest req(scene, checker);
   req.start = r.start;
   req.target_slot = r.slot.id;
   req.seed = r.seed;
   req.should_stop = should_stop;
-  Plan plan = planner->plan(req);
+  const auto t0 = clock::now();
+  Plan raw = inst.planner->plan(req);
+  raw.stats.planning_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+
   PlanOutcome o;
-  o.status = to_string(plan.status);
-  o.stats = {{"iterations", plan.stats.iterations},
-             {"evaluations", plan.stats.evaluations},
-             {"collision_checks", plan.stats.collision_checks},
-             {"nodes", plan.stats.nodes},
-             {"cost", plan.stats.cost},
-             {"final_error", plan.stats.final_error},
-             {"maneuvers", plan.maneuvers.size()}};
-  if (!plan.solved()) {
-    o.reason = std::string("the ") + planner->name() + " planner found no plan: " + o.status;
+  o.status = to_string(raw.status);
+  o.stats = {{"iterations", raw.stats.iterations},
+             {"evaluations", raw.stats.evaluations},
+             {"collision_checks", raw.stats.collision_checks},
+             {"nodes", raw.stats.nodes},
+             {"cost", raw.stats.cost},
+             {"final_error", raw.stats.final_error},
+             {"planning_ms", raw.stats.planning_ms},
+             {"maneuvers", raw.maneuvers.size()}};
+  if (name_ == "cascade")
+    o.stats["selector"] = {{"mu_l", raw.stats.mu_l},
+                           {"rho_obs", raw.stats.rho_obs},
+                           {"iam_chosen", raw.stats.iam_chosen}};
+  // The CL-RRT ran when it is the planner, or when the cascade fell back to it.
+  const bool clrrt_ran = inst.clrrt && inst.clrrt->last_result().stats.trees > 0;
+  if (clrrt_ran) {
+    const ClRrtStats& cs = inst.clrrt->last_result().stats;
+    o.stats["clrrt"] = {{"trees", cs.trees},         {"iterations", cs.iterations},
+                        {"nodes", cs.nodes},         {"simulations", cs.simulations},
+                        {"solutions", cs.solutions}, {"cost_4_12", cs.cost}};
+  }
+  if (r.want_tree && clrrt_ran) o.tree = tree_to_json(inst.clrrt->last_result());
+  if (!raw.solved()) {
+    o.reason = why_not(raw.status, inst.planner->name());
+    return o;
+  }
+
+  // The plan is driven from the request's start (the simulated truck is placed there), so the
+  // steering connection (4.5) starts from it too.
+  const io::PostProcessed pp = io::post_process(raw, checker, r.start);
+  o.stats["connection"] = {{"status", to_string(pp.connection)},
+                           {"length_m", pp.connection_length}};
+  o.stats["smoothing"] = to_string(pp.smoothing);
+  if (!pp.drivable) {
+    o.status = "not_drivable";
+    o.reason =
+        std::string("the steering connection from the start failed: ") + to_string(pp.connection);
     return o;
   }
   o.solved = true;
-  o.plan = io::plan_to_json(plan);
+  double length = 0.0;
+  for (const auto& m : pp.plan.maneuvers) length += m.length();
+  o.stats["length_m"] = length;
+  o.stats["duration_s"] = pp.plan.maneuvers.empty() || pp.plan.maneuvers.back().samples.empty()
+                              ? 0.0
+                              : pp.plan.maneuvers.back().samples.back().t;
+  o.plan = io::plan_to_json(pp.plan);
   return o;
 }
 

@@ -1,26 +1,30 @@
 #pragma once
 
-#include <functional>
-#include <memory>
 #include <string>
 
 #include "daemon/Planner.hpp"
-#include "planning/Planner.hpp"
+#include "io/PlanningPipeline.hpp"
 
 namespace dockpilot::server {
 
-/// Any planner of core/planning behind the daemon's Planner seam (used for IAM, 4.2): builds
-/// the two-level collision checker for the decoded scene, runs the planner for the request's
-/// start, slot and seed under the daemon's stop check, and writes the plan format (server/io
-/// PlanJson). `make` builds the core planner for the request's vehicle.
+/// A planner of core/planning (IAM 4.2, CL-RRT 4.3, the cascade 4.1) behind the daemon's Planner
+/// seam. Per request it builds the planner with server/io's make_planner (the same construction
+/// as the command line), the two-level collision checker for the decoded scene, plans for the
+/// request's start, slot and seed under the daemon's stop check, and then runs the shared
+/// post-processing (io::post_process: steering connection (4.5) from the start, smoothing (4.6)
+/// with re-check, speed profile (4.7)), so every sample carries t and a signed v. A plan whose
+/// connection collides or jackknifes is not solved (status "not_drivable"). The plan is written in the plan format (PlanJson); the
+/// CL-RRT's search tree is kept when the request asks for it.
 class CorePlannerAdapter : public Planner {
  public:
-  using Factory = std::function<std::unique_ptr<dockpilot::Planner>(const VehicleParams&)>;
-  explicit CorePlannerAdapter(Factory make) : make_(std::move(make)) {}
+  /// `name`: "iam", "cascade" or "clrrt" (throws std::invalid_argument otherwise). `options`
+  /// carries the cascade's selector, loaded once by the caller.
+  CorePlannerAdapter(std::string name, io::PlannerOptions options);
   PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) override;
 
  private:
-  Factory make_;
+  std::string name_;
+  io::PlannerOptions options_;
 };
 
 }  // namespace dockpilot::server

@@ -10,13 +10,6 @@ namespace dockpilot::server {
 
 using nlohmann::json;
 
-PlanOutcome UnavailablePlanner::plan(const PlanRequest&, const StopCheck&) {
-  PlanOutcome o;
-  o.status = "planner_unavailable";
-  o.reason = "the '" + name_ + "' planner is not built into this daemon yet";
-  return o;
-}
-
 PlanOutcome DirectPlanner::plan(const PlanRequest& r, const StopCheck& should_stop) {
   PlanOutcome o;
   const double yaw = r.slot.pose.yaw;

@@ -27,7 +27,7 @@ struct PlanRequest {
 };
 
 /// A planner's answer. `status` is the planner's own outcome word ("solved", "no_plan",
-/// "start_in_collision", "planner_unavailable", "budget_spent", "cancelled", ...); `plan` uses
+/// "start_in_collision", "time_budget_spent", "cancelled", ...); `plan` uses
 /// the plan format of issue 4 (status, planner, stats, vehicle, maneuvers[].direction,
 /// maneuvers[].samples[] with s, t, x_truck, y_truck, x_trailer, y_trailer, beta, delta,
 /// curvature, steering, v) and is null unless solved.
@@ -50,17 +50,6 @@ class Planner {
  public:
   virtual ~Planner() = default;
   virtual PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) = 0;
-};
-
-/// Placeholder for planners that are not built into this daemon yet: always answers
-/// "planner_unavailable" with a reason, never a fake plan.
-class UnavailablePlanner : public Planner {
- public:
-  explicit UnavailablePlanner(std::string name) : name_(std::move(name)) {}
-  PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) override;
-
- private:
-  std::string name_;
 };
 
 /// Deterministic single-maneuver planner for starts already lined up with the slot: a straight

@@ -97,7 +97,7 @@ void PlannerPool::run(PlanJob& job) {
     metrics_.plans_running.fetch_sub(1);
     if (job.cancel.load() && !out.solved) {
       status = "cancelled";
-      if (out.status.empty() || out.status == "budget_spent") out.status = "cancelled";
+      if (out.status.empty() || out.status == "time_budget_spent") out.status = "cancelled";
     } else {
       status = out.solved ? "succeeded" : "failed";
     }

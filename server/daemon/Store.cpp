@@ -309,6 +309,33 @@ std::int64_t Store::telemetry_count(const std::string& run_id) {
   return q.getColumn(0).getInt64();
 }
 
+std::optional<std::string> Store::stored_vehicle() {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_, "SELECT body FROM vehicle WHERE id = 1");
+  if (!q.executeStep()) return std::nullopt;
+  return q.getColumn(0).getString();
+}
+
+void Store::save_vehicle(const std::string& body, const std::string& by) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  const std::string at = now_iso();
+  SQLite::Statement q(*db_,
+                      "INSERT INTO vehicle(id, body, updated_at, updated_by) VALUES(1, ?, ?, ?) "
+                      "ON CONFLICT(id) DO UPDATE SET body = excluded.body, "
+                      "updated_at = excluded.updated_at, updated_by = excluded.updated_by");
+  q.bind(1, body);
+  q.bind(2, at);
+  q.bind(3, by);
+  q.exec();
+  SQLite::Statement e(*db_, "INSERT INTO events(at, run_id, kind, message) VALUES(?, NULL, ?, ?)");
+  e.bind(1, at);
+  e.bind(2, "vehicle_changed");
+  e.bind(3, "by " + by);
+  e.exec();
+  tx.commit();
+}
+
 void Store::add_event(const std::string& run_id, const std::string& kind,
                       const std::string& message) {
   std::lock_guard lock(mutex_);

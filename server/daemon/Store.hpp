@@ -74,6 +74,11 @@ class Store {
                                          int limit);
   std::int64_t telemetry_count(const std::string& run_id);
 
+  /// The vehicle set through the API (JSON text), or nullopt when none was ever set.
+  std::optional<std::string> stored_vehicle();
+  /// Stores (replaces) the vehicle JSON together with an event, in one transaction.
+  void save_vehicle(const std::string& body, const std::string& by);
+
   void add_event(const std::string& run_id, const std::string& kind, const std::string& message);
   std::vector<EventRow> list_events(int limit);
 

@@ -3,12 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "io/SelectorJson.hpp"
-#include "planning/CascadePlanner.hpp"
-#include "planning/ClRrtPathPlanner.hpp"
-#include "planning/IamPlanner.hpp"
-#include "trajectory/SpeedProfile.hpp"
-
 namespace dockpilot::cli {
 
 std::uint64_t parse_seed_option(const std::string& v) {
@@ -32,16 +26,10 @@ double parse_budget_ms_option(const std::string& v) {
 }
 
 std::unique_ptr<Planner> make_planner(const std::string& name, const VehicleParams& vehicle) {
-  if (name == "iam") return std::make_unique<IamPlanner>(vehicle);
-  if (name == "clrrt") return std::make_unique<ClRrtPathPlanner>();
-  if (name == "cascade") {
-    const SelectorModel m = io::load_selector_file(io::default_selector_path());
-    return std::make_unique<CascadePlanner>(AlgorithmSelector(m),
-                                            std::make_unique<IamPlanner>(vehicle),
-                                            std::make_unique<ClRrtPathPlanner>());
-  }
-  throw std::invalid_argument("--planner: unknown planner '" + name +
-                              "' (expected iam, cascade or clrrt)");
+  if (!io::is_planner_name(name))
+    throw std::invalid_argument("--planner: unknown planner '" + name +
+                                "' (expected iam, cascade or clrrt)");
+  return io::make_planner(name, vehicle).planner;
 }
 
 TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateValidityChecker& chk,
@@ -56,58 +44,6 @@ TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateVali
   out.plan = planner.plan(req);
   out.ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
   out.plan.stats.planning_ms = out.ms;
-  return out;
-}
-
-SpeedLimits post_process_speed_limits() {
-  SpeedLimits l;
-  l.steering_rate_fraction = 0.4;
-  return l;
-}
-
-PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
-                           const TrailerAxleState& vehicle_pose) {
-  PostProcessed out;
-  if (!raw.solved()) {
-    out.plan = raw;
-    return out;
-  }
-  ConnectionResult c = ClosedLoopConnection(raw.vehicle).connect(raw, vehicle_pose, &chk);
-  out.connection = c.status;
-  if (c.status == ConnectionStatus::Connected)
-    out.connection_length = c.plan.maneuvers.front().samples[c.simulated_samples - 1].s;
-  out.drivable = c.status == ConnectionStatus::NotNeeded ||
-                 c.status == ConnectionStatus::Connected ||
-                 c.status == ConnectionStatus::NotConverged;
-  const ClosedLoopConnection junction(raw.vehicle);
-  auto junctions_and_smoothing = [&](Plan p, int& connected) {
-    connected = 0;
-    for (std::size_t k = 1; k < p.maneuvers.size(); ++k) {
-      const PlanSample& end = p.maneuvers[k - 1].samples.back();
-      ConnectionResult j = junction.connect(p, end.trailer_state(), &chk, k);
-      if (j.status != ConnectionStatus::Connected) continue;
-      ++connected;
-      p = std::move(j.plan);
-    }
-    return BetaSplineSmoother(raw.vehicle).smooth(p, &chk);
-  };
-  SmoothingResult r = junctions_and_smoothing(c.plan, out.junctions_connected);
-  if (c.status == ConnectionStatus::Connected && r.status == SmoothingStatus::Rejected) {
-    // The simulated connection keeps the controller's rate-limited steering sample by sample;
-    // unsmoothed, its curvature steps cap the profile at a crawl. A plan without it that does
-    // smooth is driven instead, and the start error is left to the controller.
-    int connected = 0;
-    SmoothingResult alt = junctions_and_smoothing(raw, connected);
-    if (alt.status != SmoothingStatus::Rejected) {
-      r = std::move(alt);
-      out.junctions_connected = connected;
-      out.connection_dropped = true;
-      out.connection_length = 0.0;
-    }
-  }
-  out.smoothing = r.status;
-  out.plan = std::move(r.plan);  // the checked plan when rejected
-  apply_speed_profile(out.plan, post_process_speed_limits());
   return out;
 }
 

@@ -8,35 +8,15 @@
 #include <iostream>
 #include <thread>
 
+#include "../PlanChecks.hpp"
 #include "Harness.hpp"
 
 using namespace dockpilot::it;
 using nlohmann::json;
 using namespace std::chrono_literals;
+using dockpilot::server::test::expect_speed_profiled;
 
 namespace {
-
-json dock_scenario(double start_x) {
-  return {{"format_version", 1},
-          {"name", "dock-a"},
-          {"workspace", {{"x_min", -10.0}, {"y_min", -20.0}, {"x_max", 90.0}, {"y_max", 40.0}}},
-          {"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", start_x}, {"y", 10.0}}},
-          {"slots",
-           {{{"id", "A"},
-             {"pose", {{"x", 20.0}, {"y", 10.0}, {"yaw", 0.0}}},
-             {"width", 3.5},
-             {"depth", 18.0}}}},
-          {"target_slot", "A"}};
-}
-
-json wait_plan(unsigned short port, const std::string& id) {
-  for (int i = 0; i < 500; ++i) {
-    json p = http(port, "GET", "/api/v1/plans/" + id).json();
-    if (p["status"] != "queued" && p["status"] != "running") return p;
-    std::this_thread::sleep_for(10ms);
-  }
-  return nullptr;
-}
 
 /// Scenario + direct plan; returns the plan id.
 std::string solved_plan(unsigned short port, double start_x) {
@@ -302,4 +282,60 @@ TEST(Daemon, SigkillMidRunThenRestartMarksTheRunAborted) {
   // What was recorded up to the last batch (flushed every 0.1 s) is kept: ~1.5 s at 100 Hz.
   EXPECT_GT(r["telemetry_samples"].get<int>(), 50);
   EXPECT_EQ(http(again.port(), "GET", "/api/v1/health", "", "").json()["active_run"], nullptr);
+}
+
+TEST(Daemon, CascadePlanIsSmoothedAndSpeedProfiled) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  auto sc = http(port, "POST", "/api/v1/scenarios", dock_scenario(45.0).dump());
+  ASSERT_EQ(sc.status, 201) << sc.body;
+  auto pl = http(port, "POST", "/api/v1/plans",
+                 json{{"scenario_id", sc.json()["id"]},
+                      {"planner", "cascade"},
+                      {"budget_s", 8},
+                      {"start", {{"beta", 0.1}, {"delta", 0.1}, {"x", 45.0}, {"y", 12.0}}}}
+                     .dump());
+  ASSERT_EQ(pl.status, 202) << pl.body;
+  EXPECT_EQ(pl.json()["planner"], "cascade");
+  json p = wait_plan(port, pl.json()["id"]);
+  ASSERT_EQ(p["status"], "succeeded") << p.dump();
+  EXPECT_EQ(p["outcome"], "solved");
+  EXPECT_TRUE(p["stats"]["selector"].is_object());
+  const json& last = p["plan"]["maneuvers"].back()["samples"].back();
+  EXPECT_NEAR(last["x_trailer"].get<double>(), 20.0, 0.05);
+  EXPECT_NEAR(last["y_trailer"].get<double>(), 10.0, 0.05);
+  expect_speed_profiled(p["plan"]);
+  std::cout << "[figures] cascade plan by " << p["plan"]["planner"] << ": "
+            << p["plan"]["maneuvers"].size() << " maneuvers, " << p["stats"]["length_m"] << " m, "
+            << p["stats"]["duration_s"] << " s, smoothing " << p["stats"]["smoothing"]
+            << ", planned in " << p["stats"]["elapsed_ms"] << " ms\n";
+}
+
+TEST(Daemon, VehicleSetThroughTheApiSurvivesARestart) {
+  TempDir d;
+  json v;
+  {
+    Daemon dm(d.path, test_config(d.path));
+    v = http(dm.port(), "GET", "/api/v1/vehicle").json();
+    EXPECT_EQ(v["L1"], 9.0);
+    v["L1"] = 10.5;
+    v["trailer"]["length"] = 14.2;
+    auto put = http(dm.port(), "PUT", "/api/v1/vehicle", v.dump());
+    ASSERT_EQ(put.status, 200) << put.body;
+    // A rejected change is not stored either.
+    json bad = v;
+    bad["H"] = 20.0;
+    EXPECT_EQ(http(dm.port(), "PUT", "/api/v1/vehicle", bad.dump()).status, 422);
+    dm.signal(SIGTERM);
+    ASSERT_EQ(dm.wait(20s), 0) << dm.log();
+  }
+  // Same database, same configuration file (which still says L1 = 9).
+  Daemon again(d.path, test_config(d.path));
+  const auto port = again.port();
+  EXPECT_EQ(http(port, "GET", "/api/v1/vehicle").json(), v);
+  // And it is the vehicle plans are made for.
+  const std::string pid = solved_plan(port, 30.0);
+  json p = http(port, "GET", "/api/v1/plans/" + pid).json();
+  EXPECT_EQ(p["plan"]["vehicle"]["L1"], 10.5);
 }

@@ -64,6 +64,28 @@ json test_config(const std::filesystem::path& dir) {
           {"can", {{"transport", "sim"}}}};
 }
 
+json dock_scenario(double start_x) {
+  return {{"format_version", 1},
+          {"name", "dock-a"},
+          {"workspace", {{"x_min", -10.0}, {"y_min", -20.0}, {"x_max", 90.0}, {"y_max", 40.0}}},
+          {"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", start_x}, {"y", 10.0}}},
+          {"slots",
+           {{{"id", "A"},
+             {"pose", {{"x", 20.0}, {"y", 10.0}, {"yaw", 0.0}}},
+             {"width", 3.5},
+             {"depth", 18.0}}}},
+          {"target_slot", "A"}};
+}
+
+json wait_plan(unsigned short port, const std::string& id) {
+  for (int i = 0; i < 500; ++i) {
+    json p = http(port, "GET", "/api/v1/plans/" + id).json();
+    if (p["status"] != "queued" && p["status"] != "running") return p;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return nullptr;
+}
+
 static pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {
   pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
@@ -229,10 +251,13 @@ struct WsClient::Impl {
   beast::flat_buffer buf;
 };
 
-static void ws_connect(WsClient* self, websocket::stream<tcp::socket>& ws, unsigned short port,
+static void ws_connect(websocket::stream<tcp::socket>& ws, unsigned short port,
                        const std::string& target, const std::string& auth,
-                       const std::vector<std::string>& protos, std::string& selected) {
-  (void)self;
+                       const std::vector<std::string>& protos, std::string& selected,
+                       int receive_buffer_bytes) {
+  ws.next_layer().open(tcp::v4());
+  if (receive_buffer_bytes > 0)
+    ws.next_layer().set_option(net::socket_base::receive_buffer_size(receive_buffer_bytes));
   ws.next_layer().connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
   set_timeout(ws.next_layer(), 10000);
   std::string joined;
@@ -249,9 +274,10 @@ static void ws_connect(WsClient* self, websocket::stream<tcp::socket>& ws, unsig
 }
 
 WsClient::WsClient(unsigned short port, const std::string& target, const std::string& auth_header,
-                   const std::vector<std::string>& subprotocols)
+                   const std::vector<std::string>& subprotocols, int receive_buffer_bytes)
     : impl_(std::make_unique<Impl>()) {
-  ws_connect(this, impl_->ws, port, target, auth_header, subprotocols, impl_->selected);
+  ws_connect(impl_->ws, port, target, auth_header, subprotocols, impl_->selected,
+             receive_buffer_bytes);
 }
 
 WsClient::~WsClient() {

@@ -27,6 +27,12 @@ struct TempDir {
 /// A valid configuration for tests; `dir` holds the database.
 nlohmann::json test_config(const std::filesystem::path& dir);
 
+/// A docking scene: slot A at (20, 10) facing +x, the truck-trailer lined up at x = start_x.
+nlohmann::json dock_scenario(double start_x);
+
+/// Polls GET /api/v1/plans/{id} until the job is no longer queued or running (null after 5 s).
+nlohmann::json wait_plan(unsigned short port, const std::string& id);
+
 /// One dockpilotd process on 127.0.0.1 with an OS-chosen port.
 class Daemon {
  public:
@@ -74,8 +80,9 @@ class WsClient {
     std::string data;
   };
   /// Handshake on `target`; throws std::runtime_error with the HTTP status on refusal.
+  /// receive_buffer_bytes > 0 sets SO_RCVBUF before connecting (a slow client's small window).
   WsClient(unsigned short port, const std::string& target, const std::string& auth_header = "",
-           const std::vector<std::string>& subprotocols = {});
+           const std::vector<std::string>& subprotocols = {}, int receive_buffer_bytes = 0);
   ~WsClient();
   /// The subprotocol the server selected ("" when none).
   std::string subprotocol() const;

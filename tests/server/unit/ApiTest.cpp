@@ -9,8 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../PlanChecks.hpp"
 #include "TestConfig.hpp"
 #include "daemon/App.hpp"
+#include "daemon/Migrations.hpp"
 
 using namespace dockpilot::server;
 using namespace dockpilot::server::test;
@@ -175,12 +177,16 @@ TEST_F(ApiFixture, PlansRunOnThePoolAndReportWhyNot) {
                   .is_object());
   EXPECT_EQ(call("DELETE", "/api/v1/plans/" + accepted["id"].get<std::string>()).status, 409);
 
-  // The cascade is not in this build: a clear status, never a fake plan.
-  json iam = wait_plan(call_json("POST", "/api/v1/plans", 202,
-                                 {{"scenario_id", sid}, {"planner", "cascade"}})["id"]);
-  EXPECT_EQ(iam["status"], "failed");
-  EXPECT_EQ(iam["outcome"], "planner_unavailable");
-  EXPECT_TRUE(iam["plan"].is_null());
+  // A start outside the workspace: the cascade answers why, never a fake plan.
+  json out = wait_plan(
+      call_json("POST", "/api/v1/plans", 202,
+                {{"scenario_id", sid},
+                 {"planner", "cascade"},
+                 {"start", {{"beta", 0.0}, {"delta", 0.0}, {"x", 88.0}, {"y", 10.0}}}})["id"]);
+  EXPECT_EQ(out["status"], "failed");
+  EXPECT_EQ(out["outcome"], "start_in_collision");
+  EXPECT_NE(out["reason"].get<std::string>().find("start"), std::string::npos);
+  EXPECT_TRUE(out["plan"].is_null());
 
   // The direct planner refuses a start it cannot reach in one straight reverse.
   json off = wait_plan(
@@ -216,6 +222,7 @@ TEST_F(ApiFixture, ClRrtPlansThroughThePoolWithADefiniteOutcome) {
                  {"planner", "clrrt"},
                  {"seed", 7},
                  {"budget_s", 4},
+                 {"tree", true},
                  {"start", {{"beta", 0.1}, {"delta", 0.1}, {"x", 45.0}, {"y", 12.0}}}})["id"]);
   ASSERT_FALSE(p.is_null());
   if (p["status"] == "succeeded") {
@@ -223,6 +230,12 @@ TEST_F(ApiFixture, ClRrtPlansThroughThePoolWithADefiniteOutcome) {
     EXPECT_NEAR(last["x_trailer"].get<double>(), 20.0, 0.05);
     EXPECT_NEAR(last["y_trailer"].get<double>(), 10.0, 0.05);
     EXPECT_EQ(p["plan"]["planner"], "clrrt");
+    expect_speed_profiled(p["plan"]);
+    EXPECT_EQ(p["stats"]["clrrt"]["trees"].get<int>() >= 1, true);
+    const json tree =
+        call_json("GET", "/api/v1/plans/" + p["id"].get<std::string>() + "?tree=true", 200)["tree"];
+    ASSERT_TRUE(tree.is_object());
+    EXPECT_FALSE(tree["edges"].empty());
   } else {
     EXPECT_EQ(p["status"], "failed");
     EXPECT_FALSE(p["reason"].is_null());
@@ -244,6 +257,7 @@ TEST_F(ApiFixture, IamPlansThroughThePoolWithADefiniteOutcome) {
     EXPECT_NEAR(last["x_trailer"].get<double>(), 20.0, 0.05);
     EXPECT_NEAR(last["y_trailer"].get<double>(), 10.0, 0.05);
     EXPECT_EQ(p["plan"]["planner"], "iam");
+    expect_speed_profiled(p["plan"]);
   } else {
     EXPECT_EQ(p["status"], "failed");
     EXPECT_FALSE(p["reason"].is_null());
@@ -252,16 +266,51 @@ TEST_F(ApiFixture, IamPlansThroughThePoolWithADefiniteOutcome) {
             << " ms\n";
 }
 
+TEST_F(ApiFixture, CascadePlansThroughTheSelectorAndEveryPlanIsProfiled) {
+  const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(45.0))["id"];
+  json p = wait_plan(
+      call_json("POST", "/api/v1/plans", 202,
+                {{"scenario_id", sid},
+                 {"planner", "cascade"},
+                 {"budget_s", 8},
+                 {"start", {{"beta", 0.1}, {"delta", 0.1}, {"x", 45.0}, {"y", 12.0}}}})["id"]);
+  ASSERT_FALSE(p.is_null());
+  ASSERT_EQ(p["status"], "succeeded") << p.dump();
+  // The selector's figures (4.3), (4.4) and its choice are reported; the plan names the planner
+  // that produced it.
+  const json& sel = p["stats"]["selector"];
+  EXPECT_TRUE(sel["mu_l"].is_number());
+  EXPECT_TRUE(sel["rho_obs"].is_number());
+  const std::string producer = p["plan"]["planner"];
+  EXPECT_TRUE(producer == "iam" || producer == "clrrt") << producer;
+  if (sel["iam_chosen"].get<bool>() && producer == "iam") {
+    EXPECT_FALSE(p["stats"].contains("clrrt"));  // IAM solved it, no fallback ran
+  }
+  if (producer == "clrrt") {
+    EXPECT_TRUE(p["stats"].contains("clrrt"));
+  }
+  const json& last = p["plan"]["maneuvers"].back()["samples"].back();
+  EXPECT_NEAR(last["x_trailer"].get<double>(), 20.0, 0.05);
+  EXPECT_NEAR(last["y_trailer"].get<double>(), 10.0, 0.05);
+  EXPECT_TRUE(p["stats"]["smoothing"].is_string());
+  EXPECT_NEAR(p["stats"]["duration_s"].get<double>(), last["t"].get<double>(), 1e-9);
+  expect_speed_profiled(p["plan"]);
+}
+
 TEST_F(ApiFixture, RunsConflictAndEmergencyStop) {
   app->start();
   const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(40.0))["id"];
   const std::string pid =
       call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "direct"}})["id"];
   ASSERT_EQ(wait_plan(pid)["status"], "succeeded");
-  const std::string iam =
-      call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "cascade"}})["id"];
-  wait_plan(iam);
-  EXPECT_EQ(call_json("POST", "/api/v1/runs", 409, {{"plan_id", iam}})["error"], "plan_not_solved");
+  const std::string unsolved =
+      call_json("POST", "/api/v1/plans", 202,
+                {{"scenario_id", sid},
+                 {"planner", "cascade"},
+                 {"start", {{"beta", 0.0}, {"delta", 0.0}, {"x", 88.0}, {"y", 10.0}}}})["id"];
+  ASSERT_EQ(wait_plan(unsolved)["status"], "failed");
+  EXPECT_EQ(call_json("POST", "/api/v1/runs", 409, {{"plan_id", unsolved}})["error"],
+            "plan_not_solved");
   EXPECT_EQ(call("POST", "/api/v1/runs", json{{"plan_id", "nope"}}.dump()).status, 404);
   EXPECT_EQ(call("POST", "/api/v1/runs", json{{"plan", pid}}.dump()).status, 422);
 
@@ -317,6 +366,16 @@ TEST_F(ApiFixture, VehicleAndDynamicObjects) {
   v["H"] = 20.0;  // |H| >= L1
   EXPECT_EQ(call_json("PUT", "/api/v1/vehicle", 422, v)["pointer"], "/H");
   EXPECT_EQ(call_json("GET", "/api/v1/vehicle", 200)["L1"], 10.0);
+
+  // Stored: a new App on the same database (a restart) starts with it, not the file's L1 = 9.
+  app.reset();
+  app = std::make_unique<App>(load(dir.path, config_json(dir.path)));
+  EXPECT_EQ(call_json("GET", "/api/v1/vehicle", 200)["L1"], 10.0);
+  bool logged = false;
+  const json events = call_json("GET", "/api/v1/events", 200)["events"];
+  for (const auto& e : events)
+    logged = logged || (e["kind"] == "vehicle_changed" && e["message"] == "by op");
+  EXPECT_TRUE(logged) << events.dump();
 
   json objs = {{"objects",
                 {{{"id", "ped1"},

@@ -1,0 +1,79 @@
+#pragma once
+// The planning chain shared by the command line (tools/cli) and the daemon (server/daemon):
+// planner construction by name and the post-processing of 1.4 (closed-loop steering connection
+// (4.5), smoothing (4.6) with re-check, then the jerk-optimal speed profile (4.7)). One
+// implementation, so a plan from `dockpilot plan` and one from POST /api/v1/plans go through the
+// same steps.
+#include <memory>
+#include <string>
+
+#include "collision/StateValidityChecker.hpp"
+#include "plan/Plan.hpp"
+#include "planning/AlgorithmSelector.hpp"
+#include "planning/ClRrtPathPlanner.hpp"
+#include "planning/Planner.hpp"
+#include "trajectory/BetaSplineSmoother.hpp"
+#include "trajectory/ClosedLoopConnection.hpp"
+#include "trajectory/SpeedProfile.hpp"
+
+namespace dockpilot::io {
+
+/// True for the names make_planner accepts: "iam", "cascade", "clrrt".
+bool is_planner_name(const std::string& name);
+
+struct PlannerOptions {
+  /// Selector of the cascade (4.1); null: read from default_selector_path() on every call.
+  std::shared_ptr<const SelectorModel> selector;
+  /// The CL-RRT keeps its last search tree (PlannerInstance::clrrt->last_result().tree).
+  bool record_tree = false;
+};
+
+struct PlannerInstance {
+  std::unique_ptr<Planner> planner;
+  /// The CL-RRT inside `planner` (the planner itself, or the cascade's fallback), owned by
+  /// `planner`; null for IAM. Read its last_result() after planning for tree and raw figures.
+  const ClRrtPathPlanner* clrrt = nullptr;
+};
+
+/// Builds the planner `name` for `vehicle`. Throws std::invalid_argument for another name or a
+/// bad selector file (the message names the file and field).
+PlannerInstance make_planner(const std::string& name, const VehicleParams& vehicle,
+                             const PlannerOptions& options = {});
+
+struct PostProcessed {
+  Plan plan;
+  ConnectionStatus connection = ConnectionStatus::InvalidPlan;
+  /// [m] truck arc length at the start of the first maneuver that is the simulated connection
+  /// (0 without one).
+  double connection_length = 0.0;
+  /// Maneuver junctions where the next maneuver was connected from the previous one's end pose
+  /// (the residual IAM leaves at P2).
+  int junctions_connected = 0;
+  SmoothingStatus smoothing = SmoothingStatus::Rejected;
+  /// False when the plan must not be driven from `vehicle_pose`: unsolved, or the steering
+  /// connection from the vehicle collides or jackknifes.
+  bool drivable = false;
+};
+
+/// The speed limits of post_process(): the comfort limits of 4.7 (SpeedLimits defaults), and
+/// the cruise speed may demand at most 40 % of alpha_rate_max on the steepest curvature change
+/// (SpeedLimits::steering_rate_fraction), leaving the controllers 60 %. On the lagged plant
+/// (0.2 s steering lag + 0.1 s dead time) plans demanding 80 % let the forward controller fall
+/// up to 0.3 m behind an M1/M2 curvature reversal at 2.45 m/s and 5 of 22 executed IAM plans
+/// missed the field-test figures (`dockpilot bench plan`, docs/bench_plan.md); runs take about
+/// 20 % longer.
+SpeedLimits post_process_speed_limits();
+
+/// The chain of 1.4 for a plan and the vehicle's real pose (trailer-axle form): closed-loop
+/// steering connection (4.5) when the pose is off the plan's start (a connection that cannot
+/// converge within the first maneuver leaves the plan unchanged for the controller to absorb;
+/// one that collides or jackknifes makes the plan not drivable); the same connection at every
+/// maneuver junction whose next maneuver does not start at the previous one's end pose (IAM
+/// leaves its M1/M2 residual there; a junction connection that fails leaves the residual to
+/// the controller, as before); smoothing (4.6) with re-collision-check (repair or keep the
+/// checked plan), then the jerk-optimal speed profile (4.7): every sample gets t and a signed
+/// v, zero at the ends of each maneuver. An unsolved plan is returned unchanged.
+PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
+                           const TrailerAxleState& vehicle_pose);
+
+}  // namespace dockpilot::io
