@@ -121,11 +121,14 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
   }
   if (j.contains("telemetry")) {
     const json& t = get_object(j, "telemetry", "");
-    check_keys(t, "/telemetry", {"rate_hz", "ws_queue_limit", "store_flush_interval_s"});
+    check_keys(t, "/telemetry",
+               {"rate_hz", "ws_queue_limit", "ws_send_buffer_bytes", "store_flush_interval_s"});
     c.telemetry_rate_hz = positive(t, "/telemetry", "rate_hz", c.telemetry_rate_hz);
     if (c.telemetry_rate_hz > 100) throw_invalid("/telemetry/rate_hz", "must be <= 100");
     c.ws_queue_limit = static_cast<std::size_t>(
         count(t, "/telemetry", "ws_queue_limit", double(c.ws_queue_limit), 1));
+    c.ws_send_buffer = static_cast<std::size_t>(
+        count(t, "/telemetry", "ws_send_buffer_bytes", double(c.ws_send_buffer), 4096));
     c.store_flush_interval_s =
         positive(t, "/telemetry", "store_flush_interval_s", c.store_flush_interval_s);
   }

@@ -55,8 +55,11 @@ struct Config {
   int io_threads = 2;                ///< threads running the network io_context
 
   // Telemetry ("telemetry").
-  double telemetry_rate_hz = 20.0;      ///< WebSocket state rate
-  std::size_t ws_queue_limit = 64;      ///< messages queued per client before the oldest drop
+  double telemetry_rate_hz = 20.0;  ///< WebSocket state rate
+  std::size_t ws_queue_limit = 64;  ///< messages queued per client before the oldest drop
+  /// [bytes] kernel send buffer of a telemetry socket (SO_SNDBUF). Bounded so a stalled client's
+  /// backlog sits in the daemon's drop-oldest queue, not megabytes of stale kernel buffer.
+  std::size_t ws_send_buffer = 64 * 1024;
   double store_flush_interval_s = 0.2;  ///< [s] telemetry batch period of the store writer
 
   // Planner ("planner").

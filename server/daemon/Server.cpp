@@ -37,6 +37,7 @@ int run_daemon(const Config& config) {
   ctx.body_limit = config.body_limit;
   ctx.timeout_s = config.http_timeout_s;
   ctx.ws_queue_limit = config.ws_queue_limit;
+  ctx.ws_send_buffer = config.ws_send_buffer;
   ctx.foxglove_advertise = app.foxglove_advertise();
 
   boost::system::error_code ec;

@@ -20,6 +20,7 @@ struct ServerContext {
   std::size_t body_limit = 1 << 20;  ///< [bytes]
   double timeout_s = 30.0;           ///< [s]
   std::size_t ws_queue_limit = 64;   ///< messages per client
+  std::size_t ws_send_buffer = 0;    ///< [bytes] SO_SNDBUF of telemetry sockets, 0 = OS default
   std::string foxglove_advertise;    ///< prebuilt advertise message
   std::atomic<std::uint64_t> next_session{1};
 };

@@ -24,6 +24,12 @@ WebSocketSession::~WebSocketSession() {
 void WebSocketSession::run(http::request<http::string_body> req) {
   // The HTTP timeout no longer applies; the websocket stream has its own (ping-based) one.
   beast::get_lowest_layer(ws_).expires_never();
+  if (ctx_.ws_send_buffer > 0) {
+    beast::error_code ec;
+    beast::get_lowest_layer(ws_).socket().set_option(
+        net::socket_base::send_buffer_size(static_cast<int>(ctx_.ws_send_buffer)), ec);
+    if (ec) spdlog::warn("ws {}: SO_SNDBUF: {}", id_, ec.message());
+  }
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
   ws_.set_option(
       websocket::stream_base::decorator([proto = subprotocol_](websocket::response_type& res) {

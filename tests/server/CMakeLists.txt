@@ -18,3 +18,11 @@ target_compile_definitions(daemon_integration_tests PRIVATE DOCKPILOT_SOURCE_DIR
                            DOCKPILOT_TRUCKSIM="$<TARGET_FILE:dockpilot-trucksim>")
 add_dependencies(daemon_integration_tests dockpilotd dockpilot-trucksim)
 gtest_discover_tests(daemon_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The scenario harness (tools/harness/drive_scenario.py, also docker/compose.yaml's harness
+# service) against a real dockpilotd on a loopback port with a temporary database.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME harness_drive_scenario
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/harness/drive_scenario.py
+                 --daemon $<TARGET_FILE:dockpilotd>)
+set_tests_properties(harness_drive_scenario PROPERTIES TIMEOUT 300)

@@ -9,26 +9,14 @@ database (standard library only).
 
 Timing figures on a shared machine are noisy; the printout says what was measured.
 """
-import argparse, base64, json, os, signal, socket, subprocess, sys, tempfile, threading, time
+import argparse, base64, json, os, signal, socket, sys, tempfile, threading, time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tools", "harness"))
+from dockpilot_client import daemon_config, parse_metrics, start_daemon  # noqa: E402
+
 OP = "bench-operator-token-000000001"
 VIEW = "bench-viewer-token-0000000001"
-
-
-def config(tmp):
-    return {
-        "db": os.path.join(tmp, "bench.db"),
-        "log_level": "warn",
-        "paths": {"schemas": os.path.join(ROOT, "api/schemas"), "migrations": os.path.join(ROOT, "migrations")},
-        "http": {"io_threads": 2},
-        "vehicle": {"L1": 9.0, "L2": 3.6, "H": 0.6, "alpha_max": 0.68, "alpha_rate_max": 0.6, "gamma_max": 0.785,
-                    "truck": {"length": 6.0, "width": 2.55, "rear_overhang": 1.0},
-                    "trailer": {"length": 13.6, "width": 2.55, "rear_overhang": 3.1}},
-        "tokens": [{"name": "bench-op", "role": "operator", "token": OP},
-                   {"name": "bench-view", "role": "viewer", "token": VIEW}],
-        "can": {"transport": "sim"},
-    }
 
 
 class Conn:
@@ -86,16 +74,9 @@ def main():
     ap.add_argument("--connections", type=int, default=4)
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="dockpilotd-bench-")
-    cfg = os.path.join(tmp, "config.json")
-    json.dump(config(tmp), open(cfg, "w"))
-    portfile = os.path.join(tmp, "port")
-    proc = subprocess.Popen([a.daemon, "--config", cfg, "--listen", "127.0.0.1:0", "--port-file", portfile])
+    proc, port = start_daemon(a.daemon, tmp, daemon_config(tmp, OP, VIEW, http={"io_threads": 2}),
+                              log=sys.stderr)
     try:
-        for _ in range(500):
-            if os.path.exists(portfile) and open(portfile).read().strip():
-                break
-            time.sleep(0.02)
-        port = int(open(portfile).read())
         c = Conn(port)
         scen = {"format_version": 1, "name": "bench", "workspace": {"x_min": -10, "y_min": -20, "x_max": 200, "y_max": 40},
                 "initial": {"beta": 0, "delta": 0, "x": 170, "y": 10},
@@ -173,14 +154,7 @@ def main():
 
 
 def metrics(c):
-    st, body = c.request("GET", "/metrics", token=VIEW)
-    out = {}
-    for line in body.decode().splitlines():
-        if line.startswith("#") or " " not in line:
-            continue
-        k, v = line.rsplit(" ", 1)
-        out[k] = float(v)
-    return out
+    return parse_metrics(c.request("GET", "/metrics", token=VIEW)[1].decode())
 
 
 def period_p99(before, after):
