@@ -1,0 +1,94 @@
+// server/io/PlanningPipeline: planner construction by name (shared by the CLI and the daemon) and
+// the post-processing chain of 1.4 on a real plan of the standard set.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "collision/TwoLevelCollisionChecker.hpp"
+#include "io/PlanningPipeline.hpp"
+#include "io/ScenarioJson.hpp"
+#include "io/SelectorJson.hpp"
+
+namespace dockpilot {
+namespace {
+
+const std::string kScene =
+    std::string(DOCKPILOT_SOURCE_DIR) + "/tests/data/scenarios/standard/docking_s1_p1_e07_c2.json";
+
+TEST(PlanningPipeline, MakesThePlannersByNameAndRefusesOthers) {
+  const VehicleParams v;
+  io::PlannerOptions with_selector;  // the daemon reads the selector once and passes it
+  with_selector.selector =
+      std::make_shared<const SelectorModel>(io::load_selector_file(io::default_selector_path()));
+  for (const char* name : {"iam", "cascade", "clrrt"}) {
+    EXPECT_TRUE(io::is_planner_name(name));
+    const io::PlannerInstance p = io::make_planner(name, v, with_selector);
+    ASSERT_NE(p.planner, nullptr);
+    EXPECT_EQ(p.planner->name(), name);
+    // The CL-RRT is exposed wherever one is inside (itself, or the cascade's fallback).
+    EXPECT_EQ(p.clrrt != nullptr, std::string(name) != "iam") << name;
+  }
+  EXPECT_FALSE(io::is_planner_name("astar"));
+  try {
+    io::make_planner("astar", v);
+    FAIL() << "unknown planner accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'astar'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanningPipeline, ClRrtKeepsItsTreeOnlyWhenAsked) {
+  const Scenario sc = load_scenario_file(kScene);
+  TwoLevelCollisionChecker chk(sc);
+  for (bool record : {false, true}) {
+    io::PlannerOptions o;
+    o.record_tree = record;
+    io::PlannerInstance p = io::make_planner("clrrt", sc.vehicle, o);
+    PlanningRequest req(sc, chk);
+    req.seed = 3;
+    p.planner->plan(req);
+    ASSERT_GT(p.clrrt->last_result().stats.trees, 0);
+    EXPECT_EQ(!p.clrrt->last_result().tree.empty(), record);
+  }
+}
+
+TEST(PlanningPipeline, PostProcessedPlanIsSmoothedAndSpeedProfiled) {
+  const Scenario sc = load_scenario_file(kScene);
+  TwoLevelCollisionChecker chk(sc);
+  io::PlannerInstance p = io::make_planner("iam", sc.vehicle);
+  PlanningRequest req(sc, chk);
+  const Plan raw = p.planner->plan(req);
+  ASSERT_TRUE(raw.solved()) << to_string(raw.status);
+  for (const auto& m : raw.maneuvers)
+    for (const auto& s : m.samples) ASSERT_EQ(s.v, 0.0);  // a planner sets no speeds
+
+  const io::PostProcessed pp = io::post_process(raw, chk, sc.initial);
+  ASSERT_TRUE(pp.drivable);
+  EXPECT_NE(pp.smoothing, SmoothingStatus::Rejected);
+  const SpeedLimits lim;
+  double t_prev = -1.0;
+  for (const auto& m : pp.plan.maneuvers) {
+    const double sign = m.direction == Direction::Forward ? 1.0 : -1.0;
+    EXPECT_EQ(m.samples.front().v, 0.0);
+    EXPECT_EQ(m.samples.back().v, 0.0);
+    double vmax = 0.0;
+    for (const auto& s : m.samples) {
+      EXPECT_GE(s.t, t_prev);
+      t_prev = s.t;
+      EXPECT_GE(sign * s.v, 0.0);
+      EXPECT_LE(std::abs(s.v), sign > 0 ? lim.v_forward : lim.v_reverse);
+      vmax = std::max(vmax, std::abs(s.v));
+    }
+    EXPECT_GT(vmax, 0.1);
+  }
+  // An unsolved plan passes through unchanged and is not drivable.
+  Plan none = raw;
+  none.status = PlanStatus::NoSolution;
+  const io::PostProcessed np = io::post_process(none, chk, sc.initial);
+  EXPECT_FALSE(np.drivable);
+  EXPECT_EQ(np.plan.sample_count(), raw.sample_count());
+}
+
+}  // namespace
+}  // namespace dockpilot
