@@ -95,7 +95,8 @@ PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& shou
   // steering connection (4.5) starts from it too.
   const io::PostProcessed pp = io::post_process(raw, checker, r.start);
   o.stats["connection"] = {{"status", to_string(pp.connection)},
-                           {"length_m", pp.connection_length}};
+                           {"length_m", pp.connection_length},
+                           {"junctions_connected", pp.junctions_connected}};
   o.stats["smoothing"] = to_string(pp.smoothing);
   if (!pp.drivable) {
     o.status = "not_drivable";
