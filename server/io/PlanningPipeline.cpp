@@ -57,17 +57,33 @@ PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
                  c.status == ConnectionStatus::Connected ||
                  c.status == ConnectionStatus::NotConverged;
   const ClosedLoopConnection junction(raw.vehicle);
-  for (std::size_t k = 1; out.drivable && k < c.plan.maneuvers.size(); ++k) {
-    const PlanSample& end = c.plan.maneuvers[k - 1].samples.back();
-    ConnectionResult j = junction.connect(c.plan, end.trailer_state(), &chk, k);
-    if (j.status != ConnectionStatus::Connected) continue;
-    ++out.junctions_connected;
-    c.plan = std::move(j.plan);
+  auto junctions_and_smoothing = [&](Plan p, int& connected) {
+    connected = 0;
+    for (std::size_t k = 1; k < p.maneuvers.size(); ++k) {
+      const PlanSample& end = p.maneuvers[k - 1].samples.back();
+      ConnectionResult j = junction.connect(p, end.trailer_state(), &chk, k);
+      if (j.status != ConnectionStatus::Connected) continue;
+      ++connected;
+      p = std::move(j.plan);
+    }
+    return BetaSplineSmoother(raw.vehicle).smooth(p, &chk);
+  };
+  SmoothingResult r = junctions_and_smoothing(c.plan, out.junctions_connected);
+  if (c.status == ConnectionStatus::Connected && r.status == SmoothingStatus::Rejected) {
+    // The simulated connection keeps the controller's rate-limited steering sample by sample;
+    // unsmoothed, its curvature steps cap the profile at a crawl. A plan without it that does
+    // smooth is driven instead, and the start error is left to the controller.
+    int connected = 0;
+    SmoothingResult alt = junctions_and_smoothing(raw, connected);
+    if (alt.status != SmoothingStatus::Rejected) {
+      r = std::move(alt);
+      out.junctions_connected = connected;
+      out.connection_dropped = true;
+      out.connection_length = 0.0;
+    }
   }
-  BetaSplineSmoother sm(raw.vehicle);
-  SmoothingResult r = sm.smooth(c.plan, &chk);
   out.smoothing = r.status;
-  out.plan = std::move(r.plan);  // the checked raw plan when rejected
+  out.plan = std::move(r.plan);  // the checked plan when rejected
   apply_speed_profile(out.plan, post_process_speed_limits());
   return out;
 }

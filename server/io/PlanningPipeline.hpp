@@ -49,6 +49,9 @@ struct PostProcessed {
   /// Maneuver junctions where the next maneuver was connected from the previous one's end pose
   /// (the residual IAM leaves at P2).
   int junctions_connected = 0;
+  /// The start connection was made but could not be smoothed, and the plan without it could:
+  /// that one is used (connection_length 0; the controller absorbs the start error).
+  bool connection_dropped = false;
   SmoothingStatus smoothing = SmoothingStatus::Rejected;
   /// False when the plan must not be driven from `vehicle_pose`: unsolved, or the steering
   /// connection from the vehicle collides or jackknifes.
@@ -70,9 +73,9 @@ SpeedLimits post_process_speed_limits();
 /// one that collides or jackknifes makes the plan not drivable); the same connection at every
 /// maneuver junction whose next maneuver does not start at the previous one's end pose (IAM
 /// leaves its M1/M2 residual there; a junction connection that fails leaves the residual to
-/// the controller, as before); smoothing (4.6) with re-collision-check (repair or keep the
-/// checked plan), then the jerk-optimal speed profile (4.7): every sample gets t and a signed
-/// v, zero at the ends of each maneuver. An unsolved plan is returned unchanged.
+/// the controller, as before); smoothing (4.6) with
+/// re-collision-check (repair or keep the checked plan), then the jerk-optimal speed profile
+/// (4.7).
 PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
                            const TrailerAxleState& vehicle_pose);
 
