@@ -24,10 +24,18 @@ endif()
 # CAN message set, transports, candump log and the simulated truck (tests/can). The process tests
 # start the real dockpilot-trucksim (DOCKPILOT_TRUCKSIM).
 if(TARGET dockpilot_can)
+  # The trucksim process helper shared by can_tests and daemon_integration_tests (tests/support).
+  add_library(dockpilot_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/TruckSimProcess.cpp)
+  target_include_directories(dockpilot_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_options(dockpilot_test_support PRIVATE ${DOCKPILOT_WARNINGS})
+  target_compile_definitions(dockpilot_test_support
+                             PRIVATE DOCKPILOT_TRUCKSIM="$<TARGET_FILE:dockpilot-trucksim>")
+  add_dependencies(dockpilot_test_support dockpilot-trucksim)
+
   file(GLOB DOCKPILOT_CAN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/can/*Test.cpp)
   add_executable(can_tests ${DOCKPILOT_CAN_TESTS})
-  target_link_libraries(can_tests PRIVATE dockpilot_can dockpilot_trucksim GTest::gtest
-                        GTest::gtest_main)
+  target_link_libraries(can_tests PRIVATE dockpilot_can dockpilot_trucksim dockpilot_test_support
+                        GTest::gtest GTest::gtest_main)
   target_compile_options(can_tests PRIVATE ${DOCKPILOT_WARNINGS})
   target_compile_definitions(can_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              DOCKPILOT_TRUCKSIM="$<TARGET_FILE:dockpilot-trucksim>")

@@ -2,34 +2,26 @@
 // codec and the transport, as the daemon will drive it. Wall-clock figures are printed; the
 // assertions on them leave room for a loaded machine.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <numbers>
-#include <sstream>
 #include <thread>
 
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 
 #include "TestSupport.hpp"
+#include "TruckSimProcess.hpp"
 #include "can/AliveCounterTracker.hpp"
 #include "can/CanTransport.hpp"
 #include "can/FrameCodec.hpp"
 #include "model/TruckTrailerState.hpp"
 #include "model/VehicleParams.hpp"
-
-extern char** environ;
 
 namespace dockpilot::can {
 namespace {
@@ -38,81 +30,13 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using test::TempDir;
 using test::wait_until;
+using testsupport::run_to_end;
+using testsupport::slurp;
+using testsupport::TruckSimProcess;
 
 double seconds(Clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
-
-/// Runs a program with stdout/stderr sent to files; returns its exit code (or -signal).
-int run_to_end(const std::vector<std::string>& args, const std::string& out_path) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1000;
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// The trucksim process, terminated (SIGTERM) and reaped on destruction.
-class TruckProcess {
- public:
-  TruckProcess(const TempDir& dir, std::vector<std::string> extra) : log_(dir / "trucksim.log") {
-    std::vector<std::string> args{DOCKPILOT_TRUCKSIM, "--transport",      "datagram",
-                                  "--bus-socket",     dir / "truck",      "--peer-socket",
-                                  dir / "daemon",     "--control-socket", dir / "control"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    if (posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
-  }
-  ~TruckProcess() { stop(); }
-  bool running() const { return pid_ > 0; }
-  /// SIGTERM, then the exit code (-1 if it had to be killed).
-  int stop() {
-    if (pid_ <= 0) return exit_code_;
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 500; ++i) {
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        return exit_code_;
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return exit_code_ = -1;
-  }
-  std::string log() const { return slurp(log_); }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-  int exit_code_ = -1;
-};
 
 struct Received {
   Clock::time_point at;
@@ -123,12 +47,12 @@ struct Received {
 /// recorder of everything the truck sends.
 class DaemonSide {
  public:
-  explicit DaemonSide(const TempDir& dir) : dir_(dir) {
+  explicit DaemonSide(const TempDir& dir) {
     TransportConfig c;
     c.type = TransportType::Datagram;
     c.interface = "dpbus0";
-    c.local_path = dir / "daemon";
-    c.peer_path = dir / "truck";
+    c.local_path = TruckSimProcess::peer_socket(dir.path());
+    c.peer_path = TruckSimProcess::bus_socket(dir.path());
     auto r = CanTransport::open(io_, c);
     if (!r.ok()) throw std::runtime_error(r.error);
     bus_ = std::move(r.value);
@@ -178,24 +102,6 @@ class DaemonSide {
     }
     return std::nullopt;
   }
-  /// Sends a text command to the trucksim control socket and returns its reply.
-  std::string control(const std::string& text) {
-    const int s = ::socket(AF_UNIX, SOCK_DGRAM, 0);
-    sockaddr_un me{}, to{};
-    me.sun_family = to.sun_family = AF_UNIX;
-    const std::string mine = dir_ / "ctl-client";
-    ::unlink(mine.c_str());
-    std::strcpy(me.sun_path, mine.c_str());
-    std::strcpy(to.sun_path, (dir_ / "control").c_str());
-    ::bind(s, reinterpret_cast<sockaddr*>(&me), sizeof me);
-    timeval tv{2, 0};
-    ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    ::sendto(s, text.data(), text.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
-    char buf[256];
-    const ssize_t n = ::recv(s, buf, sizeof buf, 0);
-    ::close(s);
-    return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "(no reply)";
-  }
 
  private:
   void send_loop() {
@@ -225,7 +131,6 @@ class DaemonSide {
     }
   }
 
-  const TempDir& dir_;
   boost::asio::io_context io_;
   boost::asio::executor_work_guard<boost::asio::io_context::executor_type> work_{
       io_.get_executor()};
@@ -248,7 +153,7 @@ TEST(TruckSimProcess, FeedbackAt100HzAndSteeringConvergesWithinTheRateLimit) {
   TempDir dir;
   DaemonSide daemon(dir);
   daemon.set({0.0, 0.5, true}, LongitudinalCommand{});
-  TruckProcess truck(dir, {"--candump", dir / "truck.log"});
+  TruckSimProcess truck(dir.path(), {"--candump", dir / "truck.log"});
   ASSERT_TRUE(truck.running());
   ASSERT_TRUE(wait_until([&] { return daemon.count(VehicleFeedback::kId) > 20; }, 5s))
       << truck.log();
@@ -328,7 +233,7 @@ TEST(TruckSimProcess, TheTruckMovesAsCommanded) {
   DaemonSide daemon(dir);
   const VehicleParams p;
   const TrailerAxleState start{0.1, 0.05, 20.0, 30.0};
-  TruckProcess truck(dir, {"--initial-state", "0.1,0.05,20,30", "--seed", "3"});
+  TruckSimProcess truck(dir.path(), {"--initial-state", "0.1,0.05,20,30", "--seed", "3"});
   ASSERT_TRUE(wait_until([&] { return daemon.latest<LocalisationPose>().has_value(); }, 5s))
       << truck.log();
   // The pose on the bus is the truck rear axle of the given trailer-axle configuration.
@@ -395,7 +300,7 @@ TEST(TruckSimProcess, TheTruckMovesAsCommanded) {
 TEST(TruckSimProcess, HeartbeatLossBringsTheTruckToAStandstill) {
   TempDir dir;
   DaemonSide daemon(dir);
-  TruckProcess truck(dir, {});
+  TruckSimProcess truck(dir.path(), {});
   daemon.set({0.0, 0.5, true}, cruise(2.78));
   ASSERT_TRUE(wait_until(
       [&] {
@@ -448,17 +353,17 @@ TEST(TruckSimProcess, HeartbeatLossBringsTheTruckToAStandstill) {
 TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
   TempDir dir;
   DaemonSide daemon(dir);
-  TruckProcess truck(dir, {"--fault", "corrupt-checksum@0.5+0.2"});
+  TruckSimProcess truck(dir.path(), {"--fault", "corrupt-checksum@0.5+0.2"});
   daemon.set({0.0, 0.5, true}, cruise(1.0));
   ASSERT_TRUE(wait_until([&] { return daemon.count(VehicleFeedback::kId) > 150; }, 5s))
       << truck.log();
-  EXPECT_EQ(daemon.control("explode on").rfind("error:", 0), 0u);
-  EXPECT_EQ(daemon.control("drop-feedback"),
+  EXPECT_EQ(truck.control("explode on").rfind("error:", 0), 0u);
+  EXPECT_EQ(truck.control("drop-feedback"),
             "error: expected 'KIND on|off|SECONDS', got 'drop-feedback'");
 
   // drop-feedback for 0.3 s: a gap in every frame and a jump of the alive counters.
   auto mark = daemon.received().size();
-  ASSERT_EQ(daemon.control("drop-feedback 0.3"), "ok");
+  ASSERT_EQ(truck.control("drop-feedback 0.3"), "ok");
   std::this_thread::sleep_for(700ms);
   auto rx = daemon.received();
   double max_gap = 0.0;
@@ -482,7 +387,7 @@ TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
 
   // corrupt-checksum (scheduled on the command line at 0.5 s for 0.2 s) and on command.
   mark = daemon.received().size();
-  ASSERT_EQ(daemon.control("corrupt-checksum 0.2"), "ok");
+  ASSERT_EQ(truck.control("corrupt-checksum 0.2"), "ok");
   std::this_thread::sleep_for(500ms);
   rx = daemon.received();
   int bad = 0;
@@ -502,7 +407,7 @@ TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
 
   // freeze-pose: LocalisationPose repeats verbatim (same counter, same position) while moving.
   mark = daemon.received().size();
-  ASSERT_EQ(daemon.control("freeze-pose 0.3"), "ok");
+  ASSERT_EQ(truck.control("freeze-pose 0.3"), "ok");
   std::this_thread::sleep_for(600ms);
   rx = daemon.received();
   int repeated = 0;
@@ -518,7 +423,7 @@ TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
   EXPECT_NEAR(repeated, 29, 3);
 
   // driver-override: the bit appears, steering stops following, the truck brakes to a standstill.
-  ASSERT_EQ(daemon.control("driver-override on"), "ok");
+  ASSERT_EQ(truck.control("driver-override on"), "ok");
   ASSERT_TRUE(wait_until([&] { return daemon.latest<VehicleFeedback>()->driver_override; }, 2s));
   daemon.set({0.3, 0.5, true}, cruise(1.0));
   ASSERT_TRUE(wait_until([&] { return daemon.latest<VehicleFeedback>()->standstill; }, 3s));
@@ -526,7 +431,7 @@ TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
   EXPECT_FALSE(daemon.latest<SteeringFeedback>()->active);
   EXPECT_NEAR(daemon.latest<SteeringFeedback>()->angle, 0.0, 1e-4);
   EXPECT_EQ(daemon.latest<VehicleFeedback>()->speed, 0.0);
-  ASSERT_EQ(daemon.control("driver-override off"), "ok");
+  ASSERT_EQ(truck.control("driver-override off"), "ok");
   EXPECT_TRUE(wait_until([&] { return daemon.latest<SteeringFeedback>()->angle > 0.29; }, 3s));
   EXPECT_TRUE(wait_until([&] { return daemon.latest<VehicleFeedback>()->speed > 0.5; }, 3s));
 }

@@ -10,7 +10,8 @@ gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 file(GLOB DOCKPILOT_DAEMON_IT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
 add_executable(daemon_integration_tests ${DOCKPILOT_DAEMON_IT_SOURCES})
 target_link_libraries(daemon_integration_tests PRIVATE dockpilot_asio dockpilot_can
-                      nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+                      dockpilot_test_support nlohmann_json::nlohmann_json GTest::gtest
+                      GTest::gtest_main)
 target_include_directories(daemon_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_compile_options(daemon_integration_tests PRIVATE ${DOCKPILOT_WARNINGS})
 target_compile_definitions(daemon_integration_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

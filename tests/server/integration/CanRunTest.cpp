@@ -4,16 +4,8 @@
 // bounds, not timing targets.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -22,108 +14,44 @@
 #include <thread>
 
 #include "Harness.hpp"
+#include "TruckSimProcess.hpp"
 #include "can/AliveCounterTracker.hpp"
 #include "can/CandumpLog.hpp"
 #include "can/FrameCodec.hpp"
 
 using namespace dockpilot::it;
 using namespace dockpilot::can;
+using dockpilot::testsupport::slurp;
+using dockpilot::testsupport::TruckSimProcess;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
 namespace {
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Scenario start (trailer-axle form) shared by the trucksim and the scenario.
 struct Start {
   double beta, delta, x, y;
 };
 
-/// dockpilot-trucksim on the datagram transport in `dir`, SIGTERM + reaped on destruction.
-class TruckSimProcess {
- public:
-  TruckSimProcess(const std::filesystem::path& dir, const Start& s) : dir_(dir) {
-    char init[160];
-    std::snprintf(init, sizeof init, "%.9f,%.9f,%.9f,%.9f", s.beta, s.delta, s.x, s.y);
-    std::vector<std::string> args{DOCKPILOT_TRUCKSIM,
-                                  "--transport",
-                                  "datagram",
-                                  "--bus-socket",
-                                  (dir / "truck.sock").string(),
-                                  "--peer-socket",
-                                  (dir / "daemon.sock").string(),
-                                  "--control-socket",
-                                  (dir / "truck.ctl").string(),
-                                  "--candump",
-                                  (dir / "truck.candump").string(),
-                                  "--plant",
-                                  "lagged",
-                                  "--realtime-priority",
-                                  "20",
-                                  "--initial-state",
-                                  init};
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int fd = ::open((dir / "trucksim.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        dup2(fd, 1);
-        dup2(fd, 2);
-      }
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  ~TruckSimProcess() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 300; ++i) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_) return;
-      std::this_thread::sleep_for(10ms);
-    }
-    ::kill(pid_, SIGKILL);
-    waitpid(pid_, &status, 0);
-  }
-  /// "KIND on|off|SECONDS" on the trucksim's control socket; returns its reply.
-  std::string control(const std::string& text) const {
-    const int s = ::socket(AF_UNIX, SOCK_DGRAM, 0);
-    sockaddr_un me{}, to{};
-    me.sun_family = to.sun_family = AF_UNIX;
-    const std::string mine = (dir_ / "ctl-client").string();
-    ::unlink(mine.c_str());
-    std::strcpy(me.sun_path, mine.c_str());
-    std::strcpy(to.sun_path, (dir_ / "truck.ctl").c_str());
-    ::bind(s, reinterpret_cast<sockaddr*>(&me), sizeof me);
-    timeval tv{2, 0};
-    ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    ::sendto(s, text.data(), text.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
-    char buf[256];
-    const ssize_t n = ::recv(s, buf, sizeof buf, 0);
-    ::close(s);
-    return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "(no reply)";
-  }
-  std::string log() const { return slurp(dir_ / "trucksim.log"); }
-  std::filesystem::path candump() const { return dir_ / "truck.candump"; }
+std::filesystem::path truck_candump(const std::filesystem::path& dir) {
+  return dir / "truck.candump";
+}
 
- private:
-  std::filesystem::path dir_;
-  pid_t pid_ = -1;
-};
+/// The lagged truck (steering lag and dead time, PlantOptions::lagged()) at `s` on the bus in
+/// `dir`, with its own candump log.
+std::unique_ptr<TruckSimProcess> start_truck(const std::filesystem::path& dir, const Start& s) {
+  char init[160];
+  std::snprintf(init, sizeof init, "%.9f,%.9f,%.9f,%.9f", s.beta, s.delta, s.x, s.y);
+  return std::make_unique<TruckSimProcess>(
+      dir, std::vector<std::string>{"--candump", truck_candump(dir).string(), "--plant", "lagged",
+                                    "--realtime-priority", "20", "--initial-state", init});
+}
 
 json can_config(const std::filesystem::path& dir) {
   json c = test_config(dir);
   c["can"] = {{"transport", "unix"},
-              {"local", (dir / "daemon.sock").string()},
-              {"remote", (dir / "truck.sock").string()},
+              {"local", TruckSimProcess::peer_socket(dir).string()},
+              {"remote", TruckSimProcess::bus_socket(dir).string()},
               {"interface", "dpbus0"}};
   return c;
 }
@@ -227,11 +155,12 @@ void print_run_figures(const std::string& what, const json& run) {
   std::cout << "[figures] " << what << ": status " << run["status"] << ", ef_lat " << m["ef_lat_m"]
             << " m, ef_beta " << m["ef_beta_deg"] << " deg, ef_delta " << m["ef_delta_deg"]
             << " deg, MO_lat " << m["mo_lat_m"] << " m, MAE_lat " << m["mae_lat_m"]
-            << " m, duration " << m["duration_s"] << " s; control loop " << cl["periods"]
-            << " periods, period p50 " << cl.value("period_p50_ms", -1.0) << " ms, p99 "
-            << cl.value("period_p99_ms", -1.0) << " ms, max " << cl.value("period_max_ms", -1.0)
-            << " ms, jitter p99 " << cl.value("jitter_p99_ms", -1.0) << " ms, deadline misses "
-            << cl["deadline_misses"] << "\n";
+            << " m, IAE_lat " << m["iae_lat"] << ", duration " << m["duration_s"]
+            << " s; control loop " << cl["periods"] << " periods, period p50 "
+            << cl.value("period_p50_ms", -1.0) << " ms, p99 " << cl.value("period_p99_ms", -1.0)
+            << " ms, max " << cl.value("period_max_ms", -1.0) << " ms, jitter p99 "
+            << cl.value("jitter_p99_ms", -1.0) << " ms, deadline misses " << cl["deadline_misses"]
+            << "\n";
 }
 
 }  // namespace
@@ -251,13 +180,40 @@ TEST(CanRun, SocketCanWithoutKernelSupportFailsAtStartNamingIt) {
   EXPECT_NE(out2.find("/can/remote"), std::string::npos) << out2;
 }
 
+// A docking case of the standard set (tests/data/scenarios/standard) whose IAM plan is a forward
+// maneuver out of the row and a reverse one into slot D11.
+constexpr const char* kDockingCase = "docking_s1_p1_e01_c3";
+
+json docking_scenario() {
+  std::ifstream in(std::string(DOCKPILOT_SOURCE_DIR) + "/tests/data/scenarios/standard/" +
+                   kDockingCase + ".json");
+  return json::parse(in);
+}
+
 TEST(CanRun, ParkingRunOverTheBusMeetsTheSuccessCriteria) {
   TempDir d;
   auto dm = std::make_unique<Daemon>(d.path, can_config(d.path));
   auto port = dm->port();
-  // The direct planner's straight reverse into the slot: the IAM plan without the pipeline's
-  // smoothing (not yet in the daemon) does not meet 5.1 on the lagged truck (see the report).
-  const std::string pid = make_plan(port, line_scenario(), "direct");
+  // Planned through the API as a fleet system would: the cascade planner (selector, IAM or
+  // CL-RRT, the daemon's smoothing and speed profile).
+  const json scenario = docking_scenario();
+  const std::string pid = make_plan(port, scenario, "cascade");
+  const json plan = http(port, "GET", "/api/v1/plans/" + pid).json();
+  ASSERT_EQ(plan["outcome"], "solved") << plan.dump().substr(0, 2000);
+  int forward = 0, reverse = 0;
+  for (const auto& mv : plan["plan"]["maneuvers"]) {
+    forward += mv["direction"] == "forward";
+    reverse += mv["direction"] == "reverse";
+  }
+  std::cout << "[figures] " << kDockingCase << " plan by " << plan["plan"]["planner"] << ": "
+            << plan["plan"]["maneuvers"].size() << " maneuvers (" << forward << " forward, "
+            << reverse << " reverse), " << plan["stats"]["length_m"] << " m\n";
+  ASSERT_GE(forward, 1);
+  ASSERT_GE(reverse, 1);
+  const json& init = scenario["initial"];
+  const Start start{init["beta"].get<double>(), init["delta"].get<double>(),
+                    init["x"].get<double>(), init["y"].get<double>()};
+
   // No truck on the bus yet: the run is refused, nothing is commanded.
   auto refused = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
   EXPECT_EQ(refused.status, 409) << refused.body;
@@ -276,14 +232,15 @@ TEST(CanRun, ParkingRunOverTheBusMeetsTheSuccessCriteria) {
       dm = std::make_unique<Daemon>(d.path, can_config(d.path));
       port = dm->port();
     }
-    truck = std::make_unique<TruckSimProcess>(d.path, kLineStart);
+    truck = start_truck(d.path, start);
     ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump() << truck->log() << dm->log();
     auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
     ASSERT_EQ(run.status, 201) << run.body;
     rid = run.json()["id"];
-    r = wait_run_end(port, rid, 240s);
-    print_run_figures("CAN parking run (direct plan, 14 m reverse, lagged trucksim), attempt " +
-                          std::to_string(attempt),
+    r = wait_run_end(port, rid, 400s);
+    print_run_figures(std::string("CAN parking run (") + kDockingCase + ", " +
+                          std::to_string(forward + reverse) +
+                          " maneuvers, lagged trucksim), attempt " + std::to_string(attempt),
                       r);
     const bool starved =
         r["status"] == "safety_stopped" &&
@@ -326,7 +283,7 @@ TEST(CanRun, ParkingRunOverTheBusMeetsTheSuccessCriteria) {
   AliveCounterTracker counters;
   std::optional<double> prev;
   int steering_frames = 0;
-  for (const auto& f : parse_log(slurp(truck->candump()))) {
+  for (const auto& f : parse_log(slurp(truck_candump(d.path)))) {
     if (f.frame.id != SteeringCommand::kId) continue;
     std::uint8_t counter = 0;
     auto sc = decode<SteeringCommand>(f.frame, &counter);
@@ -356,7 +313,8 @@ TEST(CanRun, EachInjectedFaultStopsTheTruckAndTheRunRecordsWhy) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.fault);
     TempDir d;
-    TruckSimProcess truck(d.path, kLineStart);
+    auto truck_process = start_truck(d.path, kLineStart);
+    TruckSimProcess& truck = *truck_process;
     Daemon dm(d.path, can_config(d.path));
     const auto port = dm.port();
     const std::string pid = make_plan(port, line_scenario(), "direct");
@@ -446,7 +404,7 @@ TEST(CanRun, EachInjectedFaultStopsTheTruckAndTheRunRecordsWhy) {
 
 TEST(CanRun, EmergencyStopReachesTheBusAtOnce) {
   TempDir d;
-  TruckSimProcess truck(d.path, kLineStart);
+  auto truck = start_truck(d.path, kLineStart);
   Daemon dm(d.path, can_config(d.path));
   const auto port = dm.port();
   const std::string pid = make_plan(port, line_scenario(), "direct");
@@ -469,7 +427,7 @@ TEST(CanRun, EmergencyStopReachesTheBusAtOnce) {
   EXPECT_NEAR(health(port)["truck_state"]["speed"].get<double>(), 0.0, 1e-3);
   // The first Heartbeat with EmergencyStop the truck received (its own candump log).
   std::int64_t seen = -1;
-  for (const auto& f : parse_log(slurp(truck.candump()))) {
+  for (const auto& f : parse_log(slurp(truck_candump(d.path)))) {
     if (f.frame.id != Heartbeat::kId || f.us < before_us) continue;
     auto hb = decode<Heartbeat>(f.frame);
     if (hb.ok() && hb.value.emergency_stop) {
