@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Commands.hpp"
+#include "control/BenchmarkGains.hpp"
 #include "control/ClosedLoopSimulator.hpp"
 #include "control/ForwardPurePursuit.hpp"
 #include "control/ReversePurePursuitLq.hpp"
@@ -67,64 +68,6 @@ struct CaseSpec {
   Target target;
 };
 
-// Table 6.8 reverse gains (bounds un-swapped, parameters.md slip 5).
-ReversePurePursuitLqParams straight_reverse_gains() {
-  ReversePurePursuitLqParams g;
-  g.k_L = 3.5;
-  g.k_p = 0.48;
-  g.k_gamma = 0.52;
-  g.k_v = 0.22;
-  g.k_e = 2.98;
-  g.L_l = 2.8;
-  g.L_u = 6.0;
-  g.Q_l = 2.0;
-  g.Q_u = 10.5;
-  return g;
-}
-ReversePurePursuitLqParams circle_reverse_gains() {
-  ReversePurePursuitLqParams g;
-  g.k_L = 1.20;
-  g.k_p = 0.60;
-  g.k_gamma = 0.30;
-  g.k_v = 0.22;
-  g.k_e = 2.98;
-  g.L_l = 2.8;
-  g.L_u = 10.0;  // deviation: Table 6.8 says 6 m; 10 m turns round faster (t_conv 84 -> 74 s)
-  g.Q_l = 0.5;
-  g.Q_u = 3.6;
-  g.gamma_ref_fraction = 0.95;  // deviation: the turn-round needs the tightest trailer circle
-  return g;
-}
-// Deviation: Table 6.8 gives k_L 3.67, k_P 2.48, k_gamma 0.52, k_e 1.0, L 2.8..8 m, Q 0.5..11;
-// with them (and no feed-forward) our cascade converges only after the curvature switch at
-// half lap (t_conv ~ 150 s). These were found by a random search over the gains (both starts,
-// objective max(t_a / 11.8 s, t_b / 8.2 s)) with the hitch-rate feed-forward switched on.
-ReversePurePursuitLqParams figure8_reverse_gains() {
-  ReversePurePursuitLqParams g;
-  g.k_L = 8.13;
-  g.k_p = 1.66;
-  g.k_gamma = 1.80;
-  g.k_v = 0.22;
-  g.k_e = 1.17;
-  g.L_l = 3.09;
-  g.L_u = 4.90;
-  g.Q_l = 1.91;
-  g.Q_u = 2.51;
-  g.gamma_ref_fraction = 0.96;
-  g.gamma_rate_feedforward = 0.94;
-  g.ff_tau = 0.23;
-  return g;
-}
-ForwardPurePursuitParams figure8_forward_gains() {
-  ForwardPurePursuitParams g;
-  g.k_s = 0.0;  // deviation: Table 6.8 says 16; our area term slows this start (t 7.4 -> 11.4 s)
-  g.k_v = 0.22;
-  g.k_e = 1.80;
-  g.L_l = 1.0;
-  g.L_u = 10.0;
-  return g;
-}
-
 std::function<std::unique_ptr<PathFollowingController>(const VehicleParams&, double)> reverse_maker(
     ReversePurePursuitLqParams g) {
   return [g](const VehicleParams& v, double actuator_delay) {
@@ -149,7 +92,7 @@ std::vector<CaseSpec> table_6_8_cases() {
     c.start = state_from_path_error(*c.path, 0.0, Direction::Reverse, c.vehicle, 0.0, 0.0, 1.0);
     c.speed = -0.5;
     c.max_time = 60.0 / 0.5 + 60.0;
-    const auto g = straight_reverse_gains();
+    const auto g = benchmark_gains::straight_reverse();
     c.make = reverse_maker(g);
     c.target = {-1.0, 0.09, 0.004, "MO<=0.09 ess<=0.004"};
     cases.push_back(std::move(c));
@@ -173,7 +116,7 @@ std::vector<CaseSpec> table_6_8_cases() {
     c.speed = -1.0;
     c.max_time = 500.0;
     c.stop_at_path_end = false;
-    const auto g = circle_reverse_gains();
+    const auto g = benchmark_gains::circle_reverse();
     c.make = reverse_maker(g);
     // MO_lat by the definition: the start is on the path, so the largest |e_lat| of the
     // whole run, turn-round included (MO_rise, which leaves it out, is printed beside it).
@@ -220,12 +163,12 @@ std::vector<CaseSpec> table_6_8_cases() {
       c.max_time = lap8 + 60.0;
       c.stop_s = lap8;
       if (e.forward) {
-        const auto g = figure8_forward_gains();
+        const auto g = benchmark_gains::figure8_forward();
         c.make = [g](const VehicleParams& v, double) {
           return std::make_unique<ForwardPurePursuit>(v, g);
         };
       } else {
-        const auto g = figure8_reverse_gains();
+        const auto g = benchmark_gains::figure8_reverse();
         c.make = reverse_maker(g);
       }
       std::ostringstream t;

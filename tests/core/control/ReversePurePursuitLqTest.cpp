@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "control/BenchmarkGains.hpp"
 #include "control/ClosedLoopSimulator.hpp"
 
 namespace dockpilot {
@@ -16,7 +17,8 @@ constexpr double kPi = std::numbers::pi;
 
 // The Astolfi set-up of Table 6.8 (issue 2): L1 = L2 = 5 m, H = -2.5 m, a CCW circle of radius
 // 25 m, the rig on it backing clockwise (the wrong way round), v = -1 m/s, 500 s, Table 6.8
-// circle gains with L_u = 10 m and gamma_ref <= 0.95 gamma_max (the bench's circle_reverse row).
+// circle gains with L_u = 10 m and gamma_ref <= 0.95 gamma_max (benchmark_gains::circle_reverse,
+// the bench's circle_reverse row).
 struct CircleCase {
   VehicleParams vehicle;
   ReferencePath path;
@@ -41,16 +43,7 @@ CircleCase wrong_way_circle() {
   c.options.start_s = lap;
   c.options.max_lateral_error = 60.0;
   c.options.record_every = 10;
-  c.gains.k_L = 1.20;
-  c.gains.k_p = 0.60;
-  c.gains.k_gamma = 0.30;
-  c.gains.k_v = 0.22;
-  c.gains.k_e = 2.98;
-  c.gains.L_l = 2.8;
-  c.gains.L_u = 10.0;
-  c.gains.Q_l = 0.5;
-  c.gains.Q_u = 3.6;
-  c.gains.gamma_ref_fraction = 0.95;
+  c.gains = benchmark_gains::circle_reverse();
   return c;
 }
 
@@ -126,16 +119,7 @@ TEST(ReversePurePursuitLq, ActuatorDelayCapStabilisesTheLaggedSmallRig) {
   v.alpha_rate_max = 10.0 * kPi / 180.0;
   const ReferencePath path = paths::straight(0.0, 0.0, 0.0, 60.0);
   const auto s0 = state_from_path_error(path, 0.0, Direction::Reverse, v, 0.0, 0.0, 1.0);
-  ReversePurePursuitLqParams g;
-  g.k_L = 3.5;
-  g.k_p = 0.48;
-  g.k_gamma = 0.52;
-  g.k_v = 0.22;
-  g.k_e = 2.98;
-  g.L_l = 2.8;
-  g.L_u = 6.0;
-  g.Q_l = 2.0;
-  g.Q_u = 10.5;
+  ReversePurePursuitLqParams g = benchmark_gains::straight_reverse();
   SimulationOptions o;
   o.speed = -0.5;
   o.max_time = 180.0;
