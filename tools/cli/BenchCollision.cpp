@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "collision/CollisionBenchmarkScene.hpp"
 #include "collision/ExactCollisionReference.hpp"
@@ -21,14 +22,13 @@
 namespace dockpilot::cli {
 namespace {
 
-int usage() {
+void usage_text() {
   std::fprintf(
       stderr,
       "usage: dockpilot bench collision [--json PATH] [--poses N] [--seconds S]\n"
       "  --json PATH  write the figures as JSON (api/schemas/bench_collision.schema.json)\n"
       "  --poses N    poses compared with the exact reference (default 200000, >= 1000)\n"
       "  --seconds S  CPU time spent on each throughput figure (default 1.0, in [0.05, 60])\n");
-  return 2;
 }
 
 struct Rate {
@@ -61,35 +61,22 @@ int run_bench_collision(const std::vector<std::string>& args) {
   std::optional<std::string> json_path;
   long n_poses = 200000;
   double seconds = 1.0;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") return usage(), 0;
-    if (a != "--json" && a != "--poses" && a != "--seconds") {
-      std::fprintf(stderr, "dockpilot bench collision: unknown option '%s'\n", a.c_str());
-      return usage();
+  const int rc = parse_arguments("bench collision", usage_text, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return usage_text(), false;
+      if (c.is("--json"))
+        json_path = c.value();
+      else if (c.is("--poses"))
+        n_poses = c.int_value(1000, 100'000'000);
+      else if (c.is("--seconds"))
+        seconds = c.number_value(0.05, 60.0);
+      else
+        c.reject();
     }
-    if (i + 1 >= args.size()) {
-      std::fprintf(stderr, "dockpilot bench collision: %s: missing value\n", a.c_str());
-      return 2;
-    }
-    const std::string& v = args[++i];
-    try {
-      std::size_t used = 0;
-      if (a == "--json") {
-        json_path = v;
-      } else if (a == "--poses") {
-        n_poses = std::stol(v, &used);
-        if (used != v.size() || n_poses < 1000 || n_poses > 100000000) throw std::out_of_range("");
-      } else {
-        seconds = std::stod(v, &used);
-        if (used != v.size() || !(seconds >= 0.05 && seconds <= 60.0)) throw std::out_of_range("");
-      }
-    } catch (const std::exception&) {
-      std::fprintf(stderr, "dockpilot bench collision: %s: '%s' is not %s\n", a.c_str(), v.c_str(),
-                   a == "--poses" ? "an integer in [1000, 1e8]" : "a number in [0.05, 60]");
-      return 2;
-    }
-  }
+    return true;
+  });
+  if (rc >= 0) return rc;
 
   const Scenario scene = collision_benchmark_scene();
   const TwoLevelCollisionChecker checker(scene);

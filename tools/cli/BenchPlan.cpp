@@ -70,51 +70,35 @@ int run_bench_plan(const std::vector<std::string>& args) {
   std::string glob = "*", markdown_path;
   double budget = 2000.0;
   bool execute = true;
-  try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= args.size()) throw std::invalid_argument(a + ": missing value");
-        return args[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        bench_usage();
-        return 0;
-      } else if (a == "--json") {
-        json_path = value();
-      } else if (a == "--scenes") {
-        scenes = value();
-      } else if (a == "--planners") {
-        planners.clear();
-        std::stringstream ss(value());
-        std::string p;
-        while (std::getline(ss, p, ','))
-          if (!p.empty()) planners.push_back(p);
-        if (planners.empty()) throw std::invalid_argument("--planners: empty list");
-      } else if (a == "--runs") {
-        runs = std::stoi(value());
-        if (runs < 1) throw std::invalid_argument("--runs: must be >= 1");
-      } else if (a == "--budget-ms") {
-        budget = parse_budget_ms_option(value());
-      } else if (a == "--ompl-runs") {
-        ompl_runs = std::stoi(value());
-        if (ompl_runs < 1) throw std::invalid_argument("--ompl-runs: must be >= 1");
-      } else if (a == "--cases") {
-        glob = value();
-      } else if (a == "--markdown") {
-        markdown_path = value();
-      } else if (a == "--no-execute") {
+  const int rc = parse_arguments("bench plan", bench_usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return bench_usage(), false;
+      if (c.is("--json"))
+        json_path = c.value();
+      else if (c.is("--scenes"))
+        scenes = c.value();
+      else if (c.is("--planners"))
+        planners = c.list_value();
+      else if (c.is("--runs"))
+        runs = c.int_value(1);
+      else if (c.is("--budget-ms"))
+        budget = c.positive_value();
+      else if (c.is("--ompl-runs"))
+        ompl_runs = c.int_value(1);
+      else if (c.is("--cases"))
+        glob = c.value();
+      else if (c.is("--markdown"))
+        markdown_path = c.value();
+      else if (c.is("--no-execute"))
         execute = false;
-      } else {
-        throw std::invalid_argument("unknown argument '" + a + "'");
-      }
+      else
+        c.reject();
     }
     if (json_path.empty()) throw std::invalid_argument("--json PATH is required");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "dockpilot bench plan: %s\n", e.what());
-    bench_usage();
-    return 2;
-  }
+    return true;
+  });
+  if (rc >= 0) return rc;
   try {
     std::vector<std::filesystem::path> files;
     for (const auto& e : std::filesystem::directory_iterator(scenes))

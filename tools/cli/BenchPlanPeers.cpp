@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "OmplControlPeer.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
@@ -25,6 +26,14 @@ using Clock = std::chrono::steady_clock;
 
 const std::vector<std::string> kKnown = {"clrrt", "clrrt_midpoint", "ompl_rrt", "ompl_kpiece1",
                                          "ompl_sst"};
+
+void clrrt_usage() {
+  std::fprintf(stderr,
+               "usage: dockpilot bench clrrt [--planners LIST] [--runs N] [--budget-ms MS]\n"
+               "                             [--cases GLOB] [--dir DIR] [--json PATH]\n"
+               "  CL-RRT and OMPL rows over the standard set (LIST from clrrt, clrrt_midpoint,\n"
+               "  ompl_rrt, ompl_kpiece1, ompl_sst; default all; 10 runs; 2000 ms).\n");
+}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -129,46 +138,31 @@ int run_bench_clrrt(const std::vector<std::string>& args) {
   std::string glob = "*";
   std::string json_path;
   std::string dir = std::string(DOCKPILOT_SOURCE_DIR) + "/tests/data/scenarios/standard";
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    auto value = [&](const char* flag) -> const std::string* {
-      if (args[i] != flag) return nullptr;
-      if (i + 1 >= args.size()) {
-        std::fprintf(stderr, "dockpilot bench clrrt: %s: missing value\n", flag);
-        return nullptr;
-      }
-      return &args[++i];
-    };
-    try {
-      if (const auto* v = value("--runs")) {
-        runs = std::stoi(*v);
-        if (runs < 1) throw std::invalid_argument("must be >= 1");
-      } else if (const auto* v2 = value("--budget-ms")) {
-        budget_ms = std::stod(*v2);
-        if (!(budget_ms > 0.0)) throw std::invalid_argument("must be > 0");
-      } else if (const auto* v3 = value("--cases")) {
-        glob = *v3;
-      } else if (const auto* v4 = value("--json")) {
-        json_path = *v4;
-      } else if (const auto* v5 = value("--dir")) {
-        dir = *v5;
-      } else if (const auto* v6 = value("--planners")) {
-        planners.clear();
-        std::stringstream ss(*v6);
-        for (std::string p; std::getline(ss, p, ',');) {
+  const int rc = parse_arguments("bench clrrt", clrrt_usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return clrrt_usage(), false;
+      if (c.is("--runs"))
+        runs = c.int_value(1);
+      else if (c.is("--budget-ms"))
+        budget_ms = c.positive_value();
+      else if (c.is("--cases"))
+        glob = c.value();
+      else if (c.is("--json"))
+        json_path = c.value();
+      else if (c.is("--dir"))
+        dir = c.value();
+      else if (c.is("--planners")) {
+        planners = c.list_value();
+        for (const std::string& p : planners)
           if (std::find(kKnown.begin(), kKnown.end(), p) == kKnown.end())
-            throw std::invalid_argument("unknown planner '" + p + "'");
-          planners.push_back(p);
-        }
-      } else {
-        std::fprintf(stderr, "dockpilot bench clrrt: unknown or incomplete argument '%s'\n",
-                     args[i].c_str());
-        return 2;
-      }
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "dockpilot bench clrrt: %s: %s\n", args[i - 1].c_str(), e.what());
-      return 2;
+            throw std::invalid_argument("--planners: unknown planner '" + p + "'");
+      } else
+        c.reject();
     }
-  }
+    return true;
+  });
+  if (rc >= 0) return rc;
   std::vector<std::pair<std::string, Scenario>> cases;
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))

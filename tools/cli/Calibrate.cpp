@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "io/SelectorJson.hpp"
@@ -32,30 +33,24 @@ int run_calibrate(const std::vector<std::string>& args) {
   std::string out;
   std::uint64_t seed = 1000;
   int families = 3;
-  try {
+  const int rc = parse_arguments("calibrate", calib_usage, [&] {
     if (args.empty() || args[0] != "selector") throw std::invalid_argument("expected 'selector'");
-    for (std::size_t i = 1; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= args.size()) throw std::invalid_argument(a + ": missing value");
-        return args[++i];
-      };
-      if (a == "--out")
-        out = value();
-      else if (a == "--seed")
-        seed = std::stoull(value());
-      else if (a == "--families") {
-        families = std::stoi(value());
-        if (families < 1) throw std::invalid_argument("--families: must be >= 1");
-      } else
-        throw std::invalid_argument("unknown argument '" + a + "'");
+    ArgCursor c(args, 1);
+    while (c.next()) {
+      if (c.is_help()) return calib_usage(), false;
+      if (c.is("--out"))
+        out = c.value();
+      else if (c.is("--seed"))
+        seed = c.unsigned_value();
+      else if (c.is("--families"))
+        families = c.int_value(1, 1000);
+      else
+        c.reject();
     }
     if (out.empty()) throw std::invalid_argument("--out PATH is required");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "dockpilot calibrate: %s\n", e.what());
-    calib_usage();
-    return 2;
-  }
+    return true;
+  });
+  if (rc >= 0) return rc;
   try {
     ScenarioGenerator gen;
     struct Case {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "PlanningPipeline.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
@@ -25,53 +26,30 @@ void plan_usage() {
 }  // namespace
 
 int run_plan(const std::vector<std::string>& args) {
-  std::string scenario, planner = "cascade", out;
-  std::uint64_t seed = 1;
-  double budget = 2000.0;
+  PlanOptions opt;
+  std::string out;
   bool raw = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](const char* what) -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(std::string(what) + ": missing value");
-      return args[++i];
-    };
-    try {
-      if (a == "--help" || a == "-h") {
-        plan_usage();
-        return 0;
-      } else if (a == "--planner") {
-        planner = value("--planner");
-      } else if (a == "--seed") {
-        seed = parse_seed_option(value("--seed"));
-      } else if (a == "--budget-ms") {
-        budget = parse_budget_ms_option(value("--budget-ms"));
-      } else if (a == "--raw") {
+  const int rc = parse_arguments("plan", plan_usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return plan_usage(), false;
+      if (take_plan_option(c, opt))
+        continue;
+      else if (c.is("--raw"))
         raw = true;
-      } else if (a == "--out") {
-        out = value("--out");
-      } else if (!a.empty() && a[0] == '-') {
-        throw std::invalid_argument("unknown option '" + a + "'");
-      } else if (scenario.empty()) {
-        scenario = a;
-      } else {
-        throw std::invalid_argument("unexpected argument '" + a + "'");
-      }
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "dockpilot plan: %s\n", e.what());
-      plan_usage();
-      return 2;
+      else if (c.is("--out"))
+        out = c.value();
+      else
+        c.reject();
     }
-  }
-  if (scenario.empty()) {
-    std::fprintf(stderr, "dockpilot plan: SCENARIO.json is required\n");
-    plan_usage();
-    return 2;
-  }
+    if (opt.scenario.empty()) throw std::invalid_argument("SCENARIO.json is required");
+    return true;
+  });
+  if (rc >= 0) return rc;
   try {
-    const Scenario sc = load_scenario_file(scenario);
-    auto p = make_planner(planner, sc.vehicle);
-    TwoLevelCollisionChecker chk(sc);
-    TimedPlan tp = plan_with_budget(*p, sc, chk, seed, budget);
+    const Scenario sc = load_scenario_file(opt.scenario);
+    const TwoLevelCollisionChecker chk(sc);
+    const TimedPlan tp = plan_scenario(opt, sc, chk);
     PostProcessed pp;
     if (raw) {
       pp.plan = tp.plan;

@@ -5,31 +5,30 @@
 
 namespace dockpilot::cli {
 
-std::uint64_t parse_seed_option(const std::string& v) {
-  if (v.empty() || v.size() > 19 || v.find_first_not_of("0123456789") != std::string::npos)
-    throw std::invalid_argument("--seed: must be a non-negative integer");
-  return std::stoull(v);
-}
-
-double parse_budget_ms_option(const std::string& v) {
-  double budget = 0.0;
-  try {
-    std::size_t used = 0;
-    budget = std::stod(v, &used);
-    if (used != v.size()) throw std::invalid_argument(v);
-  } catch (const std::exception&) {
-    throw std::invalid_argument("--budget-ms: must be a number, got '" + v + "'");
-  }
-  if (!(budget > 0) || !std::isfinite(budget))
-    throw std::invalid_argument("--budget-ms: must be > 0");
-  return budget;
-}
-
 std::unique_ptr<Planner> make_planner(const std::string& name, const VehicleParams& vehicle) {
   if (!io::is_planner_name(name))
     throw std::invalid_argument("--planner: unknown planner '" + name +
                                 "' (expected iam, cascade or clrrt)");
   return io::make_planner(name, vehicle).planner;
+}
+
+bool take_plan_option(ArgCursor& c, PlanOptions& o) {
+  if (c.is("--planner"))
+    o.planner = c.value();
+  else if (c.is("--seed"))
+    o.seed = c.unsigned_value();
+  else if (c.is("--budget-ms"))
+    o.budget_ms = c.positive_value();
+  else if (!c.is_option() && o.scenario.empty())
+    o.scenario = c.arg();
+  else
+    return false;
+  return true;
+}
+
+TimedPlan plan_scenario(const PlanOptions& o, const Scenario& sc, const StateValidityChecker& chk) {
+  auto planner = make_planner(o.planner, sc.vehicle);
+  return plan_with_budget(*planner, sc, chk, o.seed, o.budget_ms);
 }
 
 TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateValidityChecker& chk,

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include "ArgCursor.hpp"
 #include "collision/StateValidityChecker.hpp"
 #include "execution/PlanExecutor.hpp"
 #include "io/PlanningPipeline.hpp"
@@ -17,11 +18,6 @@
 #include "trajectory/SpeedProfile.hpp"
 
 namespace dockpilot::cli {
-
-/// `--seed` value: a non-negative integer. Throws std::invalid_argument naming the option.
-std::uint64_t parse_seed_option(const std::string& value);
-/// `--budget-ms` value: a finite number > 0. Throws std::invalid_argument naming the option.
-double parse_budget_ms_option(const std::string& value);
 
 /// "iam", "cascade" or "clrrt" (io::make_planner). Throws std::invalid_argument naming --planner
 /// for another name, or the file and field of a bad selector file.
@@ -36,6 +32,18 @@ struct TimedPlan {
 /// clock) and fills stats.planning_ms.
 TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateValidityChecker& chk,
                            std::uint64_t seed, double budget_ms);
+
+/// The command line that `plan` and `run` share.
+struct PlanOptions {
+  std::string scenario;             ///< SCENARIO.json (the positional argument)
+  std::string planner = "cascade";  ///< --planner iam|cascade|clrrt
+  std::uint64_t seed = 1;           ///< --seed
+  double budget_ms = 2000.0;        ///< --budget-ms [ms] of wall-clock time
+};
+/// Takes the current argument when it belongs to PlanOptions; false when it does not.
+bool take_plan_option(ArgCursor& c, PlanOptions& o);
+/// Loads nothing: plans `sc` under `o` (planner, seed, budget), before post-processing.
+TimedPlan plan_scenario(const PlanOptions& o, const Scenario& sc, const StateValidityChecker& chk);
 
 using io::post_process;
 using io::post_process_speed_limits;

@@ -37,37 +37,24 @@ int run_render_tree(const std::vector<std::string>& args) {
   std::string in, out;
   std::uint64_t seed = 1;
   double budget_ms = 5000.0;
-  try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= args.size()) throw std::invalid_argument(a + ": missing value");
-        return args[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else if (a == "--svg") {
-        out = value();
-      } else if (a == "--seed") {
-        seed = parse_seed_option(value());
-      } else if (a == "--budget-ms") {
-        budget_ms = parse_budget_ms_option(value());
-      } else if (!a.empty() && a[0] == '-') {
-        throw std::invalid_argument("unknown option '" + a + "'");
-      } else if (in.empty()) {
-        in = a;
-      } else {
-        throw std::invalid_argument("only one scenario file, got '" + a + "' too");
-      }
+  const int rc = parse_arguments("render-tree", usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return usage(), false;
+      if (c.is("--svg"))
+        out = c.value();
+      else if (c.is("--seed"))
+        seed = c.unsigned_value();
+      else if (c.is("--budget-ms"))
+        budget_ms = c.positive_value();
+      else
+        c.positional(in);
     }
     if (in.empty() || out.empty())
       throw std::invalid_argument("SCENARIO.json and --svg are required");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "dockpilot render-tree: %s\n", e.what());
-    usage();
-    return 2;
-  }
+    return true;
+  });
+  if (rc >= 0) return rc;
   try {
     const Scenario sc = load_scenario_file(in);
     const TwoLevelCollisionChecker checker(sc);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "PlanningPipeline.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
@@ -75,57 +76,33 @@ nlohmann::json execution_to_json(const Plan& plan, const ExecutionResult& r) {
 }
 
 int run_run(const std::vector<std::string>& args) {
-  std::string scenario, planner = "cascade", out, svg_path, offset;
-  std::uint64_t seed = 1;
-  double budget = 2000.0;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    try {
-      auto value = [&](const char* what) -> std::string {
-        if (i + 1 >= args.size())
-          throw std::invalid_argument(std::string(what) + ": missing value");
-        return args[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        run_usage();
-        return 0;
-      } else if (a == "--planner") {
-        planner = value("--planner");
-      } else if (a == "--seed") {
-        seed = parse_seed_option(value("--seed"));
-      } else if (a == "--budget-ms") {
-        budget = parse_budget_ms_option(value("--budget-ms"));
-      } else if (a == "--out") {
-        out = value("--out");
-      } else if (a == "--svg") {
-        svg_path = value("--svg");
-      } else if (a == "--start-offset") {
-        offset = value("--start-offset");
-      } else if (!a.empty() && a[0] == '-') {
-        throw std::invalid_argument("unknown option '" + a + "'");
-      } else if (scenario.empty()) {
-        scenario = a;
-      } else {
-        throw std::invalid_argument("unexpected argument '" + a + "'");
-      }
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "dockpilot run: %s\n", e.what());
-      run_usage();
-      return 2;
+  PlanOptions opt;
+  std::string out, svg_path, offset;
+  const int rc = parse_arguments("run", run_usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return run_usage(), false;
+      if (take_plan_option(c, opt))
+        continue;
+      else if (c.is("--out"))
+        out = c.value();
+      else if (c.is("--svg"))
+        svg_path = c.value();
+      else if (c.is("--start-offset"))
+        offset = c.value();
+      else
+        c.reject();
     }
-  }
-  if (scenario.empty()) {
-    std::fprintf(stderr, "dockpilot run: SCENARIO.json is required\n");
-    run_usage();
-    return 2;
-  }
+    if (opt.scenario.empty()) throw std::invalid_argument("SCENARIO.json is required");
+    return true;
+  });
+  if (rc >= 0) return rc;
   try {
-    const Scenario sc = load_scenario_file(scenario);
+    const Scenario sc = load_scenario_file(opt.scenario);
     const TrailerAxleState actual =
         offset.empty() ? sc.initial : parse_start_offset_option(offset, sc.initial, sc.vehicle);
-    auto p = make_planner(planner, sc.vehicle);
-    TwoLevelCollisionChecker chk(sc);
-    TimedPlan tp = plan_with_budget(*p, sc, chk, seed, budget);
+    const TwoLevelCollisionChecker chk(sc);
+    const TimedPlan tp = plan_scenario(opt, sc, chk);
     PostProcessed pp = post_process(tp.plan, chk, actual);
     pp.plan.vehicle = sc.vehicle;
     nlohmann::json j;

@@ -200,52 +200,35 @@ int run_simulate_online(const std::vector<std::string>& args) {
   int suite = 0;
   std::uint64_t seed = 1, planner_seed = 1;
   OnlineSimulationParams params;
-  try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= args.size()) throw std::invalid_argument(a + ": missing value");
-        return args[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else if (a == "--svg") {
-        svg_path = value();
-      } else if (a == "--json") {
-        json_path = value();
-      } else if (a == "--write-scenario") {
-        scenario_out = value();
-      } else if (a == "--generated") {
-        generated = value();
-      } else if (a == "--suite") {
-        const std::string v = value();
-        if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || v.size() > 5 ||
-            std::stoi(v) < 1)
-          throw std::invalid_argument("--suite: must be a positive integer");
-        suite = std::stoi(v);
-      } else if (a == "--seed") {
-        seed = parse_seed_option(value());
-      } else if (a == "--planner-seed") {
-        planner_seed = parse_seed_option(value());
-      } else if (a == "--perfect-prediction") {
+  const int rc = parse_arguments("simulate-online", usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return usage(), false;
+      if (c.is("--svg"))
+        svg_path = c.value();
+      else if (c.is("--json"))
+        json_path = c.value();
+      else if (c.is("--write-scenario"))
+        scenario_out = c.value();
+      else if (c.is("--generated"))
+        generated = c.value();
+      else if (c.is("--suite"))
+        suite = c.int_value(1, 99999);
+      else if (c.is("--seed"))
+        seed = c.unsigned_value();
+      else if (c.is("--planner-seed"))
+        planner_seed = c.unsigned_value();
+      else if (c.is("--perfect-prediction"))
         params.perfect_prediction = true;
-      } else if (!a.empty() && a[0] == '-') {
-        throw std::invalid_argument("unknown option '" + a + "'");
-      } else if (input.empty()) {
-        input = a;
-      } else {
-        throw std::invalid_argument("only one scenario file, got '" + a + "' too");
-      }
+      else
+        c.positional(input);
     }
     const int sources = !input.empty() + !generated.empty() + (suite > 0);
     if (sources != 1)
       throw std::invalid_argument("give exactly one of SCENARIO.json, --generated, --suite");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "dockpilot simulate-online: %s\n", e.what());
-    usage();
-    return 2;
-  }
+    return true;
+  });
+  if (rc >= 0) return rc;
   try {
     const OnlineParkingSimulation sim(params);
     if (suite > 0) {
@@ -292,7 +275,7 @@ int run_simulate_online(const std::vector<std::string>& args) {
       const auto colon = generated.find(':');
       if (colon == std::string::npos)
         throw std::invalid_argument("--generated: expected SEED:K, got '" + generated + "'");
-      const std::uint64_t gs = parse_seed_option(generated.substr(0, colon));
+      const std::uint64_t gs = parse_unsigned_option("--generated", generated.substr(0, colon));
       const std::string ks = generated.substr(colon + 1);
       if (ks.empty() || ks.find_first_not_of("0123456789") != std::string::npos || ks.size() > 5 ||
           std::stoi(ks) < 1)
