@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <vector>
 
 #include "io/SceneSvg.hpp"
@@ -11,20 +10,14 @@
 
 namespace dockpilot::io {
 
+using svg::format_fixed;
+using svg::kRadToDeg;
 using svg::PlotPanel;
 using svg::Series;
 using svg::Style;
 using svg::Vec2;
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 // Unwraps an angle sequence [rad] so that a plot does not jump by 360 deg.
 double unwrap_next(double prev, double a) {
@@ -49,10 +42,11 @@ std::string run_svg(const Scenario& sc, const Plan& plan, const ExecutionResult&
                (m.success ? ", criteria of 5.1 met" : ", criteria of 5.1 NOT met"),
            {15.0, "#111", svg::Anchor::Start, true});
   doc.text({16, 46},
-           "ef_lat " + fixed(m.ef_lat_m, 3) + " m, ef_beta " + fixed(m.ef_beta_deg, 2) +
-               " deg, ef_delta " + fixed(m.ef_delta_deg, 2) + " deg, MO_lat " +
-               fixed(m.mo_lat_m, 3) + " m, MAE_lat " + fixed(m.mae_lat_m, 3) + " m, IAE_lat " +
-               fixed(m.iae_lat, 2) + " m s, T " + fixed(m.duration_s, 1) + " s",
+           "ef_lat " + format_fixed(m.ef_lat_m, 3) + " m, ef_beta " +
+               format_fixed(m.ef_beta_deg, 2) + " deg, ef_delta " +
+               format_fixed(m.ef_delta_deg, 2) + " deg, MO_lat " + format_fixed(m.mo_lat_m, 3) +
+               " m, MAE_lat " + format_fixed(m.mae_lat_m, 3) + " m, IAE_lat " +
+               format_fixed(m.iae_lat, 2) + " m s, T " + format_fixed(m.duration_s, 1) + " s",
            {12.0, "#333"});
 
   // (a) Planned guidance paths by direction, the connection, the driven paths.

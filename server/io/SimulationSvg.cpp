@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 namespace dockpilot::io {
 
+using svg::format_fixed;
+using svg::kRadToDeg;
 using svg::PlotPanel;
 using svg::Series;
 using svg::Style;
@@ -14,17 +15,10 @@ using svg::Vec2;
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 const char* kPathColour = "#7f7f7f";
 const char* kTruckColour = "#1f77b4";
 const char* kTrailerColour = "#d62728";
 const char* kRefColour = "#2ca02c";
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 }  // namespace
 
@@ -47,15 +41,16 @@ std::string simulation_svg(const SimulationInput& in, const SimulationResult& r)
   const auto& m = r.metrics;
   doc.text({16, 24},
            std::string("dockpilot simulate: ") + controller_type_name(in.controller.type) + ", " +
-               direction_name(in.direction) + " at " + fixed(in.speed, 2) + " m/s, " +
-               in.path_type + " path " + fixed(in.path.length(), 1) + " m",
+               direction_name(in.direction) + " at " + format_fixed(in.speed, 2) + " m/s, " +
+               in.path_type + " path " + format_fixed(in.path.length(), 1) + " m",
            {15.0, "#111", svg::Anchor::Start, true});
   doc.text({16, 44},
-           std::string("status ") + to_string(r.status) + ", T " + fixed(m.duration, 1) +
-               " s, IAE_lat " + fixed(m.iae_lat, 2) + " m s, MAE_lat " + fixed(m.mae_lat, 3) +
-               " m, MO_lat " + fixed(m.mo_lat, 3) + " m, ef_lat " + fixed(m.ef_lat, 3) +
-               " m, ef_beta " + fixed(m.ef_beta * kRadToDeg, 2) + " deg, ef_delta " +
-               fixed(m.ef_delta * kRadToDeg, 2) + " deg",
+           std::string("status ") + to_string(r.status) + ", T " + format_fixed(m.duration, 1) +
+               " s, IAE_lat " + format_fixed(m.iae_lat, 2) + " m s, MAE_lat " +
+               format_fixed(m.mae_lat, 3) + " m, MO_lat " + format_fixed(m.mo_lat, 3) +
+               " m, ef_lat " + format_fixed(m.ef_lat, 3) + " m, ef_beta " +
+               format_fixed(m.ef_beta * kRadToDeg, 2) + " deg, ef_delta " +
+               format_fixed(m.ef_delta * kRadToDeg, 2) + " deg",
            {12.0, "#333"});
 
   // Traces in the world frame.

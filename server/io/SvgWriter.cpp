@@ -147,6 +147,12 @@ std::string escape_xml(const std::string& s) {
   return out;
 }
 
+std::string format_fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", std::clamp(decimals, 0, 12), v);
+  return buf;
+}
+
 std::string format_number(double v, int decimals) {
   if (!std::isfinite(v)) return "0";
   char buf[64];

@@ -90,6 +90,12 @@ std::string escape_xml(const std::string& s);
 /// Non-finite values format as "0" so the document always stays valid.
 std::string format_number(double v, int decimals = 2);
 
+/// Formats a figure for a caption: exactly `decimals` decimals, as printf's "%.*f".
+std::string format_fixed(double v, int decimals);
+
+/// Degrees per radian, for captions and plot axes in [deg].
+inline constexpr double kRadToDeg = 57.29577951308232;
+
 /// Builds one standalone SVG document in screen pixels (x right, y down). Elements are appended
 /// in paint order; groups nest with begin_group/end_group. Non-finite coordinates are never
 /// written (a polyline breaks at them).
