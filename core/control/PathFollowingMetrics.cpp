@@ -47,6 +47,18 @@ TruckAxleState state_from_path_error(const ReferencePath& path, double s, Direct
   return to_truck_axle(TrailerAxleState{beta, delta, gx, gy}, params);
 }
 
+TruckAxleState state_from_attitude_error(const ReferencePath& path, double s, Direction dir,
+                                         const VehicleParams& params, double beta_err,
+                                         double delta_err, double lateral_error) {
+  const PathSample q = path.at(s);
+  const ReferenceAttitude r = reference_attitude(q, dir, params);
+  const double nx = -std::sin(q.heading), ny = std::cos(q.heading);
+  const double gx = q.x + lateral_error * nx, gy = q.y + lateral_error * ny;
+  const double beta = wrap_angle(r.beta + beta_err), delta = wrap_angle(r.delta + delta_err);
+  if (dir == Direction::Forward) return {beta, delta, gx, gy};
+  return to_truck_axle(TrailerAxleState{beta, delta, gx, gy}, params);
+}
+
 void MetricsRecorder::add(double t, double dt, double lateral_error, double gamma,
                           double steering_cmd, double steering_rate) {
   t_.push_back(t);

@@ -67,6 +67,15 @@ TruckAxleState state_from_path_error(const ReferencePath& path, double s, Direct
                                      const VehicleParams& params, double beta_err, double delta_err,
                                      double lateral_error);
 
+/// The other reading of P_e: the guidance point as in state_from_path_error(), the heading errors
+/// relative to the reference attitude (reference_attitude(): truck and trailer at the equilibrium
+/// hitch angle of the path curvature at s), so that beta_err = delta_err gives the equilibrium
+/// hitch and the error state is state minus reference state, as in the trajectory-tracking
+/// literature the figure-eight benchmark comes from (Ljungqvist et al.).
+TruckAxleState state_from_attitude_error(const ReferencePath& path, double s, Direction dir,
+                                         const VehicleParams& params, double beta_err,
+                                         double delta_err, double lateral_error);
+
 /// Accumulates (5.1) sample by sample (fixed time step) and finalises with the definitions above.
 class MetricsRecorder {
  public:

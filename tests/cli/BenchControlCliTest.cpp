@@ -68,4 +68,33 @@ TEST(BenchControlCli, CasesAreJudgedByTheIssueDefinitions) {
   EXPECT_EQ(judged, targets.size());
 }
 
+// The open-loop bound never ranks worse than its seed (the cascade's own steering replayed), and
+// finds an open-loop sequence for every _b start.
+TEST(BenchControlCli, OpenLoopBoundIsNoWorseThanTheCascadeSeed) {
+  char tmpl[] = "/tmp/dockpilot_benchbound_XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const fs::path dir = tmpl;
+  const fs::path out = dir / "bench.json";
+  const auto run =
+      dockpilot::test::run_cli("bench control --only bounds --quick --json " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  const json doc = dockpilot::test::load_json(out.string());
+  fs::remove_all(dir);
+  const dockpilot::test::SchemaChecker schema(std::string(DOCKPILOT_SOURCE_DIR) +
+                                              "/api/schemas/bench_control.schema.json");
+  EXPECT_EQ(schema.errors(doc), "");
+  ASSERT_GE(doc.at("bounds").size(), 4u);
+  for (const json& b : doc.at("bounds")) {
+    const std::string id = b.at("id");
+    if (id.rfind("figure8_reverse_b", 0) == 0) {
+      EXPECT_FALSE(b.at("open_loop_t_converge_s").is_null()) << id;
+    }
+    if (!b.at("seed_t_converge_s").is_null()) {
+      EXPECT_LE(b.at("open_loop_t_converge_s").get<double>(),
+                b.at("seed_t_converge_s").get<double>())
+          << id;
+    }
+  }
+}
+
 }  // namespace

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "BenchControlBound.hpp"
 #include "Commands.hpp"
 #include "control/BenchmarkGains.hpp"
 #include "control/ClosedLoopSimulator.hpp"
@@ -139,15 +140,30 @@ std::vector<CaseSpec> table_6_8_cases() {
   const std::vector<E> eights = {{"figure8_reverse_a", 0.1, 0.3, 0.42, 11.8, false},
                                  {"figure8_reverse_b", 0.1, 0.1, 1.0, 8.2, false},
                                  {"figure8_forward", kPi / 6, 0.0, 3.0, 8.6, true}};
-  // Readings of P_e (the thesis gives no sign convention): 0 = thesis rows (e_lat to the right,
-  // outside the first circle, heading errors towards the path), 1 = "_away" (mirror: e_lat
-  // inside, heading errors away from the path), 2 = "_inside" (reverse only: e_lat inside the
-  // first circle, heading errors towards the path; the mirror image of starting on the other
-  // lobe).
-  for (const int reading : {0, 1, 2}) {
+  // Readings of P_e (the thesis gives no sign convention): the thesis rows (e_lat to the right,
+  // outside the first circle, heading errors towards the path); "_away" (mirror: e_lat inside,
+  // heading errors away from the path); "_inside" (e_lat inside the first circle, heading errors
+  // towards the path; the mirror image of starting on the other lobe). These take the heading
+  // errors relative to the path's body heading (gamma_0 = beta~ - delta~); the "_eq" rows take
+  // them relative to the reference attitude instead (state_from_attitude_error: gamma_0 =
+  // gamma_e + beta~ - delta~, gamma_e the equilibrium hitch of the first circle).
+  struct Reading {
+    const char* suffix;
+    double side;     // e_lat = side * P_e's e_lat (> 0 left, inside the first circle)
+    double heading;  // heading errors = heading * P_e's (> 0 CCW)
+    bool attitude;   // relative to the reference attitude
+    bool reverse_only;
+  };
+  const Reading readings[] = {{"", -1.0, 1.0, false, false},
+                              {"_away", 1.0, 1.0, false, false},
+                              {"_inside", 1.0, -1.0, false, true},
+                              {"_eq", -1.0, 1.0, true, false},
+                              {"_inside_eq", 1.0, -1.0, true, false}};
+  for (const Reading& rd : readings) {
     for (const E& e : eights) {
-      if (reading == 2 && e.forward) continue;
-      const char* suffix = reading == 0 ? "" : reading == 1 ? "_away" : "_inside";
+      if (rd.reverse_only && e.forward) continue;
+      const std::string suffix = rd.suffix;
+      const bool thesis_row = suffix.empty();
       CaseSpec c;
       c.id = e.id + suffix;
       std::ostringstream d;
@@ -156,9 +172,8 @@ std::vector<CaseSpec> table_6_8_cases() {
       c.description = d.str();
       c.path = eight;
       const Direction dir = e.forward ? Direction::Forward : Direction::Reverse;
-      const double hs = reading == 2 ? -1.0 : 1.0;
-      c.start = state_from_path_error(*eight, 0.0, dir, c.vehicle, hs * e.b, hs * e.d,
-                                      reading == 0 ? -e.e : e.e);
+      c.start = (rd.attitude ? state_from_attitude_error : state_from_path_error)(
+          *eight, 0.0, dir, c.vehicle, rd.heading * e.b, rd.heading * e.d, rd.side * e.e);
       c.speed = e.forward ? 1.0 : -1.0;
       c.max_time = lap8 + 60.0;
       c.stop_s = lap8;
@@ -173,8 +188,8 @@ std::vector<CaseSpec> table_6_8_cases() {
       }
       std::ostringstream t;
       t << "t<=" << e.t << (e.forward ? "" : " ess<=0.04");
-      if (reading == 0) c.target = {e.t, -1.0, e.forward ? -1.0 : 0.04, t.str()};
-      c.thesis_case = reading == 0;
+      if (thesis_row) c.target = {e.t, -1.0, e.forward ? -1.0 : 0.04, t.str()};
+      c.thesis_case = thesis_row;
       cases.push_back(std::move(c));
     }
   }
@@ -188,7 +203,7 @@ struct CaseResult {
   bool meets = true;
 };
 
-SimulationResult run_case(const CaseSpec& c, PlantKind plant) {
+SimulationResult run_case(const CaseSpec& c, PlantKind plant, bool record = false) {
   SimulationOptions o;
   o.speed = c.speed;
   o.max_time = c.max_time;
@@ -196,7 +211,7 @@ SimulationResult run_case(const CaseSpec& c, PlantKind plant) {
   o.stop_s = c.stop_s;
   o.start_s = c.start_s;
   o.plant = plant_options(plant);
-  o.record_trajectory = false;
+  o.record_trajectory = record;
   o.max_lateral_error = 60.0;
   const ClosedLoopSimulator sim(c.vehicle, o);
   auto ctl = c.make(c.vehicle, o.plant.steering_lag_tau + o.plant.dead_time);
@@ -539,7 +554,7 @@ int usage() {
                "  --svg PATH   write the reverse region of attraction (y_i vs delta_i) as SVG\n"
                "  --robustness-svg PATH  write the robustness study (Fig. 5.12 style) as SVG\n"
                "  --quick      coarse sweeps and robustness grid (for smoke tests)\n"
-               "  --only WHAT  run only cases, sweeps or robustness\n");
+               "  --only WHAT  run only cases, sweeps, robustness or bounds\n");
   return 2;
 }
 
@@ -573,10 +588,11 @@ int run_bench_control(const std::vector<std::string>& args) {
     } else if (args[i] == "--quick") {
       quick = true;
     } else if (args[i] == "--only") {
-      if (i + 1 >= args.size() ||
-          (args[i + 1] != "cases" && args[i + 1] != "sweeps" && args[i + 1] != "robustness")) {
-        std::fprintf(stderr,
-                     "dockpilot bench control: --only: expected cases, sweeps or robustness\n");
+      if (i + 1 >= args.size() || (args[i + 1] != "cases" && args[i + 1] != "sweeps" &&
+                                   args[i + 1] != "robustness" && args[i + 1] != "bounds")) {
+        std::fprintf(
+            stderr,
+            "dockpilot bench control: --only: expected cases, sweeps, robustness or bounds\n");
         return 2;
       }
       only = args[++i];
@@ -780,6 +796,66 @@ int run_bench_control(const std::vector<std::string>& args) {
       studies.emplace_back(cfg, rows);
       std::fflush(stdout);
     }
+  }
+
+  // Open-loop bounds of the figure-eight reverse starts.
+  if (only.empty() || only == "bounds") {
+    std::vector<const CaseSpec*> bound_cases;
+    for (const CaseSpec& c : cases) {
+      // The _b start in every reading but _away, and the thesis' _a row. The other _a readings
+      // settle beyond any horizon the search can bridge from the cascade's seed.
+      if (c.id == "figure8_reverse_a" ||
+          (c.id.rfind("figure8_reverse_b", 0) == 0 && c.id.find("_away") == std::string::npos)) {
+        bound_cases.push_back(&c);
+      }
+    }
+    OpenLoopBoundSetup setup;
+    if (quick) {
+      setup.restarts = 1;
+      setup.iterations = 2000;
+    }
+    std::vector<double> cascade_t(bound_cases.size());
+    std::vector<OpenLoopBoundResult> bounds(bound_cases.size());
+    parallel_for(bound_cases.size(), [&](std::size_t i) {
+      const CaseSpec& c = *bound_cases[i];
+      const SimulationResult r = run_case(c, PlantKind::Kinematic, true);
+      cascade_t[i] = r.metrics.converged ? r.metrics.t_converge : -1.0;
+      // The cascade's steering at every segment boundary seeds the search.
+      std::vector<double> seed;
+      for (double t = 0.0; t <= setup.horizon + 1e-9; t += setup.segment) {
+        const auto it =
+            std::lower_bound(r.trajectory.begin(), r.trajectory.end(), t - 1e-9,
+                             [](const TrajectoryPoint& p, double tt) { return p.t < tt; });
+        seed.push_back(it == r.trajectory.end() ? r.trajectory.back().steering : it->steering);
+      }
+      bounds[i] = open_loop_convergence_bound(c.vehicle, *c.path, c.start, seed, setup);
+    });
+    std::printf(
+        "\nOpen-loop bound (figure eight, reverse, kinematic model (3.1)): the earliest t_conv "
+        "found for ANY steering within +-alpha_max and the 34.37 deg/s rate limit and the 45 deg "
+        "hitch bound, ending on the path at its equilibrium after %.0f s (local search seeded with "
+        "the cascade's steering, %d x %d candidates; an upper bound of the optimum)\n",
+        setup.horizon, setup.restarts, setup.iterations);
+    std::printf("%-26s %14s %14s %18s  %s\n", "case", "cascade t_conv", "seed (judged)",
+                "open-loop t_conv", "thesis");
+    for (std::size_t i = 0; i < bound_cases.size(); ++i) {
+      const CaseSpec& c = *bound_cases[i];
+      const std::string thesis = c.id.find("_b") != std::string::npos ? "8.2 s" : "11.8 s";
+      std::printf("%-26s %14s %14s %18s  %s\n", c.id.c_str(), fmt(cascade_t[i], 1).c_str(),
+                  fmt(bounds[i].seed_t_converge, 2).c_str(), fmt(bounds[i].t_converge, 2).c_str(),
+                  thesis.c_str());
+      out["bounds"].push_back(
+          {{"id", c.id},
+           {"cascade_t_converge_s",
+            cascade_t[i] >= 0.0 ? nlohmann::json(cascade_t[i]) : nlohmann::json(nullptr)},
+           {"seed_t_converge_s", bounds[i].seed_t_converge >= 0.0
+                                     ? nlohmann::json(bounds[i].seed_t_converge)
+                                     : nlohmann::json(nullptr)},
+           {"open_loop_t_converge_s", bounds[i].t_converge >= 0.0
+                                          ? nlohmann::json(bounds[i].t_converge)
+                                          : nlohmann::json(nullptr)}});
+    }
+    std::fflush(stdout);
   }
 
   std::printf("\nkinematic targets: %s\n", all_met ? "all met" : "NOT all met");

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "control/HitchLinearization.hpp"
+#include "model/KinematicModel.hpp"
+
 namespace dockpilot {
 namespace {
 
@@ -71,6 +74,39 @@ TEST(PathFollowingMetrics, StateFromPathErrorPlacesTheGuidancePoint) {
     EXPECT_NEAR(pr.s, 10.0, 1e-3);
     EXPECT_NEAR(pr.lateral_error, 0.7, 1e-4);
   }
+}
+
+// Relative to the reference attitude, equal heading errors leave the hitch at the equilibrium of
+// the path curvature (forward: truck curvature at the truck axle; reverse: trailer curvature).
+TEST(PathFollowingMetrics, StateFromAttitudeErrorStartsAtTheEquilibriumHitch) {
+  const VehicleParams p;
+  const ReferencePath path = paths::arc(0.0, 0.0, 0.0, 20.0, 50.0);
+  const KinematicModel model(p);
+  const HitchLinearization lin(p);
+  for (const Direction dir : {Direction::Forward, Direction::Reverse}) {
+    const TruckAxleState s = state_from_attitude_error(path, 10.0, dir, p, 0.1, 0.1, -0.7);
+    const double gamma = wrap_angle(s.beta - s.delta);
+    const PathSample q = path.at(10.0);
+    if (dir == Direction::Forward) {
+      EXPECT_NEAR(gamma, model.equilibrium_hitch(q.curvature), 1e-12);
+      EXPECT_NEAR(wrap_angle(s.beta - q.heading), 0.1, 1e-12);
+    } else {
+      // Backing a left-turning path: the body-frame trailer curvature is negative.
+      EXPECT_NEAR(gamma, lin.hitch_for_trailer_curvature(-q.curvature), 1e-12);
+      EXPECT_LT(gamma, -0.3);
+      EXPECT_NEAR(wrap_angle(to_trailer_axle(s, p).delta - (q.heading - std::numbers::pi)), 0.1,
+                  1e-12);
+    }
+    const Point2 g = dir == Direction::Forward
+                         ? Point2{s.x, s.y}
+                         : Point2{to_trailer_axle(s, p).x, to_trailer_axle(s, p).y};
+    EXPECT_NEAR(path.project(g.x, g.y, 10.0, 2.0).lateral_error, -0.7, 1e-4);
+  }
+  // Unequal errors change the hitch by their difference.
+  const TruckAxleState a =
+      state_from_attitude_error(path, 10.0, Direction::Reverse, p, 0.1, 0.3, 0.0);
+  EXPECT_NEAR(wrap_angle(a.beta - a.delta),
+              lin.hitch_for_trailer_curvature(-path.at(10.0).curvature) - 0.2, 1e-12);
 }
 
 }  // namespace
