@@ -275,3 +275,27 @@ ExecutionMetrics PlanFollower::metrics(const TruckAxleState& st, double duration
 }
 
 }  // namespace dockpilot
+
+namespace dockpilot {
+
+void MetricsAccumulator::add(const ExecutionMetrics& m) {
+  mo_lat_m = std::max(mo_lat_m, m.mo_lat_m);
+  iae_lat += m.iae_lat;
+  if (m.mae_lat_m > 0.0) drive_time_s += m.iae_lat / m.mae_lat_m;
+}
+
+ExecutionMetrics MetricsAccumulator::combined(ExecutionMetrics last, bool completed,
+                                              const ParkingSuccessCriteria& c) const {
+  const double last_drive = last.mae_lat_m > 0.0 ? last.iae_lat / last.mae_lat_m : 0.0;
+  last.mo_lat_m = std::max(mo_lat_m, last.mo_lat_m);
+  last.iae_lat += iae_lat;
+  const double drive = drive_time_s + last_drive;
+  last.mae_lat_m = drive > 0.0 ? last.iae_lat / drive : 0.0;
+  constexpr double deg = 180.0 / std::numbers::pi;
+  last.success = completed && last.ef_lat_m < c.ef_lat && last.ef_beta_deg < c.ef_beta * deg &&
+                 last.ef_delta_deg < c.ef_delta * deg && last.mo_lat_m < c.mo_lat &&
+                 last.mae_lat_m < c.mae_lat;
+  return last;
+}
+
+}  // namespace dockpilot

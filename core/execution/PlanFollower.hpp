@@ -56,6 +56,18 @@ struct ExecutionMetrics {
   bool success = false;     ///< completed and all criteria of 5.1 met
 };
 
+/// (5.1) of a run driven by several followers in turn (the online replanner restarts the
+/// follower when the truck resumes or switches trajectory): add() each replaced follower's
+/// metrics; combined() with the last one's gives the run's: final errors from the last, the
+/// largest MO_lat, IAE summed, MAE over the summed driving time, success re-evaluated (`completed`:
+/// the last follower finished Completed).
+struct MetricsAccumulator {
+  double mo_lat_m = 0.0, iae_lat = 0.0, drive_time_s = 0.0;
+  void add(const ExecutionMetrics& m);
+  ExecutionMetrics combined(ExecutionMetrics last, bool completed,
+                            const ParkingSuccessCriteria& c) const;
+};
+
 enum class ExecutionStatus { Completed, Jackknife, Diverged, Timeout, InvalidPlan };
 const char* to_string(ExecutionStatus s);
 

@@ -28,6 +28,8 @@ const OnlineClRrtParams& validated(const OnlineClRrtParams& p) {
   positive(p.horizon, "horizon");
   positive(p.comfort_decel, "comfort_decel");
   positive(p.emergency_decel, "emergency_decel");
+  if (!(p.switch_after >= 0.0) || !std::isfinite(p.switch_after))
+    throw std::invalid_argument("OnlineClRrtParams::switch_after: must be >= 0");
   if (p.emergency_decel < p.comfort_decel)
     throw std::invalid_argument("OnlineClRrtParams::emergency_decel: must be >= comfort_decel");
   if (p.max_candidates < 1) throw std::invalid_argument("OnlineClRrtParams::max_candidates: >= 1");
@@ -454,6 +456,41 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
     candidates_.resize(static_cast<std::size_t>(params_.max_candidates));
 }
 
+void OnlineClRrt::adopt(Plan trajectory) {
+  bool samples = false;
+  for (const Maneuver& m : trajectory.maneuvers) samples |= !m.samples.empty();
+  if (!trajectory.solved() || !samples)
+    throw std::invalid_argument("OnlineClRrt::adopt: the trajectory must be solved, with samples");
+  current_ = std::move(trajectory);
+  cursor_ = {};
+  candidates_.clear();
+  stopped_for_conflict_ = false;
+  blocked_since_ = -1.0;
+}
+
+std::optional<OnlineClRrt::Rest> OnlineClRrt::rest_of_current() const {
+  if (!current_) return std::nullopt;
+  Rest rest;
+  rest.plan = *current_;
+  rest.plan.maneuvers.clear();
+  rest.first_maneuver = -1;
+  for (int k = cursor_.maneuver; k < static_cast<int>(current_->maneuvers.size()); ++k) {
+    Maneuver m = current_->maneuvers[static_cast<std::size_t>(k)];
+    if (k == cursor_.maneuver) {
+      const std::size_t from = static_cast<std::size_t>(std::max(0, cursor_.sample));
+      if (from + 2 >= m.samples.size()) continue;  // nothing left of it worth driving
+      m.samples.erase(m.samples.begin(), m.samples.begin() + static_cast<long>(from));
+      const double s0 = m.samples.front().s;
+      for (PlanSample& p : m.samples) p.s -= s0;
+    }
+    if (rest.first_maneuver < 0) rest.first_maneuver = k;
+    rest.plan.maneuvers.push_back(std::move(m));
+  }
+  if (rest.first_maneuver < 0) rest.first_maneuver = static_cast<int>(current_->maneuvers.size());
+  apply_speed_profile(rest.plan, params_.speed);
+  return rest;
+}
+
 std::vector<ClRrtTreeEdge> OnlineClRrt::tree() const {
   return tree_edges(*search_);
 }
@@ -498,6 +535,7 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
       candidates_.clear();  // the rest started from the old trajectory's situation
       cursor_ = {};
       stopped_for_conflict_ = false;
+      blocked_since_ = -1.0;
       v.action = OnlineAction::Switched;
       v.reason = OnlineReason::None;
       v.trajectory = current_;
@@ -540,6 +578,7 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
   const double d_comfort = v2 / (2.0 * params_.comfort_decel);
   TruckAxleState goal = truck.state;  // where new candidates should start
 
+  if (!conflict || !standing) blocked_since_ = -1.0;
   if (!conflict) {
     v.action = OnlineAction::Continue;
     v.reason = stopped_for_conflict_ ? OnlineReason::Resumed : OnlineReason::None;
@@ -551,7 +590,9 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
     v.conflict_time = conflict->time;
     v.conflict_object = conflict->object;
     if (standing) {
-      if (!switch_to_candidate()) {
+      if (blocked_since_ < 0.0) blocked_since_ = now_s;
+      const bool may_switch = now_s - blocked_since_ >= params_.switch_after;
+      if (!may_switch || !switch_to_candidate()) {
         v.action = OnlineAction::SmoothStop;
         v.reason = OnlineReason::PredictedCollision;
         v.stop_distance = 0.0;

@@ -76,6 +76,10 @@ struct OnlineClRrtParams {
   double stop_margin = 1.5;
   /// [m/s] below this the truck counts as standing [0.05].
   double standstill_speed = 0.05;
+  /// [s] the truck stands blocked this long before a stored candidate is switched to [0]: > 0
+  /// prefers waiting for an object that is about to pass (a pedestrian crossing) to a detour
+  /// that may be far longer; the candidates are kept checked meanwhile.
+  double switch_after = 0.0;
   /// New trajectories go through the offline chain: closed-loop connection from the truck's
   /// pose (4.5) and beta-spline smoothing (4.6) [true]; then the speed profile (4.7).
   bool post_process = true;
@@ -200,8 +204,24 @@ class OnlineClRrt {
                        const std::vector<DynamicObstacle>& objects,
                        const std::function<bool()>& should_stop = {});
 
-  /// The trajectory being followed (after the first Switched), t = 0 at its start.
+  /// Follows `trajectory` from now on instead of growing a first one (the initialisation of
+  /// 4.3.3.2): e.g. the offline plan a run executes (solved, speed profile applied, t = 0 at its
+  /// start, the truck at its first sample). Stored candidates are dropped and the progress
+  /// restarts at its first sample; the tree is kept. Throws std::invalid_argument for an unsolved
+  /// plan or one without samples.
+  void adopt(Plan trajectory);
+
+  /// The trajectory being followed (after the first Switched or adopt()), t = 0 at its start.
   const std::optional<Plan>& current() const { return current_; }
+  /// What the truck drives when it resumes after a stop: the rest of current() from the tracked
+  /// progress, re-profiled from standstill (4.7), and the index in current() of its first
+  /// maneuver (a maneuver with fewer than 3 samples left is skipped). nullopt without a current
+  /// trajectory.
+  struct Rest {
+    Plan plan;
+    int first_maneuver = 0;
+  };
+  std::optional<Rest> rest_of_current() const;
   const std::vector<OnlineCandidate>& candidates() const { return candidates_; }
   /// The truck's progress on current() as tracked in the last update: maneuver and sample.
   int progress_maneuver() const { return cursor_.maneuver; }
@@ -281,6 +301,7 @@ class OnlineClRrt {
   TruckAxleState truck_;
   double speed_ = 0.0;
   bool stopped_for_conflict_ = false;
+  double blocked_since_ = -1.0;  // [s] run time the truck first stood blocked, < 0 none
   bool optimize_ = true;
   int init_iterations_ = 0;  // iterations of the current initialisation tree
 };

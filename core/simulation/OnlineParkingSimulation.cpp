@@ -56,25 +56,6 @@ std::vector<DynamicObstacle> perceive(const std::vector<DynamicObstacle>& truth,
   return out;
 }
 
-// The rest of `plan` from sample `sample` of maneuver `maneuver`, re-profiled from standstill.
-Plan rest_of(const Plan& plan, int maneuver, int sample, const SpeedLimits& limits) {
-  Plan out = plan;
-  out.maneuvers.clear();
-  for (int k = maneuver; k < static_cast<int>(plan.maneuvers.size()); ++k) {
-    Maneuver m = plan.maneuvers[static_cast<std::size_t>(k)];
-    if (k == maneuver) {
-      const std::size_t from = static_cast<std::size_t>(std::max(0, sample));
-      if (from + 2 >= m.samples.size()) continue;  // nothing left of it worth driving
-      m.samples.erase(m.samples.begin(), m.samples.begin() + static_cast<long>(from));
-      const double s0 = m.samples.front().s;
-      for (PlanSample& p : m.samples) p.s -= s0;
-    }
-    out.maneuvers.push_back(std::move(m));
-  }
-  apply_speed_profile(out, limits);
-  return out;
-}
-
 }  // namespace
 
 OnlineParkingSimulation::OnlineParkingSimulation(const OnlineSimulationParams& params)
@@ -189,15 +170,9 @@ OnlineSimulationResult OnlineParkingSimulation::run(const Scenario& scene,
           if (braking && held && online.current()) {
             // Resume from standstill: the rest of the trajectory from where the truck stands.
             if (follower) absorb(*follower);
-            const Plan rest = rest_of(*online.current(), online.progress_maneuver(),
-                                      online.progress_sample(), params_.online.speed);
-            maneuver_offset =
-                online.progress_maneuver() +
-                (rest.maneuvers.size() < online.current()->maneuvers.size() -
-                                             static_cast<std::size_t>(online.progress_maneuver())
-                     ? 1
-                     : 0);
-            follower = std::make_unique<PlanFollower>(vp, ex, rest);
+            const auto rest = online.rest_of_current();
+            maneuver_offset = rest->first_maneuver;
+            follower = std::make_unique<PlanFollower>(vp, ex, rest->plan);
           }
           braking = held = false;
           break;

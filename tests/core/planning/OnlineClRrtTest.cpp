@@ -233,6 +233,79 @@ TEST(OnlineClRrt, SwitchesAtStandstillWhenTheCurrentTrajectoryStaysBlocked) {
   EXPECT_TRUE(switched);
 }
 
+TEST(OnlineClRrt, WaitsSwitchAfterSecondsBeforeTakingADetour) {
+  // A car parks on the trajectory; the truck stands blocked from t = 20 s. Without a wait the
+  // first candidate is switched to at t0; with switch_after the same (seeded) planner keeps the
+  // truck standing until 20 s + switch_after, then switches.
+  auto first_switch = [](double switch_after) {
+    OnlineClRrtParams p;
+    p.switch_after = switch_after;
+    Online o(p);
+    o.initialise();
+    const auto& s = o.planner.current()->maneuvers.front().samples;
+    std::size_t j = 0;
+    while (j + 1 < s.size() && s[j].s < 15.0) ++j;
+    const DynamicObstacle blocker =
+        car("blocker", {s[j].x_truck, s[j].y_truck, s[j].beta}, 0.0, 0.0, 0.0, 600.0);
+    OnlineTruckState standing = o.at_start();
+    standing.maneuver = 0;
+    for (int i = 0; i < 400; ++i) {
+      const double t = 20.0 + 0.1 * i;
+      const OnlineVerdict v = o.planner.update(t, standing, {blocker});
+      if (v.action == OnlineAction::Switched) return t;
+      EXPECT_EQ(v.action, OnlineAction::SmoothStop);
+    }
+    return -1.0;
+  };
+  const double t0 = first_switch(0.0);
+  ASSERT_GT(t0, 0.0);
+  const double wait = (t0 - 20.0) + 2.0;
+  const double t1 = first_switch(wait);
+  EXPECT_GE(t1, 20.0 + wait - 1e-9);
+  EXPECT_LT(t1, 20.0 + wait + 10.0);
+  OnlineClRrtParams bad;
+  bad.switch_after = -1.0;
+  EXPECT_THROW(Online{bad}, std::invalid_argument);
+}
+
+TEST(OnlineClRrt, AdoptedTrajectoryIsCheckedStoppedForAndResumedFromTheProgress) {
+  // A run's offline plan instead of the initialisation: a first online tree's trajectory,
+  // handed to a fresh planner whose own tree is still empty.
+  Online grown;
+  grown.initialise();
+  const Plan plan = *grown.planner.current();
+  Online o;
+  EXPECT_THROW(o.planner.adopt(Plan{}), std::invalid_argument);
+  o.planner.adopt(plan);
+  ASSERT_TRUE(o.planner.current());
+  EXPECT_TRUE(o.planner.candidates().empty());
+  // No initialisation: the first update continues on it, without objects.
+  OnlineVerdict v = o.planner.update(0.0, o.at_start(), {});
+  EXPECT_EQ(v.action, OnlineAction::Continue);
+  EXPECT_EQ(v.reason, OnlineReason::None);
+  // A crossing car ahead: a smooth stop for that car.
+  const Crossing c = crossing(plan, 5, 12.0, 1.0, 10.0);
+  v = o.planner.update(10.0, c.truck, {c.obstacle});
+  EXPECT_EQ(v.action, OnlineAction::SmoothStop);
+  EXPECT_EQ(v.conflict_object, "car");
+  // The rest to resume on starts at the tracked progress (sample 5 of maneuver 0), re-profiled
+  // from standstill, and keeps the end in the slot.
+  const auto rest = o.planner.rest_of_current();
+  ASSERT_TRUE(rest);
+  EXPECT_EQ(rest->first_maneuver, 0);
+  EXPECT_EQ(o.planner.progress_sample(), 5);
+  ASSERT_EQ(rest->plan.maneuvers.size(), plan.maneuvers.size());
+  const PlanSample& r0 = rest->plan.maneuvers.front().samples.front();
+  const PlanSample& p5 = plan.maneuvers.front().samples[5];
+  EXPECT_DOUBLE_EQ(r0.x_truck, p5.x_truck);
+  EXPECT_DOUBLE_EQ(r0.s, 0.0);
+  EXPECT_DOUBLE_EQ(r0.v, 0.0);
+  EXPECT_GT(std::abs(rest->plan.maneuvers.front().samples[10].v), 0.0);
+  EXPECT_EQ(rest->plan.maneuvers.front().samples.size(), plan.maneuvers.front().samples.size() - 5);
+  EXPECT_DOUBLE_EQ(rest->plan.maneuvers.back().samples.back().x_trailer,
+                   plan.maneuvers.back().samples.back().x_trailer);
+}
+
 TEST(OnlineClRrt, DeterministicForASeed) {
   auto run = [](std::uint64_t seed) {
     Online o({}, seed);
