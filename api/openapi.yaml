@@ -360,6 +360,14 @@ paths:
         '400': {$ref: '#/components/responses/BadRequest'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '422': {$ref: '#/components/responses/Invalid'}
+  /api/v1/dynamic-objects/{id}:
+    delete:
+      summary: Forget one moving object (operator); the others stay as pushed
+      parameters: [{$ref: '#/components/parameters/id'}]
+      responses:
+        '204': {description: removed}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
   /api/v1/events:
     get:
       summary: The event log, newest first

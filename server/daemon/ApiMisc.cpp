@@ -6,6 +6,7 @@
 #include "daemon/JsonUtil.hpp"
 #include "daemon/StaticFiles.hpp"
 #include "daemon/VehicleJson.hpp"
+#include "io/ScenarioJson.hpp"
 
 namespace dockpilot::server {
 
@@ -30,6 +31,44 @@ static int limit_param(const Request& req, int fallback, int max) {
     throw ApiError{422, "invalid", "must be an integer in [1, " + std::to_string(max) + "]",
                    "/query/limit"};
   }
+}
+
+// The validated document's objects as the replanner takes them: an oriented box of length x
+// width centred on the pose, prediction times relative to the push. Checks what the schema
+// cannot: strictly increasing prediction times, unique ids. Throws ApiError 422 naming the field.
+static std::vector<PushedObject> pushed_objects(const json& objs) {
+  std::vector<PushedObject> out;
+  out.reserve(objs.size());
+  auto pose = [](const json& j) {
+    return Pose2{j.at("x").get<double>(), j.at("y").get<double>(), j.at("yaw").get<double>()};
+  };
+  for (std::size_t i = 0; i < objs.size(); ++i) {
+    const json& o = objs[i];
+    const std::string at = "/objects/" + std::to_string(i);
+    PushedObject p;
+    p.object.id = o.at("id").get<std::string>();
+    for (std::size_t k = 0; k < i; ++k)
+      if (objs[k].at("id") == o.at("id"))
+        throw_invalid(at + "/id", "duplicates /objects/" + std::to_string(k) + "/id");
+    const std::string type = o.at("type").get<std::string>();
+    for (ObstacleType t : {ObstacleType::Pedestrian, ObstacleType::Bicycle, ObstacleType::Car,
+                           ObstacleType::Truck, ObstacleType::Generic})
+      if (type == obstacle_type_name(t)) p.object.type = t;
+    p.object.shape =
+        OrientedBox{{0.0, 0.0, 0.0}, o.at("length").get<double>(), o.at("width").get<double>()};
+    p.object.pose = pose(o.at("pose"));
+    const json pred = o.value("prediction", json::array());
+    for (std::size_t k = 0; k < pred.size(); ++k) {
+      const double t = pred[k].at("t").get<double>();
+      if (k > 0 && !(t > p.object.prediction.back().t))
+        throw_invalid(at + "/prediction/" + std::to_string(k) + "/t",
+                      "must be greater than the previous t");
+      p.object.prediction.push_back({t, pose(pred[k].at("pose"))});
+    }
+    if (o.contains("expires_s")) p.expires_s = o.at("expires_s").get<double>();
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 void App::register_misc_routes() {
@@ -96,25 +135,40 @@ void App::register_misc_routes() {
   router_.add(
       "POST", "/api/v1/dynamic-objects", Role::Operator,
       [this](const Request& req, const PathParams&, const Principal&) {
+        const auto received = std::chrono::steady_clock::now();
         json body = parse_json_body(req.body);
         validate("dynamic_objects", body);
         const json& objs = body.at("objects");
-        for (std::size_t i = 0; i < objs.size(); ++i) {
-          const auto& pred = objs[i].value("prediction", json::array());
-          for (std::size_t k = 1; k < pred.size(); ++k) {
-            if (!(pred[k].at("t").get<double>() > pred[k - 1].at("t").get<double>()))
-              throw_invalid(
-                  "/objects/" + std::to_string(i) + "/prediction/" + std::to_string(k) + "/t",
-                  "must be greater than the previous t");
-          }
-        }
+        std::vector<PushedObject> pushed = pushed_objects(objs);
         std::lock_guard lock(dyn_mutex_);
         dynamic_objects_ = objs;
         dynamic_updated_at_ = Store::now_iso();
+        control_->replanner().set_objects(std::move(pushed), received);
         queue_event({{"type", "event"}, {"kind", "dynamic_objects"}, {"count", objs.size()}});
-        // The online replanner (issue 4/5) is not in this daemon yet: the objects are kept and
-        // served, and the response says so.
-        return json_response(202, {{"accepted", objs.size()}, {"replanner", "unavailable"}});
+        auto run = control_->active_run();
+        return json_response(202, {{"accepted", objs.size()},
+                                   {"replanner", run ? "active" : "idle"},
+                                   {"run_id", run ? json(*run) : json(nullptr)}});
+      });
+  // One object gone (perception lost it, an operator saw it leave): the others stay as pushed.
+  router_.add(
+      "DELETE", "/api/v1/dynamic-objects/{id}", Role::Operator,
+      [this](const Request&, const PathParams& p, const Principal&) {
+        std::lock_guard lock(dyn_mutex_);
+        json kept = json::array();
+        for (const json& o : dynamic_objects_)
+          if (o.at("id") != p.at("id")) kept.push_back(o);
+        if (kept.size() == dynamic_objects_.size())
+          throw ApiError{404, "not_found", "no moving object " + p.at("id"), ""};
+        dynamic_objects_ = std::move(kept);
+        dynamic_updated_at_ = Store::now_iso();
+        control_->replanner().remove_object(p.at("id"));
+        queue_event(
+            {{"type", "event"}, {"kind", "dynamic_objects"}, {"count", dynamic_objects_.size()}});
+        Response r;
+        r.status = 204;
+        r.body.clear();
+        return r;
       });
 
   router_.add("GET", "/api/v1/events", Role::Viewer,

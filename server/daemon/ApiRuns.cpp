@@ -5,6 +5,7 @@
 
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
+#include "daemon/ScenarioView.hpp"
 #include "io/PlanJson.hpp"
 #include "trajectory/SpeedProfile.hpp"
 
@@ -65,6 +66,30 @@ static Plan executable_plan(const json& stored, const VehicleParams& vehicle, do
   return plan;
 }
 
+// The static scene a run is replanned in (online CL-RRT): the plan request's scenario (inline or
+// the stored one it names), the truck at the plan's start, the slot it plans into.
+static std::optional<Scenario> run_scene(const PlanRow& plan, const Plan& exec, Store& store,
+                                         const VehicleParams& vehicle) {
+  json request = json::parse(plan.request, nullptr, false);
+  if (request.is_discarded() || !request.is_object()) return std::nullopt;
+  json doc;
+  if (request.contains("scenario")) {
+    doc = request["scenario"];
+  } else if (request.contains("scenario_id")) {
+    auto row = store.get_scenario(request["scenario_id"].get<std::string>());
+    if (!row) return std::nullopt;
+    doc = json::parse(row->body);
+  } else {
+    return std::nullopt;
+  }
+  ScenarioView view = scenario_view(doc, vehicle);
+  Scenario scene = view.scene;
+  scene.vehicle = vehicle;
+  scene.initial = exec.maneuvers.front().samples.front().trailer_state();
+  scene.target_slot = request.value("slot", scene.target_slot);
+  return scene;
+}
+
 static std::int64_t int_param(const Request& req, const std::string& key, std::int64_t fallback,
                               std::int64_t min, std::int64_t max) {
   std::string s = req.query_or(key, "");
@@ -117,9 +142,21 @@ void App::register_run_routes() {
           row.candump = dir + "/" + row.id + ".log";
           candump_abs = (db.parent_path() / row.candump).string();
         }
+        std::optional<Scenario> scene;
+        try {
+          scene = run_scene(*plan, exec, *store_, control_->vehicle());
+        } catch (const std::exception&) {
+          scene.reset();
+        }
+        if (!scene)
+          throw ApiError{409, "scenario_missing",
+                         "the scenario of plan " + plan_id +
+                             " is gone: the run could not be replanned around moving objects",
+                         "/plan_id"};
         // Row first, so a crash right after the start still leaves a run to mark aborted.
         store_->insert_run(row);
-        if (auto why = control_->start_run(row.id, std::move(exec), candump_abs)) {
+        if (auto why =
+                control_->start_run(row.id, std::move(exec), candump_abs, std::move(scene))) {
           store_->end_run(row.id, "aborted", "not started: " + *why);
           const bool active = why->rfind("run ", 0) == 0;
           throw ApiError{409, active ? "run_active" : "truck_not_ready", *why, ""};
@@ -149,11 +186,13 @@ void App::register_run_routes() {
                 json j = run_json(*row);
                 auto view = control_->run_view();
                 if (view && view->run_id == row->id) {
-                  j["live"] = {{"maneuver", view->maneuver},
-                               {"maneuvers", view->maneuvers},
-                               {"state", phase_name(view->phase)},
-                               {"t", view->t},
-                               {"samples", view->samples}};
+                  j["live"] = {
+                      {"maneuver", view->maneuver},
+                      {"maneuvers", view->maneuvers},
+                      {"state", phase_name(view->phase)},
+                      {"t", view->t},
+                      {"samples", view->samples},
+                      {"paused", view->paused.empty() ? json(nullptr) : json(view->paused)}};
                 } else {
                   j["live"] = nullptr;
                 }

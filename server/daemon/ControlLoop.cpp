@@ -70,6 +70,22 @@ struct ControlLoop::ActiveRun {
   // Control-loop period statistics during the run.
   std::vector<float> periods_ms;
   std::uint64_t misses_at_start = 0;
+  // Online replanning (4.3.3): 0 = no replanner for this run.
+  std::uint64_t online_gen = 0;
+  SteadyTime start_time{};           // t = 0 of the run clock
+  OnlineReplanner::Verdict verdict;  // the latest taken
+  bool online_braking = false;       // a stop verdict: braking along the trajectory
+  bool online_held = false;          // ... and standing: held until a Continue with a follower
+  bool online_emergency = false;
+  bool online_stale = false;  // braking because no fresh verdict came
+  double online_decel = 0.0;  // [m/s^2]
+  int maneuver_offset = 0;    // index in the replanner's trajectory of the follower's maneuver 0
+  OnlineAction last_action = OnlineAction::Continue;
+  OnlineReason last_reason = OnlineReason::None;
+  MetricsAccumulator earlier;  // the followers replaced by a resumption or a switch
+  int stops = 0, emergency_stops = 0, switches = 0, resumes = 0;
+  double paused_s = 0.0;
+  std::string first_stop;
 };
 
 ControlLoop::ControlLoop(Params params, const VehicleParams& vehicle, std::unique_ptr<Truck> truck,
@@ -83,6 +99,7 @@ ControlLoop::ControlLoop(Params params, const VehicleParams& vehicle, std::uniqu
       vehicle_(vehicle),
       limiter_(vehicle.alpha_max, vehicle.alpha_rate_max) {
   params_.execution.plant.dt = params_.period_s;
+  replanner_ = std::make_unique<OnlineReplanner>(params_.online);
   // Before the thread runs (a simulated truck is ready at once; a CAN truck once it is heard).
   truck_state_ = truck_->read(clock_type::now());
 }
@@ -106,7 +123,8 @@ void ControlLoop::shutdown(const std::string& reason) {
 }
 
 std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Plan plan,
-                                                  const std::string& candump_path) {
+                                                  const std::string& candump_path,
+                                                  std::optional<Scenario> scene) {
   std::lock_guard lock(mutex_);
   if (run_active_) return "run " + (view_ ? view_->run_id : std::string("?")) + " is active";
   if (plan.maneuvers.empty() || plan.maneuvers.front().samples.empty())
@@ -135,11 +153,19 @@ std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Pla
   r->id = std::make_shared<const std::string>(run_id);
   r->plan = std::move(plan);
   r->candump_path = candump_path;
+  if (scene) {
+    OnlineReplanner::RunSetup setup;
+    setup.vehicle = vehicle_;
+    setup.scene = std::move(*scene);
+    setup.plan = r->plan;
+    setup.execution = params_.execution;
+    r->online_gen = replanner_->begin_run(std::move(setup));
+  }
   const int n = static_cast<int>(r->plan.maneuvers.size());
   pending_ = std::move(r);
   run_active_ = true;
   stop_requested_.store(false);
-  view_ = RunView{run_id, 0, n, RunPhase::SteeringAtStandstill, 0.0, 0};
+  view_ = RunView{run_id, 0, n, RunPhase::SteeringAtStandstill, 0.0, 0, {}};
   return std::nullopt;
 }
 
@@ -302,7 +328,12 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
   auto& r = *run_;
   // The candump log is completed by the writer thread, before the run's end is recorded.
   std::function<void()> close_log = truck_->stop_log();
-  const ExecutionMetrics em = r.follower->metrics(st.pose, r.t);
+  if (r.online_gen != 0) replanner_->end_run();
+  ExecutionMetrics em = r.follower->metrics(st.pose, r.t);
+  if (r.stops + r.switches > 0)
+    em = r.earlier.combined(
+        em, r.follower->finished() && r.follower->status() == ExecutionStatus::Completed,
+        params_.execution.criteria);
   std::string final_status = status, final_reason = reason;
   if (status == "completed") {
     final_status = em.success ? "parked" : "failed";
@@ -333,6 +364,14 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
       cl["jitter_p99_ms"] = pct(jit, 0.99);
     }
     mj["control_loop"] = cl;
+  }
+  if (r.online_gen != 0) {
+    mj["online"] = {{"stops", r.stops},
+                    {"emergency_stops", r.emergency_stops},
+                    {"switches", r.switches},
+                    {"resumes", r.resumes},
+                    {"paused_s", r.paused_s},
+                    {"first_stop", r.first_stop.empty() ? json(nullptr) : json(r.first_stop)}};
   }
   if (r.fault_to_stop_ms >= 0.0) {
     mj["safety"] = {{"reason", r.end_reason}, {"fault_to_stop_ms", r.fault_to_stop_ms}};
@@ -375,6 +414,141 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
   view_.reset();
 }
 
+void ControlLoop::online_event(const std::string& action, const std::string& message, bool paused) {
+  auto& r = *run_;
+  on_event_({{"type", "event"},
+             {"kind", "replanning"},
+             {"run_id", *r.id},
+             {"action", action},
+             {"message", message},
+             {"object", r.verdict.conflict_object},
+             {"t", r.t}});
+  const std::string at = Store::now_iso();
+  writer_.push_action([id = *r.id, at, text = action + ": " + message](SQLite::Database& db) {
+    SQLite::Statement ev(
+        db, "INSERT INTO events(at, run_id, kind, message) VALUES(?, ?, 'replanning', ?)");
+    ev.bind(1, at);
+    ev.bind(2, id);
+    ev.bind(3, text);
+    ev.exec();
+    spdlog::info("run {}: {}", id, text);
+  });
+  std::lock_guard lock(mutex_);
+  if (view_) view_->paused = paused ? action + ": " + message : std::string();
+}
+
+void ControlLoop::online_step(const TruckState& st, SteadyTime now) {
+  auto& r = *run_;
+  OnlineReplanner::Verdict& v = r.verdict;
+  OnlineTruckState ts;
+  ts.state = st.pose;
+  ts.speed = st.speed;
+  ts.maneuver = r.maneuver_offset + std::max(0, r.maneuver);
+  const double now_s = std::chrono::duration<double>(now - r.start_time).count();
+  const std::size_t pushed = replanner_->publish(r.online_gen, ts, now_s, now, r.online_held);
+  char buf[320];
+  // A replacement follower (switch, resumption): the old one's figures count for the run.
+  auto take_follower = [&] {
+    r.earlier.add(r.follower->metrics(st.pose, r.t));
+    r.follower = std::move(v.follower);
+    r.maneuver_offset = v.maneuver_offset;
+    r.maneuver = 0;
+    r.online_braking = r.online_held = r.online_emergency = r.online_stale = false;
+  };
+  if (replanner_->take(r.online_gen, v)) {
+    const bool changed = v.action != r.last_action || v.reason != r.last_reason;
+    switch (v.action) {
+      case OnlineAction::SmoothStop:
+      case OnlineAction::EmergencyStop: {
+        const bool emergency = v.action == OnlineAction::EmergencyStop;
+        const bool first = !r.online_braking || r.online_stale;
+        // A new verdict every update: the deceleration follows the remaining room.
+        r.online_decel = std::max(v.decel, 0.1);
+        r.online_emergency = emergency && !r.online_held;
+        r.online_stale = false;
+        if (!r.online_braking) {
+          r.online_braking = true;
+          ++r.stops;
+          if (emergency) ++r.emergency_stops;
+        } else if (emergency && changed) {
+          ++r.emergency_stops;
+        }
+        if (first || changed) {
+          if (!v.error.empty()) {
+            std::snprintf(buf, sizeof buf, "%s", v.error.c_str());
+          } else if (emergency) {
+            std::snprintf(buf, sizeof buf,
+                          "collision with %s predicted %.1f m ahead, too close for a smooth stop: "
+                          "braking at %.1f m/s^2",
+                          v.conflict_object.c_str(), v.conflict_distance, r.online_decel);
+          } else if (v.reason == OnlineReason::PredictedCollision) {
+            if (r.online_held || v.stop_distance == 0.0)
+              std::snprintf(buf, sizeof buf,
+                            "collision with %s predicted %.1f m ahead: holding the truck",
+                            v.conflict_object.c_str(), v.conflict_distance);
+            else
+              std::snprintf(buf, sizeof buf,
+                            "collision with %s predicted %.1f m ahead in %.1f s: braking at %.2f "
+                            "m/s^2 to stand within %.1f m",
+                            v.conflict_object.c_str(), v.conflict_distance, v.conflict_time,
+                            r.online_decel, v.stop_distance);
+          } else {
+            std::snprintf(buf, sizeof buf, "%s", to_string(v.reason));
+          }
+          if (r.first_stop.empty()) r.first_stop = buf;
+          online_event(emergency ? "emergency_stop" : "smooth_stop", buf, true);
+        }
+        break;
+      }
+      case OnlineAction::Switched:
+        if (v.follower) {
+          take_follower();
+          ++r.switches;
+          std::snprintf(buf, sizeof buf, "switched to a new trajectory of %d maneuvers",
+                        r.follower->maneuver_count());
+          {
+            std::lock_guard lock(mutex_);
+            if (view_) view_->maneuvers = r.follower->maneuver_count();
+          }
+          online_event("switched", buf, false);
+        }
+        break;
+      case OnlineAction::Continue:
+        if (r.online_braking && !r.online_held) {
+          // Cleared before the truck stood: drive on with the same follower.
+          r.online_braking = r.online_emergency = r.online_stale = false;
+          ++r.resumes;
+          online_event("resumed", "the way is clear again (before standstill)", false);
+        } else if (r.online_braking && v.follower) {
+          take_follower();
+          ++r.resumes;
+          std::snprintf(buf, sizeof buf,
+                        "the way is clear: resuming at maneuver %d after %.1f s paused",
+                        r.maneuver_offset, r.paused_s);
+          online_event("resumed", buf, false);
+        }
+        // Held without a follower yet: the next update (which knows the truck is held) brings it.
+        break;
+    }
+    r.last_action = v.action;
+    r.last_reason = v.reason;
+  }
+  // With objects about, a missing verdict is no verdict: stop until one comes.
+  // (Until the first verdict, counted from the run's start.)
+  const SteadyTime last = v.seq > 0 ? v.at : r.start_time;
+  const bool fresh = std::chrono::duration<double>(now - last).count() <= params_.max_verdict_age_s;
+  if (pushed > 0 && !fresh && !r.online_braking) {
+    r.online_braking = r.online_stale = true;
+    r.online_decel = params_.online.online.comfort_decel;
+    ++r.stops;
+    std::snprintf(buf, sizeof buf,
+                  "no verdict from the online replanner for %.2f s with %zu moving objects pushed",
+                  params_.max_verdict_age_s, pushed);
+    if (r.first_stop.empty()) r.first_stop = buf;
+    online_event("stale", buf, true);
+  }
+}
+
 void ControlLoop::tick(SteadyTime now, double measured_period) {
   const double dt = params_.period_s;
   // 1. Requests from the API.
@@ -394,6 +568,7 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
       // The simulated truck is placed at the plan's start (a real truck starts where it is).
       truck_->place(s0.trailer_state(), s0.steering);
       truck_->clear_faults();
+      r.start_time = now;
       r.follower = std::make_unique<PlanFollower>(vehicle_, params_.execution, r.plan);
       r.misses_at_start = metrics_.control_deadline_misses.load();
       r.periods_ms.reserve(1 << 16);
@@ -455,12 +630,37 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
     }
   }
 
+  // 2b. The online replanner's verdict: stop, hold, switch, resume.
+  if (run_ && !run_->stopping && run_->online_gen != 0) online_step(st, now);
+
   // 3. The command.
   TruckCommand cmd;
   cmd.steering_rate = vehicle.alpha_rate_max;
   cmd.steering = st.steering;
   double v_ref = 0.0;
-  if (run_ && !run_->stopping) {
+  if (run_ && !run_->stopping && run_->online_braking) {
+    // Braking along the trajectory (steering from the follower) at the verdict's deceleration,
+    // then held at standstill until the replanner lets the truck go on.
+    auto& r = *run_;
+    const bool standstill =
+        st.speed_age_s < 3.0 * dt && std::abs(st.speed) < params_.standstill_speed;
+    r.online_held = r.online_held || standstill;
+    r.phase = RunPhase::Paused;
+    r.paused_s += dt;
+    cmd.mode = TruckMode::Driving;
+    cmd.steering_enable = true;
+    cmd.accel = -r.online_decel;
+    if (!r.online_held) {
+      const FollowerCommand fc = r.follower->step({st.pose, st.steering, st.speed}, dt);
+      cmd.steering = fc.steering;
+      cmd.gear = sign(st.speed) != 0 ? sign(st.speed) : last_cmd_.gear;
+      cmd.emergency_stop = r.online_emergency;
+      r.fc.e_lat = fc.e_lat;
+    } else {
+      cmd.steering = last_cmd_.steering;  // hold the wheels
+      cmd.gear = 0;
+    }
+  } else if (run_ && !run_->stopping) {
     auto& r = *run_;
     const FollowerCommand fc = r.follower->step({st.pose, st.steering, st.speed}, dt);
     if (r.follower->finished()) {
@@ -476,7 +676,7 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
         on_event_({{"type", "event"},
                    {"kind", "maneuver"},
                    {"run_id", *r.id},
-                   {"maneuver", fc.maneuver}});
+                   {"maneuver", r.maneuver_offset + fc.maneuver}});
       }
       r.maneuver = fc.maneuver;
       r.phase = run_phase(fc.phase);
@@ -546,7 +746,7 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
     s.seq = r.seq++;
     s.t = r.t;
     r.t += dt;
-    s.maneuver = r.maneuver;
+    s.maneuver = r.maneuver_offset + r.maneuver;
     s.phase = r.phase;
     s.e_lat = r.fc.e_lat;
     writer_.push(r.id, s);

@@ -13,6 +13,7 @@
 
 #include "control/SteeringLimiter.hpp"
 #include "daemon/Metrics.hpp"
+#include "daemon/OnlineReplanner.hpp"
 #include "daemon/TelemetrySample.hpp"
 #include "daemon/TelemetryWriter.hpp"
 #include "daemon/Truck.hpp"
@@ -35,6 +36,14 @@ nlohmann::json execution_metrics_json(const ExecutionMetrics& m);
 /// fault the truck reports, a driver override or |hitch angle| > gamma_max bring the truck to a
 /// controlled stop at safety_decel and end the run as "safety_stopped" with the reason; steering
 /// commands pass a SteeringLimiter (angle and rate bounds of the vehicle) before every send.
+///
+/// Online replanning (4.3.3): a run started with its scene gets an OnlineReplanner (its own
+/// thread). Every period the loop publishes the truck's state to it and reads its latest verdict:
+/// a predicted collision ahead brakes the truck at the verdict's deceleration along the
+/// trajectory (emergency deceleration when a smooth stop is too late) and holds it: the run is
+/// paused, not ended; a switch or a resumption replaces the follower with the one the replanner
+/// built; every change is a "replanning" event (WebSocket, and the store's events). With moving
+/// objects pushed and no verdict for max_verdict_age_s, the truck is stopped the same way.
 class ControlLoop {
  public:
   struct Params {
@@ -47,6 +56,9 @@ class ControlLoop {
     double max_start_heading = 0.2;   ///< [rad] same for the heading
     int realtime_priority = 0;        ///< SCHED_FIFO priority of the control thread, 0 = none
     ExecutionParams execution;        ///< controllers, state machine, 5.1 criteria
+    OnlineReplanner::Params online;   ///< the online replanner of the runs
+    /// [s] with moving objects pushed, a verdict older than this stops the truck [1.0]
+    double max_verdict_age_s = 1.0;
   };
   /// Called on the control thread for run events (started, maneuver switch, stop, end); must
   /// be quick (queue the event).
@@ -62,11 +74,16 @@ class ControlLoop {
   void shutdown(const std::string& reason);
 
   /// Starts executing `plan` (solved, with a speed profile) as run `run_id`; `candump_path`
-  /// non-empty: every CAN frame of the run is logged there. Returns why not when the run cannot
-  /// start: a run is active, or the truck is not ready (no or faulty feedback, driver override,
-  /// a real truck away from the plan's start).
+  /// non-empty: every CAN frame of the run is logged there; `scene`: the plan's scene (static
+  /// environment, slot), the run is then replanned online around the pushed moving objects
+  /// (nullopt: not, e.g. a plan without a scene). Returns why not when the run cannot start: a
+  /// run is active, or the truck is not ready (no or faulty feedback, driver override, a real
+  /// truck away from the plan's start).
   std::optional<std::string> start_run(const std::string& run_id, Plan plan,
-                                       const std::string& candump_path);
+                                       const std::string& candump_path,
+                                       std::optional<Scenario> scene = std::nullopt);
+  /// The online replanner (moving objects go to it).
+  OnlineReplanner& replanner() { return *replanner_; }
   /// Controlled stop of the active run; false when none is active.
   bool stop_run(const std::string& reason);
   /// Emergency stop: onto the bus at once (CAN) and commanded every period until the truck stands
@@ -91,6 +108,8 @@ class ControlLoop {
     RunPhase phase = RunPhase::Idle;
     double t = 0.0;
     std::int64_t samples = 0;
+    /// Non-empty while the online replanner holds the truck (why), e.g. a predicted collision.
+    std::string paused;
   };
   std::optional<RunView> run_view() const;
 
@@ -102,6 +121,10 @@ class ControlLoop {
   void finish(const std::string& status, const std::string& reason, const TruckState& st);
   void begin_stop(StopKind kind, const std::string& status, const std::string& reason,
                   const TruckState& st, SteadyTime evidence);
+  /// Publishes the truck to the online replanner and applies its latest verdict.
+  void online_step(const TruckState& st, SteadyTime now);
+  /// A change of the online state: event on the WebSocket and in the store, the run's view.
+  void online_event(const std::string& action, const std::string& message, bool paused);
 
   Params params_;
   Metrics& metrics_;
@@ -109,6 +132,7 @@ class ControlLoop {
   EventSink on_event_;
   std::unique_ptr<Truck> truck_;
   std::string transport_;
+  std::unique_ptr<OnlineReplanner> replanner_;
 
   mutable std::mutex mutex_;  // guards pending_, vehicle_ change, latest_, view_, truck_state_
   std::unique_ptr<ActiveRun> pending_;

@@ -292,8 +292,9 @@ std::vector<TelemetrySample> Store::telemetry(const std::string& run_id, std::in
     s.v_cmd = q.getColumn(11).getDouble();
     s.maneuver = q.getColumn(12).getInt();
     std::string st = q.getColumn(13).getString();
-    for (auto p : {RunPhase::Idle, RunPhase::Driving, RunPhase::Braking,
-                   RunPhase::SteeringAtStandstill, RunPhase::Stopping, RunPhase::Done})
+    for (auto p :
+         {RunPhase::Idle, RunPhase::Driving, RunPhase::Braking, RunPhase::SteeringAtStandstill,
+          RunPhase::Stopping, RunPhase::Done, RunPhase::Paused})
       if (st == phase_name(p)) s.phase = p;
     s.e_lat = q.getColumn(14).getDouble();
     out.push_back(s);

@@ -18,6 +18,8 @@ const char* phase_name(RunPhase p) {
       return "stopping";
     case RunPhase::Done:
       return "done";
+    case RunPhase::Paused:
+      return "paused";
   }
   return "idle";
 }

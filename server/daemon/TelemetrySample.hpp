@@ -8,8 +8,17 @@
 
 namespace dockpilot::server {
 
-/// State of the run state machine (6.3.1), plus Idle when no run is active.
-enum class RunPhase : std::uint8_t { Idle, Driving, Braking, SteeringAtStandstill, Stopping, Done };
+/// State of the run state machine (6.3.1), plus Idle when no run is active and Paused while the
+/// online replanner stops or holds the truck (4.3.3).
+enum class RunPhase : std::uint8_t {
+  Idle,
+  Driving,
+  Braking,
+  SteeringAtStandstill,
+  Stopping,
+  Done,
+  Paused
+};
 const char* phase_name(RunPhase p);
 
 /// One control-loop sample. World frame ENU [m], yaw CCW from +x [rad].
