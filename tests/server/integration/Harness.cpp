@@ -27,54 +27,14 @@ namespace net = boost::asio;
 using tcp = net::ip::tcp;
 using nlohmann::json;
 
-TempDir::TempDir() {
-  std::random_device rd;
-  path = std::filesystem::temp_directory_path() /
-         ("dockpilotd-it-" + std::to_string(rd()) + std::to_string(rd()));
-  std::filesystem::create_directories(path);
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  std::filesystem::remove_all(path, ec);
-}
-
 json test_config(const std::filesystem::path& dir) {
-  return {{"db", (dir / "it.db").string()},
-          {"log_level", "info"},
-          {"paths",
-           {{"schemas", std::string(DOCKPILOT_SOURCE_DIR) + "/api/schemas"},
-            {"migrations", std::string(DOCKPILOT_SOURCE_DIR) + "/migrations"}}},
-          {"http", {{"body_limit_bytes", 65536}, {"timeout_s", 10}, {"io_threads", 2}}},
-          {"telemetry", {{"rate_hz", 20}, {"store_flush_interval_s", 0.1}}},
-          {"planner", {{"threads", 2}}},
-          {"control", {{"reverse_speed", 0.8}, {"decel", 0.8}}},
-          {"vehicle",
-           {{"L1", 9.0},
-            {"L2", 3.6},
-            {"H", 0.6},
-            {"alpha_max", 0.68},
-            {"alpha_rate_max", 0.6},
-            {"gamma_max", 0.785},
-            {"truck", {{"length", 6.0}, {"width", 2.55}, {"rear_overhang", 1.0}}},
-            {"trailer", {{"length", 13.6}, {"width", 2.55}, {"rear_overhang", 3.1}}}}},
-          {"tokens",
-           {{{"name", "it-op"}, {"role", "operator"}, {"token", kOperator}},
-            {{"name", "it-view"}, {"role", "viewer"}, {"token", kViewer}}}},
-          {"can", {{"transport", "sim"}}}};
-}
-
-json dock_scenario(double start_x) {
-  return {{"format_version", 1},
-          {"name", "dock-a"},
-          {"workspace", {{"x_min", -10.0}, {"y_min", -20.0}, {"x_max", 90.0}, {"y_max", 40.0}}},
-          {"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", start_x}, {"y", 10.0}}},
-          {"slots",
-           {{{"id", "A"},
-             {"pose", {{"x", 20.0}, {"y", 10.0}, {"yaw", 0.0}}},
-             {"width", 3.5},
-             {"depth", 18.0}}}},
-          {"target_slot", "A"}};
+  json j = server::test::config_json(dir);
+  j["db"] = (dir / "it.db").string();
+  j.merge_patch({{"log_level", "info"},
+                 {"http", {{"body_limit_bytes", 65536}, {"timeout_s", 10}, {"io_threads", 2}}},
+                 {"telemetry", {{"rate_hz", 20}, {"store_flush_interval_s", 0.1}}},
+                 {"control", {{"reverse_speed", 0.8}, {"decel", 0.8}}}});
+  return j;
 }
 
 json wait_plan(unsigned short port, const std::string& id) {
@@ -115,14 +75,12 @@ static std::string slurp(const std::filesystem::path& p) {
 }
 
 Daemon::Daemon(const std::filesystem::path& dir, const json& config) {
-  const auto cfg = dir / "config.json";
-  std::ofstream(cfg) << config.dump(2);
+  const std::string cfg = server::test::write_config(dir, config);
   const auto port_file = dir / "port";
   std::filesystem::remove(port_file);
   log_path_ = dir / ("daemon-" + std::to_string(std::random_device{}()) + ".log");
-  pid_ = spawn(
-      {"--config", cfg.string(), "--listen", "127.0.0.1:0", "--port-file", port_file.string()},
-      log_path_);
+  pid_ = spawn({"--config", cfg, "--listen", "127.0.0.1:0", "--port-file", port_file.string()},
+               log_path_);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (std::chrono::steady_clock::now() < deadline) {
     if (std::filesystem::exists(port_file)) {

@@ -12,23 +12,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../DaemonTestConfig.hpp"
+
 namespace dockpilot::it {
 
-inline const char* kOperator = "it-operator-token-0000000001";
-inline const char* kViewer = "it-viewer-token-00000000001";
+inline const char* kOperator = server::test::kOperatorToken;
+inline const char* kViewer = server::test::kViewerToken;
 
-/// Temporary directory removed on destruction.
-struct TempDir {
-  std::filesystem::path path;
-  TempDir();
-  ~TempDir();
-};
+using server::test::dock_scenario;
+using server::test::TempDir;
 
-/// A valid configuration for tests; `dir` holds the database.
+/// The shared test configuration (DaemonTestConfig.hpp) for a real daemon: its own log level,
+/// HTTP limits, 20 Hz telemetry, reverse cruise 0.8 m/s and stop deceleration 0.8 m/s^2.
 nlohmann::json test_config(const std::filesystem::path& dir);
-
-/// A docking scene: slot A at (20, 10) facing +x, the truck-trailer lined up at x = start_x.
-nlohmann::json dock_scenario(double start_x);
 
 /// Polls GET /api/v1/plans/{id} until the job is no longer queued or running (null after 5 s).
 nlohmann::json wait_plan(unsigned short port, const std::string& id);

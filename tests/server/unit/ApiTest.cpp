@@ -20,19 +20,6 @@ using nlohmann::json;
 
 namespace {
 
-json dock_scenario(double start_x = 24.0) {
-  return {{"format_version", 1},
-          {"name", "dock-a"},
-          {"workspace", {{"x_min", -10.0}, {"y_min", -20.0}, {"x_max", 90.0}, {"y_max", 40.0}}},
-          {"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", start_x}, {"y", 10.0}}},
-          {"slots",
-           {{{"id", "A"},
-             {"pose", {{"x", 20.0}, {"y", 10.0}, {"yaw", 0.0}}},
-             {"width", 3.5},
-             {"depth", 18.0}}}},
-          {"target_slot", "A"}};
-}
-
 struct ApiFixture : ::testing::Test {
   TempDir dir;
   std::unique_ptr<App> app;
