@@ -210,3 +210,37 @@ TEST(PlanFollower, AnUnsolvedPlanFinishesAtOnce) {
 
 }  // namespace
 }  // namespace dockpilot
+
+namespace dockpilot {
+
+TEST(MetricsAccumulator, CombinesFollowersOfOneRunAs51Would) {
+  ParkingSuccessCriteria c;
+  // Two followers: 10 s driving with IAE 0.5 m s and MO 0.2 m, then the last with 5 s driving,
+  // IAE 0.4 m s, MO 0.1 m and the final errors.
+  ExecutionMetrics first;
+  first.mo_lat_m = 0.2;
+  first.iae_lat = 0.5;
+  first.mae_lat_m = 0.05;
+  ExecutionMetrics last;
+  last.mo_lat_m = 0.1;
+  last.iae_lat = 0.4;
+  last.mae_lat_m = 0.08;
+  last.ef_lat_m = 0.5 * c.ef_lat;
+  MetricsAccumulator acc;
+  acc.add(first);
+  const ExecutionMetrics m = acc.combined(last, true, c);
+  EXPECT_DOUBLE_EQ(m.mo_lat_m, 0.2);
+  EXPECT_DOUBLE_EQ(m.iae_lat, 0.9);
+  EXPECT_DOUBLE_EQ(m.mae_lat_m, 0.9 / 15.0);
+  EXPECT_DOUBLE_EQ(m.ef_lat_m, 0.5 * c.ef_lat);
+  EXPECT_TRUE(m.success);
+  // Not completed: never a success; an earlier overshoot beyond MO_lat fails the run too.
+  EXPECT_FALSE(acc.combined(last, false, c).success);
+  ExecutionMetrics wild = first;
+  wild.mo_lat_m = 2.0 * c.mo_lat;
+  acc.add(wild);
+  EXPECT_FALSE(acc.combined(last, true, c).success);
+  EXPECT_DOUBLE_EQ(acc.combined(last, true, c).mo_lat_m, 2.0 * c.mo_lat);
+}
+
+}  // namespace dockpilot

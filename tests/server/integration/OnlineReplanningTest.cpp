@@ -286,6 +286,71 @@ TEST(OnlineReplanning, HoldsForAStandingObjectUntilItIsDeleted) {
   EXPECT_TRUE(after_delete_moved);
 }
 
+// (a'') An object appearing just behind the reversing trailer, too close for a smooth stop: an
+// emergency stop (3 m/s^2) before its body, held until the object is deleted, then parked.
+TEST(OnlineReplanning, EmergencyStopForAnObjectTooCloseForASmoothStop) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  const std::string pid = direct_plan(port, 38.0);
+  WsRecorder ws(port);
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  ASSERT_EQ(run.status, 201) << run.body;
+  const std::string rid = run.json()["id"];
+  // At cruise speed, with the trailer's rear near x = 31.
+  double x_trailer = 0.0, v = 0.0;
+  const auto deadline = clock_type::now() + 30s;
+  while (clock_type::now() < deadline) {
+    const auto items = ws.snapshot();
+    for (auto it = items.rbegin(); it != items.rend(); ++it)
+      if (it->msg.value("type", "") == "telemetry" && it->msg["run_id"] == rid) {
+        x_trailer = it->msg["state"]["x_trailer"];
+        v = it->msg["state"]["v"];
+        break;
+      }
+    if (x_trailer > 0.0 && x_trailer < 34.0 + kRearOverhang && v < -0.7) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_LT(v, -0.7);
+  // A crate standing (no prediction: generic 0.3 m + unpredicted 1.0 m zone) whose zone begins
+  // ~1 m behind the rear, allowing for 0.2 s of travel since the sample.
+  const double rear = x_trailer - kRearOverhang - 0.8 * 0.2;
+  const double crate_x = rear - 1.0 - 1.3 - 0.5;
+  json crate{{"id", "crate"},
+             {"type", "generic"},
+             {"length", 1.0},
+             {"width", 1.0},
+             {"pose", pose(crate_x, 10.0)}};
+  ASSERT_EQ(http(port, "POST", "/api/v1/dynamic-objects", json{{"objects", {crate}}}.dump()).status,
+            202);
+  json paused = wait_run(port, rid, 10s, [](const json& r) {
+    return !r["live"].is_null() && r["live"]["state"] == "paused";
+  });
+  ASSERT_EQ(paused["live"]["state"], "paused") << paused.dump();
+  std::this_thread::sleep_for(2s);
+  const auto stops = ws.events("emergency_stop");
+  ASSERT_FALSE(stops.empty()) << "no emergency_stop event";
+  EXPECT_EQ(stops.front()["object"], "crate");
+  ASSERT_EQ(http(port, "DELETE", "/api/v1/dynamic-objects/crate").status, 204);
+  json end = wait_run(port, rid, 90s, [](const json& r) { return r["status"] != "active"; });
+  ASSERT_EQ(end["status"], "parked") << end.dump();
+  EXPECT_GE(end["metrics"]["online"]["emergency_stops"], 1);
+  // Stood still before the crate's body (it may have entered the zone: that is what an
+  // emergency stop is for).
+  double stand_rear = 1e9;
+  for (const auto& s : stored_telemetry(port, rid))
+    if (s["state"] == "paused" && std::abs(s["v"].get<double>()) < 0.005) {
+      stand_rear = s["x_trailer"].get<double>() - kRearOverhang;
+      break;
+    }
+  ASSERT_LT(stand_rear, 1e8) << "no standstill";
+  EXPECT_GT(stand_rear - (crate_x + 0.5), 0.3);
+  std::printf(
+      "[online] emergency stop: trailer rear stood %.2f m from the crate's body (zone "
+      "1.3 m)\n",
+      stand_rear - (crate_x + 0.5));
+}
+
 // (b) Objects that never come near the lane (walking parallel 12 m away, one crossing behind
 // the truck's start) do not stop the run.
 TEST(OnlineReplanning, ObjectsAwayFromThePathDoNotStopTheRun) {
