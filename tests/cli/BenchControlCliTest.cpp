@@ -68,8 +68,9 @@ TEST(BenchControlCli, CasesAreJudgedByTheIssueDefinitions) {
   EXPECT_EQ(judged, targets.size());
 }
 
-// The open-loop bound never ranks worse than its seed (the cascade's own steering replayed), and
-// finds an open-loop sequence for every _b start.
+// The open-loop bound finds a sequence for every _b start, no faster than the trailer can move
+// sideways, and never ranks worse than its seed (the cascade's own steering replayed) when the
+// seed itself ends at the equilibrium.
 TEST(BenchControlCli, OpenLoopBoundIsNoWorseThanTheCascadeSeed) {
   char tmpl[] = "/tmp/dockpilot_benchbound_XXXXXX";
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
@@ -86,9 +87,11 @@ TEST(BenchControlCli, OpenLoopBoundIsNoWorseThanTheCascadeSeed) {
   ASSERT_GE(doc.at("bounds").size(), 4u);
   for (const json& b : doc.at("bounds")) {
     const std::string id = b.at("id");
-    if (id.rfind("figure8_reverse_b", 0) == 0) {
-      EXPECT_FALSE(b.at("open_loop_t_converge_s").is_null()) << id;
-    }
+    ASSERT_EQ(id.rfind("figure8_reverse_b", 0), 0u) << id;
+    ASSERT_FALSE(b.at("open_loop_t_converge_s").is_null()) << id;
+    // The trailer axle moves at |v| = 1 m/s at most: 0.9 m to the 0.1 m band take >= 0.9 s.
+    EXPECT_GE(b.at("open_loop_t_converge_s").get<double>(), 0.9) << id;
+    EXPECT_GE(b.at("horizon_s").get<double>(), b.at("cascade_t_converge_s").get<double>()) << id;
     if (!b.at("seed_t_converge_s").is_null()) {
       EXPECT_LE(b.at("open_loop_t_converge_s").get<double>(),
                 b.at("seed_t_converge_s").get<double>())

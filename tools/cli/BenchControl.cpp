@@ -802,24 +802,26 @@ int run_bench_control(const std::vector<std::string>& args) {
   if (only.empty() || only == "bounds") {
     std::vector<const CaseSpec*> bound_cases;
     for (const CaseSpec& c : cases) {
-      // The _b start in every reading but _away, and the thesis' _a row. The other _a readings
-      // settle beyond any horizon the search can bridge from the cascade's seed.
-      if (c.id == "figure8_reverse_a" ||
-          (c.id.rfind("figure8_reverse_b", 0) == 0 && c.id.find("_away") == std::string::npos)) {
+      // The _b start (the row the thesis target is not met on) in every reading but _away.
+      if (c.id.rfind("figure8_reverse_b", 0) == 0 && c.id.find("_away") == std::string::npos) {
         bound_cases.push_back(&c);
       }
     }
-    OpenLoopBoundSetup setup;
-    if (quick) {
-      setup.restarts = 1;
-      setup.iterations = 2000;
-    }
+    OpenLoopBoundSetup base;
+    base.restarts = quick ? 1 : 3;
+    base.iterations = quick ? 2000 : 30000;
     std::vector<double> cascade_t(bound_cases.size());
     std::vector<OpenLoopBoundResult> bounds(bound_cases.size());
+    std::vector<OpenLoopBoundSetup> setups(bound_cases.size(), base);
     parallel_for(bound_cases.size(), [&](std::size_t i) {
       const CaseSpec& c = *bound_cases[i];
       const SimulationResult r = run_case(c, PlantKind::Kinematic, true);
       cascade_t[i] = r.metrics.converged ? r.metrics.t_converge : -1.0;
+      // Horizon: 3 s past the cascade's t_conv (at least 10 s). Open loop, the reverse hitch is
+      // unstable, so a longer horizon asks the search to balance the equilibrium by dead
+      // reckoning and makes it worse, not better.
+      OpenLoopBoundSetup& setup = setups[i];
+      setup.horizon = cascade_t[i] > 0.0 ? std::max(10.0, std::ceil(cascade_t[i]) + 3.0) : 24.0;
       // The cascade's steering at every segment boundary seeds the search.
       std::vector<double> seed;
       for (double t = 0.0; t <= setup.horizon + 1e-9; t += setup.segment) {
@@ -833,21 +835,22 @@ int run_bench_control(const std::vector<std::string>& args) {
     std::printf(
         "\nOpen-loop bound (figure eight, reverse, kinematic model (3.1)): the earliest t_conv "
         "found for ANY steering within +-alpha_max and the 34.37 deg/s rate limit and the 45 deg "
-        "hitch bound, ending on the path at its equilibrium after %.0f s (local search seeded with "
-        "the cascade's steering, %d x %d candidates; an upper bound of the optimum)\n",
-        setup.horizon, setup.restarts, setup.iterations);
-    std::printf("%-26s %14s %14s %18s  %s\n", "case", "cascade t_conv", "seed (judged)",
-                "open-loop t_conv", "thesis");
+        "hitch bound, ending on the path at its equilibrium at the horizon (local search seeded "
+        "with the cascade's steering, %d x %d candidates; an upper bound of the optimum)\n",
+        base.restarts, base.iterations);
+    std::printf("%-26s %14s %9s %14s %18s  %s\n", "case", "cascade t_conv", "horizon",
+                "seed (judged)", "open-loop t_conv", "thesis");
     for (std::size_t i = 0; i < bound_cases.size(); ++i) {
       const CaseSpec& c = *bound_cases[i];
-      const std::string thesis = c.id.find("_b") != std::string::npos ? "8.2 s" : "11.8 s";
-      std::printf("%-26s %14s %14s %18s  %s\n", c.id.c_str(), fmt(cascade_t[i], 1).c_str(),
-                  fmt(bounds[i].seed_t_converge, 2).c_str(), fmt(bounds[i].t_converge, 2).c_str(),
-                  thesis.c_str());
+      const std::string thesis = "8.2 s";
+      std::printf("%-26s %14s %9s %14s %18s  %s\n", c.id.c_str(), fmt(cascade_t[i], 1).c_str(),
+                  fmt(setups[i].horizon, 0).c_str(), fmt(bounds[i].seed_t_converge, 2).c_str(),
+                  fmt(bounds[i].t_converge, 2).c_str(), thesis.c_str());
       out["bounds"].push_back(
           {{"id", c.id},
            {"cascade_t_converge_s",
             cascade_t[i] >= 0.0 ? nlohmann::json(cascade_t[i]) : nlohmann::json(nullptr)},
+           {"horizon_s", setups[i].horizon},
            {"seed_t_converge_s", bounds[i].seed_t_converge >= 0.0
                                      ? nlohmann::json(bounds[i].seed_t_converge)
                                      : nlohmann::json(nullptr)},
