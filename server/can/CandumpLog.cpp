@@ -1,7 +1,9 @@
 #include "can/CandumpLog.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace dockpilot::can {
@@ -18,32 +20,42 @@ int hex(char c) {
 }
 }  // namespace
 
-std::string format_candump(const CandumpRecord& r) {
-  char buf[96];
-  const std::int64_t sec = r.time_us / 1000000;
-  const std::int64_t usec = r.time_us % 1000000;
-  int n = std::snprintf(buf, sizeof buf, "(%010lld.%06lld) ", static_cast<long long>(sec),
-                        static_cast<long long>(usec));
-  std::string s(buf, static_cast<std::size_t>(n));
-  s += r.interface;
-  s += ' ';
-  if (r.error_frame) {
-    n = std::snprintf(buf, sizeof buf, "%08X#", kErrFlag | (r.frame.id & kErrMask));
-  } else if (r.frame.extended) {
-    n = std::snprintf(buf, sizeof buf, "%08X#", r.frame.id);
+std::size_t format_candump_line(std::span<char> out, std::int64_t time_us,
+                                std::string_view interface, const CanFrame& frame,
+                                bool error_frame) {
+  // Longest line: 19 time + 1 + interface + 1 + 9 id + 16 data; nothing written if it won't fit.
+  if (out.size() < 48 + interface.size()) return 0;
+  char* p = out.data();
+  const std::int64_t sec = time_us / 1000000;
+  const std::int64_t usec = time_us % 1000000;
+  p += std::snprintf(p, 24, "(%010lld.%06lld) ", static_cast<long long>(sec),
+                     static_cast<long long>(usec));
+  std::memcpy(p, interface.data(), interface.size());
+  p += interface.size();
+  *p++ = ' ';
+  if (error_frame) {
+    p += std::snprintf(p, 10, "%08X#", kErrFlag | (frame.id & kErrMask));
+  } else if (frame.extended) {
+    p += std::snprintf(p, 10, "%08X#", frame.id);
   } else {
-    n = std::snprintf(buf, sizeof buf, "%03X#", r.frame.id);
+    p += std::snprintf(p, 10, "%03X#", frame.id);
   }
-  s.append(buf, static_cast<std::size_t>(n));
-  if (r.frame.rtr && !r.error_frame) {
-    s += 'R';
-    if (r.frame.dlc) s += static_cast<char>('0' + r.frame.dlc);
-    return s;
+  if (frame.rtr && !error_frame) {
+    *p++ = 'R';
+    if (frame.dlc) *p++ = static_cast<char>('0' + frame.dlc);
+    return static_cast<std::size_t>(p - out.data());
   }
-  for (unsigned i = 0; i < r.frame.dlc && i < 8; ++i) {
-    std::snprintf(buf, sizeof buf, "%02X", r.frame.data[i]);
-    s += buf;
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  for (unsigned i = 0; i < frame.dlc && i < 8; ++i) {
+    *p++ = kHex[frame.data[i] >> 4];
+    *p++ = kHex[frame.data[i] & 0xF];
   }
+  return static_cast<std::size_t>(p - out.data());
+}
+
+std::string format_candump(const CandumpRecord& r) {
+  std::string s(48 + r.interface.size(), '\0');
+  s.resize(format_candump_line(s, r.time_us, r.interface, r.frame, r.error_frame));
   return s;
 }
 
@@ -133,6 +145,12 @@ CanResult<CandumpRecord> parse_candump(std::string_view line) {
 
 CandumpWriter::CandumpWriter(const std::string& path) : path_(path), out_(path, std::ios::trunc) {
   if (!out_) throw std::runtime_error("candump log '" + path + "': cannot open for writing");
+  // Both buffers are allocated here, once (on the caller's thread), and keep their capacity:
+  // the 100 Hz threads neither allocate nor free while they log, and the flusher never frees
+  // memory of their malloc arenas (a free takes the arena's lock, which has no priority
+  // inheritance).
+  pending_.reserve(kBufferBytes);
+  spare_.reserve(kBufferBytes);
   flusher_ = std::thread([this] {
     std::unique_lock lock(mutex_);
     while (!stop_) {
@@ -156,30 +174,39 @@ CandumpWriter::~CandumpWriter() {
 
 void CandumpWriter::drain() {
   std::lock_guard file(file_mutex_);
-  std::string text;
   {
     std::lock_guard lock(mutex_);
-    text.swap(pending_);
+    pending_.swap(spare_);
   }
-  if (text.empty()) return;
-  out_ << text;
+  if (spare_.empty()) return;
+  out_.write(spare_.data(), static_cast<std::streamsize>(spare_.size()));
   out_.flush();
+  spare_.clear();  // capacity kept
 }
 
 void CandumpWriter::write(const CandumpRecord& r) {
-  const std::string line = format_candump(r);
-  std::lock_guard lock(mutex_);
-  pending_ += line;
-  pending_ += '\n';
-  ++lines_;
+  append(r.time_us, r.interface, r.frame, r.error_frame);
 }
 
 void CandumpWriter::write(std::int64_t time_us, std::string_view interface, const CanFrame& frame) {
-  CandumpRecord r;
-  r.time_us = time_us;
-  r.interface = std::string(interface);
-  r.frame = frame;
-  write(r);
+  append(time_us, interface, frame, false);
+}
+
+void CandumpWriter::append(std::int64_t time_us, std::string_view interface, const CanFrame& frame,
+                           bool error_frame) {
+  std::array<char, 128> buf;
+  std::size_t n = format_candump_line(buf, time_us, interface, frame, error_frame);
+  std::string long_line;  // only for an interface name too long for the stack buffer
+  const char* text = buf.data();
+  if (n == 0) {
+    long_line = format_candump({time_us, std::string(interface), frame, error_frame});
+    text = long_line.data();
+    n = long_line.size();
+  }
+  std::lock_guard lock(mutex_);
+  pending_.append(text, n);
+  pending_ += '\n';
+  ++lines_;
 }
 
 void CandumpWriter::flush() {

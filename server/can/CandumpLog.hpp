@@ -4,11 +4,13 @@
 #include <cstdint>
 #include <fstream>
 #include <mutex>
+#include <span>
 #include <string>
 #include <string_view>
 #include <thread>
 
 #include "can/CanFrame.hpp"
+#include "can/PiMutex.hpp"
 
 namespace dockpilot::can {
 
@@ -25,6 +27,11 @@ struct CandumpRecord {
 
 /// Formats one record (no trailing newline).
 std::string format_candump(const CandumpRecord& r);
+/// The same line into `out` without allocating; returns its length, 0 (nothing written) when
+/// `out` is shorter than 48 + interface.size() characters.
+std::size_t format_candump_line(std::span<char> out, std::int64_t time_us,
+                                std::string_view interface, const CanFrame& frame,
+                                bool error_frame = false);
 
 /// Parses one line (a trailing newline is ignored); BadFormat names what is wrong.
 CanResult<CandumpRecord> parse_candump(std::string_view line);
@@ -46,16 +53,21 @@ class CandumpWriter {
   const std::string& path() const { return path_; }
 
  private:
+  static constexpr std::size_t kBufferBytes = 256 * 1024;  // ~0.7 s of a 100 Hz run's lines
   void drain();  // writes the pending lines (file_mutex_ serialises the writers of the file)
+  void append(std::int64_t time_us, std::string_view interface, const CanFrame& frame,
+              bool error_frame);
 
   std::string path_;
   std::ofstream out_;
   std::mutex file_mutex_;
-  mutable std::mutex mutex_;  // pending_, lines_, stop_
+  // pending_, lines_, stop_; taken by the 100 Hz threads on every frame (priority inheritance).
+  mutable PiMutex mutex_;
   std::string pending_;
+  std::string spare_;  // the flusher's side of the double buffer (file_mutex_)
   std::uint64_t lines_ = 0;
   bool stop_ = false;
-  std::condition_variable wake_;
+  std::condition_variable_any wake_;
   std::thread flusher_;
 };
 

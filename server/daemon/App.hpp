@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "can/PiMutex.hpp"
 #include "daemon/Auth.hpp"
 #include "daemon/Config.hpp"
 #include "daemon/ControlLoop.hpp"
@@ -84,7 +85,7 @@ class App {
   std::mutex id_mutex_;
   std::mt19937_64 id_rng_;
 
-  std::mutex events_mutex_;
+  can::PiMutex events_mutex_;  // queue_event() on the control thread: priority inheritance
   std::vector<nlohmann::json> events_;
 
   std::mutex dyn_mutex_;

@@ -147,6 +147,11 @@ TruckState CanTruck::read(SteadyTime now) {
   }
   const auto timeout = std::chrono::duration_cast<SteadyTime::duration>(
       std::chrono::duration<double>(params_.feedback_timeout_s));
+  for (const auto& t : last_rx_) {
+    if (t)
+      s.feedback_age_s =
+          std::max(s.feedback_age_s, std::chrono::duration<double>(now - *t).count());
+  }
   for (int k = 0; k < 4; ++k) {
     const auto& t = last_rx_[static_cast<std::size_t>(k)];
     if (t && now - *t > timeout) {

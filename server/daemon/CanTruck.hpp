@@ -12,6 +12,7 @@
 #include "can/AliveCounterTracker.hpp"
 #include "can/CanTransport.hpp"
 #include "can/MessageSet.hpp"
+#include "can/PiMutex.hpp"
 #include "daemon/Truck.hpp"
 
 namespace dockpilot::server {
@@ -61,7 +62,7 @@ class CanTruck : public Truck {
   std::unique_ptr<can::CanTransport> bus_;
   std::thread io_thread_;
 
-  mutable std::mutex mutex_;  // reception state
+  mutable can::PiMutex mutex_;  // reception state (reader and control thread)
   can::AliveCounterTracker counters_;
   can::SteeringFeedback steering_;
   can::VehicleFeedback vehicle_;
@@ -72,7 +73,7 @@ class CanTruck : public Truck {
   SteadyTime latched_at_{};
   std::optional<SteadyTime> override_since_, truck_fault_since_;
 
-  std::mutex tx_mutex_;  // command() on the control thread, emergency_now() from any thread
+  can::PiMutex tx_mutex_;  // command() on the control thread, emergency_now() from any thread
   std::uint8_t tx_counter_[3] = {0, 0, 0};
   std::uint16_t sequence_ = 0;
   TruckCommand last_cmd_;

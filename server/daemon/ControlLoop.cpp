@@ -70,6 +70,7 @@ struct ControlLoop::ActiveRun {
   // Control-loop period statistics during the run.
   std::vector<float> periods_ms;
   std::uint64_t misses_at_start = 0;
+  double feedback_age_max_s = 0.0;  // while driving (before any stop)
   // Online replanning (4.3.3): 0 = no replanner for this run.
   std::uint64_t online_gen = 0;
   SteadyTime start_time{};           // t = 0 of the run clock
@@ -147,6 +148,15 @@ std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Pla
                     d, dh * 180.0 / std::numbers::pi, params_.max_start_offset,
                     params_.max_start_heading * 180.0 / std::numbers::pi);
       return std::string(buf);
+    }
+  }
+  // The candump log is opened here, on the API thread: creating a file can wait on the disk,
+  // which the control thread never does. Frames are logged from now on.
+  if (!candump_path.empty()) {
+    try {
+      truck_->start_log(candump_path);
+    } catch (const std::exception& e) {
+      spdlog::error("run {}: no candump log: {}", run_id, e.what());
     }
   }
   auto r = std::make_unique<ActiveRun>();
@@ -346,7 +356,8 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
   {
     std::vector<float> p = r.periods_ms;
     json cl{{"periods", p.size()},
-            {"deadline_misses", metrics_.control_deadline_misses.load() - r.misses_at_start}};
+            {"deadline_misses", metrics_.control_deadline_misses.load() - r.misses_at_start},
+            {"feedback_age_max_ms", r.feedback_age_max_s * 1e3}};
     if (!p.empty()) {
       const double nominal = params_.period_s * 1e3;
       std::vector<float> jit(p.size());
@@ -360,7 +371,10 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
       };
       cl["period_p50_ms"] = pct(p, 0.50);
       cl["period_p99_ms"] = pct(p, 0.99);
-      cl["period_max_ms"] = static_cast<double>(*std::max_element(p.begin(), p.end()));
+      const auto longest = std::max_element(r.periods_ms.begin(), r.periods_ms.end());
+      cl["period_max_ms"] = static_cast<double>(*longest);
+      cl["period_max_at_s"] =
+          static_cast<double>(longest - r.periods_ms.begin()) * params_.period_s;
       cl["jitter_p99_ms"] = pct(jit, 0.99);
     }
     mj["control_loop"] = cl;
@@ -579,17 +593,12 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
                  {"maneuvers", r.plan.maneuvers.size()}});
     }
   }
-  if (run_ && run_->seq == 0 && !run_->candump_path.empty()) {
-    try {
-      truck_->start_log(run_->candump_path);
-    } catch (const std::exception& e) {
-      spdlog::error("run {}: no candump log: {}", *run_->id, e.what());
-    }
-  }
   const TruckState st = truck_->read(now);
   if (run_) {
     if (run_->seq == 0) limiter_.reset(st.steering);
     run_->periods_ms.push_back(static_cast<float>(measured_period * 1e3));
+    if (!run_->stopping)
+      run_->feedback_age_max_s = std::max(run_->feedback_age_max_s, st.feedback_age_s);
   }
 
   // 2. Stops: API, then safety.

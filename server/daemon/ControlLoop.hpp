@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "can/PiMutex.hpp"
 #include "control/SteeringLimiter.hpp"
 #include "daemon/Metrics.hpp"
 #include "daemon/OnlineReplanner.hpp"
@@ -134,7 +135,9 @@ class ControlLoop {
   std::string transport_;
   std::unique_ptr<OnlineReplanner> replanner_;
 
-  mutable std::mutex mutex_;  // guards pending_, vehicle_ change, latest_, view_, truck_state_
+  // guards pending_, vehicle_ change, latest_, view_, truck_state_; shared by the control thread
+  // and the API threads, hence priority inheritance
+  mutable can::PiMutex mutex_;
   std::unique_ptr<ActiveRun> pending_;
   VehicleParams vehicle_;
   std::optional<VehicleParams> pending_vehicle_;

@@ -13,6 +13,11 @@ TelemetryWriter::TelemetryWriter(const std::string& db_path, double flush_interv
                                  std::size_t max_queue)
     : db_path_(db_path), flush_interval_s_(flush_interval_s), max_queue_(max_queue) {
   db_ = open_database(db_path_);
+  // Both sides of the queue keep their capacity (swapped, never freed): the control thread does
+  // not reallocate while it pushes, and the writer thread never frees memory of the control
+  // thread's malloc arena (a free takes the arena's lock, which has no priority inheritance).
+  queue_.reserve(kReserve);
+  batch_.reserve(kReserve);
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -63,11 +68,11 @@ void TelemetryWriter::loop() {
   for (;;) {
     wake_.wait_for(lock, interval, [&] { return stopping_ || flush_requested_; });
     flush_requested_ = false;
-    std::vector<Item> batch;
-    batch.swap(queue_);
-    const std::uint64_t upto = committed_ + batch.size();
+    batch_.swap(queue_);
+    const std::uint64_t upto = committed_ + batch_.size();
     lock.unlock();
-    if (!batch.empty()) write_batch(batch);
+    if (!batch_.empty()) write_batch(batch_);
+    batch_.clear();  // capacity kept
     lock.lock();
     committed_ = upto;
     done_.notify_all();

@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "can/PiMutex.hpp"
 #include "daemon/TelemetrySample.hpp"
 
 namespace SQLite {
@@ -59,10 +60,12 @@ class TelemetryWriter {
   double flush_interval_s_;
   std::size_t max_queue_;
   std::unique_ptr<SQLite::Database> db_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::condition_variable done_;
+  can::PiMutex mutex_;  // push() on the control thread: priority inheritance
+  std::condition_variable_any wake_;
+  std::condition_variable_any done_;
+  static constexpr std::size_t kReserve = 4096;  // items: 4 s of samples at 100 Hz
   std::vector<Item> queue_;
+  std::vector<Item> batch_;      // the writer thread's side of the double buffer
   std::uint64_t enqueued_ = 0;   // guarded by mutex_
   std::uint64_t committed_ = 0;  // guarded by mutex_
   bool stopping_ = false;

@@ -21,6 +21,9 @@ struct TruckState {
   double steering = 0.0;     ///< [rad] measured road-wheel angle
   double speed = 0.0;        ///< [m/s] measured speed, < 0 in reverse
   double speed_age_s = 1e9;  ///< [s] age of the speed value (a standstill needs a fresh one)
+  /// [s] age of the oldest of the latest feedback messages (CAN; 0 for the in-process truck):
+  /// how close the feedback came to the truck's feedback timeout
+  double feedback_age_s = 0.0;
   /// Every feedback signal has been received at least once (CAN) - the truck can be driven.
   bool ready = false;
   bool driver_override = false;  ///< the driver has taken over
@@ -67,7 +70,8 @@ class Truck {
   virtual void set_vehicle(const VehicleParams& v) = 0;
 
   /// Starts logging every frame sent and received to a candump file (CAN transports); false when
-  /// the truck has no frames to log (sim).
+  /// the truck has no frames to log (sim). Called by ControlLoop::start_run on an API thread
+  /// (opening a file may wait on the disk), never while a log is active.
   virtual bool start_log(const std::string& path) = 0;
   /// Stops logging at once; returns what completes the file (flush, close) for another thread to
   /// run - the control thread never waits on the disk. Empty when nothing was logged.

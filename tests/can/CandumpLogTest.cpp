@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -36,6 +37,33 @@ TEST(Candump, FormatsTheCanUtilsLogLine) {
   r.frame.dlc = 8;
   r.error_frame = true;
   EXPECT_EQ(format_candump(r), "(0000000000.000005) vcan0 20000040#0000000000000000");
+}
+
+TEST(Candump, FormatsIntoABufferWithoutAllocatingOrNotAtAll) {
+  CanFrame f;
+  f.id = 0x210;
+  f.dlc = 8;
+  f.data = {0x01, 0x23, 0x45, 0x67, 0x89, 0xAB, 0xCD, 0xEF};
+  std::array<char, 128> buf;
+  const std::size_t n = format_candump_line(buf, 1700000000123456, "dpbus0", f);
+  EXPECT_EQ(std::string(buf.data(), n), "(1700000000.123456) dpbus0 210#0123456789ABCDEF");
+  // Too short for the longest line with this interface: nothing written, 0 returned.
+  std::array<char, 53> tight;
+  tight.fill('x');
+  EXPECT_EQ(format_candump_line(tight, 5, "dpbus0", f), 0u);
+  EXPECT_EQ(tight[0], 'x');
+  // An interface name too long for the writer's stack buffer still gets its full line.
+  const std::string long_name(100, 'n');
+  const std::string path = ::testing::TempDir() + "candump_long_name.log";
+  {
+    CandumpWriter w(path);
+    w.write(5, long_name, f);
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "(0000000000.000005) " + long_name + " 210#0123456789ABCDEF");
+  std::filesystem::remove(path);
 }
 
 TEST(Candump, ParsesWhatItFormats) {
