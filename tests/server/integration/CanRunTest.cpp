@@ -149,6 +149,26 @@ std::int64_t first_fault_heartbeat(const std::vector<LogFrame>& log, std::int64_
   return -1;
 }
 
+// The largest gap [ms] between consecutive VehicleFeedback frames of a candump log: in the truck's
+// own log when it sent them, in the daemon's when they arrived.
+double largest_feedback_gap_ms(const std::vector<LogFrame>& log) {
+  std::int64_t prev = -1, gap = 0;
+  for (const auto& f : log) {
+    if (f.frame.id != VehicleFeedback::kId) continue;
+    if (prev >= 0) gap = std::max(gap, f.us - prev);
+    prev = f.us;
+  }
+  return static_cast<double>(gap) / 1e3;
+}
+
+// "late periods N" from the trucksim's summary (written when it exits): periods its bus loop
+// woke up too late for and caught up on.
+std::string trucksim_late_periods(const std::string& log) {
+  const auto at = log.find("late periods ");
+  if (at == std::string::npos) return "?";
+  return log.substr(at + 13, log.find(',', at) - at - 13);
+}
+
 void print_run_figures(const std::string& what, const json& run) {
   const json& m = run["metrics"];
   const json& cl = m["control_loop"];
@@ -158,8 +178,10 @@ void print_run_figures(const std::string& what, const json& run) {
             << " m, IAE_lat " << m["iae_lat"] << ", duration " << m["duration_s"]
             << " s; control loop " << cl["periods"] << " periods, period p50 "
             << cl.value("period_p50_ms", -1.0) << " ms, p99 " << cl.value("period_p99_ms", -1.0)
-            << " ms, max " << cl.value("period_max_ms", -1.0) << " ms, jitter p99 "
+            << " ms, max " << cl.value("period_max_ms", -1.0) << " ms (at "
+            << cl.value("period_max_at_s", -1.0) << " s), jitter p99 "
             << cl.value("jitter_p99_ms", -1.0) << " ms, deadline misses " << cl["deadline_misses"]
+            << ", oldest feedback " << cl.value("feedback_age_max_ms", -1.0) << " ms"
             << "\n";
 }
 
@@ -242,6 +264,18 @@ TEST(CanRun, ParkingRunOverTheBusMeetsTheSuccessCriteria) {
                           std::to_string(forward + reverse) +
                           " maneuvers, lagged trucksim), attempt " + std::to_string(attempt),
                       r);
+    // Where the feedback went quiet: on the truck's side (it sent nothing) or on the daemon's
+    // (sent, but not received in time); the truck's log is complete once it has exited.
+    truck->stop();
+    auto cd_run = http(port, "GET", "/api/v1/runs/" + rid + "/candump", "", kViewer);
+    std::cout << "[figures] feedback during the run: largest VehicleFeedback gap as sent by the "
+              << "truck " << largest_feedback_gap_ms(parse_log(slurp(truck_candump(d.path))))
+              << " ms, as received by the daemon "
+              << largest_feedback_gap_ms(parse_log(cd_run.body))
+              << " ms; oldest feedback the control loop saw while driving "
+              << r["metrics"]["control_loop"].value("feedback_age_max_ms", -1.0)
+              << " ms (limit 100 ms); trucksim late periods " << trucksim_late_periods(truck->log())
+              << "\n";
     const bool starved =
         r["status"] == "safety_stopped" &&
         r["reason"].get<std::string>().find("feedback older than") != std::string::npos;
