@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "can/PiMutex.hpp"
 #include "daemon/Truck.hpp"
 #include "execution/PlanFollower.hpp"
 #include "planning/OnlineClRrt.hpp"
@@ -110,8 +111,10 @@ class OnlineReplanner {
 
   Params params_;
 
-  mutable std::mutex mutex_;
-  std::condition_variable wake_;
+  // publish() and take() on the SCHED_FIFO control thread, the rest on normally scheduled
+  // threads: priority inheritance (can::PiMutex)
+  mutable can::PiMutex mutex_;
+  std::condition_variable_any wake_;
   bool quit_ = false;
   std::uint64_t generation_ = 0;
   std::unique_ptr<RunSetup> pending_;  // picked up by the thread
