@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 
@@ -47,13 +48,21 @@ Vehicle5 read(const ob::State* st) {
   return v;
 }
 
+// OMPL's SO2 range is [-pi, pi) (SO2StateSpace::satisfiesBounds rejects +pi), ours (-pi, pi]:
+// a slot facing -x (yaw pi, every construction-site slot) was an out-of-bounds start state and
+// the planners gave up before growing a single node.
+double so2_angle(double a) {
+  const double w = wrap_angle(a);
+  return w >= std::numbers::pi ? -std::numbers::pi : w;
+}
+
 void write(ob::State* st, const Vehicle5& v) {
   auto* cs = st->as<ob::CompoundState>();
   auto* se = cs->as<ob::SE2StateSpace::StateType>(0);
   se->setX(v.s.x);
   se->setY(v.s.y);
-  se->setYaw(wrap_angle(v.s.beta));
-  cs->as<ob::SO2StateSpace::StateType>(1)->value = wrap_angle(v.s.delta);
+  se->setYaw(so2_angle(v.s.beta));
+  cs->as<ob::SO2StateSpace::StateType>(1)->value = so2_angle(v.s.delta);
   cs->as<ob::RealVectorStateSpace::StateType>(2)->values[0] = v.alpha;
 }
 
@@ -103,24 +112,31 @@ class Validity : public ob::StateValidityChecker {
   VehicleParams vp_;
 };
 
-class XyProjection : public ob::ProjectionEvaluator {
+// KPIECE1's projection: truck rear axle (x, y) and the trailer yaw, because reaching the goal
+// needs the trailer's heading as much as the position (a plane-only grid lets the planner
+// cover the yard without ever turning the trailer round).
+class PoseProjection : public ob::ProjectionEvaluator {
  public:
-  XyProjection(const ob::StateSpace* space, double cx, double cy)
-      : ob::ProjectionEvaluator(space), cx_(cx), cy_(cy) {}
-  unsigned int getDimension() const override { return 2; }
-  void defaultCellSizes() override { cellSizes_ = {cx_, cy_}; }
+  PoseProjection(const ob::StateSpace* space, double cx, double cy, double cyaw)
+      : ob::ProjectionEvaluator(space), cx_(cx), cy_(cy), cyaw_(cyaw) {}
+  unsigned int getDimension() const override { return 3; }
+  void defaultCellSizes() override { cellSizes_ = {cx_, cy_, cyaw_}; }
   void project(const ob::State* st, Eigen::Ref<Eigen::VectorXd> proj) const override {
-    const auto* se = st->as<ob::CompoundState>()->as<ob::SE2StateSpace::StateType>(0);
+    const auto* cs = st->as<ob::CompoundState>();
+    const auto* se = cs->as<ob::SE2StateSpace::StateType>(0);
     proj(0) = se->getX();
     proj(1) = se->getY();
+    proj(2) = cs->as<ob::SO2StateSpace::StateType>(1)->value;
   }
 
  private:
-  double cx_, cy_;
+  double cx_, cy_, cyaw_;
 };
 
 // The truck's configuration within the Table 6.3 tolerances; distance normalised so that the
-// region is distanceGoal <= 1.
+// region is distanceGoal <= 1. Sampleable over the whole region (any steering angle, trailer-axle
+// position in the disc, both yaws in their bands, hitch bound and collision respected), so goal
+// biasing steers towards many goal states, not only the one exact pose.
 class PoseGoal : public ob::GoalSampleableRegion {
  public:
   PoseGoal(const ob::SpaceInformationPtr& si, const TruckAxleState& goal, const VehicleParams& vp,
@@ -128,24 +144,40 @@ class PoseGoal : public ob::GoalSampleableRegion {
       : ob::GoalSampleableRegion(si), goal_(goal), vp_(vp), tol_(tol) {
     threshold_ = 1.0;
     const TrailerAxleState t = to_trailer_axle(goal, vp);
-    gx_ = t.x;
-    gy_ = t.y;
+    goal_trailer_ = t;
   }
   double distanceGoal(const ob::State* st) const override {
     const Vehicle5 v = read(st);
     const TrailerAxleState t = to_trailer_axle(v.s, vp_);
-    return std::max({std::hypot(t.x - gx_, t.y - gy_) / tol_.distance,
+    return std::max({std::hypot(t.x - goal_trailer_.x, t.y - goal_trailer_.y) / tol_.distance,
                      std::abs(wrap_angle(v.s.beta - goal_.beta)) / tol_.beta,
                      std::abs(wrap_angle(v.s.delta - goal_.delta)) / tol_.delta});
   }
-  void sampleGoal(ob::State* st) const override { write(st, {goal_, 0.0}); }
-  unsigned int maxSampleCount() const override { return 1; }
+  void sampleGoal(ob::State* st) const override {
+    // Rejection sampling inside the region; the exact pose (always valid: it was checked) after
+    // a few failed draws.
+    for (int k = 0; k < 20; ++k) {
+      const double r = tol_.distance * std::sqrt(rng_.uniform01());
+      const double a = rng_.uniformReal(-std::numbers::pi, std::numbers::pi);
+      TrailerAxleState t = goal_trailer_;
+      t.x += r * std::cos(a);
+      t.y += r * std::sin(a);
+      t.beta = goal_.beta + rng_.uniformReal(-tol_.beta, tol_.beta);
+      t.delta = goal_.delta + rng_.uniformReal(-tol_.delta, tol_.delta);
+      const Vehicle5 v{to_truck_axle(t, vp_), rng_.uniformReal(-vp_.alpha_max, vp_.alpha_max)};
+      write(st, v);
+      if (si_->satisfiesBounds(st) && si_->isValid(st)) return;
+    }
+    write(st, {goal_, 0.0});
+  }
+  unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned>::max(); }
 
  private:
   TruckAxleState goal_;
   VehicleParams vp_;
   ClRrtGoalTolerance tol_;
-  double gx_, gy_;
+  TrailerAxleState goal_trailer_;
+  mutable ompl::RNG rng_;
 };
 
 }  // namespace
@@ -200,9 +232,9 @@ ClRrtResult solve_with_ompl(OmplPeerKind kind, const VehicleParams& vp, const Cl
   space->addSubspace(se2, 1.0);
   space->addSubspace(so2, 2.0);  // [m/rad]: trailer yaw matters about as much as truck yaw
   space->addSubspace(steer, 0.5);
-  space->registerDefaultProjection(
-      std::make_shared<XyProjection>(space.get(), (w.x_max - w.x_min) / op.projection_cells,
-                                     (w.y_max - w.y_min) / op.projection_cells));
+  space->registerDefaultProjection(std::make_shared<PoseProjection>(
+      space.get(), (w.x_max - w.x_min) / op.projection_cells,
+      (w.y_max - w.y_min) / op.projection_cells, 2.0 * std::numbers::pi / op.projection_yaw_cells));
 
   auto cspace = std::make_shared<oc::RealVectorControlSpace>(space, 2);
   ob::RealVectorBounds cb(2);
@@ -236,6 +268,7 @@ ClRrtResult solve_with_ompl(OmplPeerKind kind, const VehicleParams& vp, const Cl
     case OmplPeerKind::Rrt: {
       auto p = std::make_shared<oc::RRT>(si);
       p->setGoalBias(op.goal_bias);
+      p->setIntermediateStates(op.rrt_intermediate_states);
       planner = p;
       break;
     }

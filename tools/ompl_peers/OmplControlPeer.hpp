@@ -30,8 +30,12 @@ struct OmplPeerParams {
   unsigned min_control_steps = 2;
   unsigned max_control_steps = 30;  ///< up to 3 s (8 m forward) per control
   double goal_bias = 0.05;
+  /// RRT keeps every propagation step as a tree state, so the goal region is tested every
+  /// 0.1 s along a motion (as CL-RRT tests it along its goal runs), not only at its end.
+  bool rrt_intermediate_states = true;
   unsigned directed_control_tries = 10;  ///< controls tried per RRT extension (OMPL default 1)
   double projection_cells = 30.0;        ///< KPIECE1 grid: workspace extent / this per axis
+  double projection_yaw_cells = 16.0;    ///< KPIECE1 grid: 2 pi / this for the trailer yaw
   double sst_selection_radius = 3.0;
   double sst_pruning_radius = 1.0;
   ClRrtGoalTolerance goal{0.6, 0.30, 0.40};  ///< Table 6.3, reverse (the looser) row
