@@ -15,7 +15,8 @@ struct SpeedLimits {
   double jerk_lat_max = 0.9;  ///< [m/s^3] lateral jerk
   /// Fraction of alpha_rate_max the cruise speed may demand on the path's steepest curvature
   /// change (the remainder is the controllers' authority). The post-processing of the plans the
-  /// truck drives (server/io/PlanningPipeline) uses 0.4, see post_process_speed_limits().
+  /// truck drives (planning/PlanPostProcessor, offline and online) uses 0.4, see
+  /// PlanPostProcessor::default_limits().
   double steering_rate_fraction = 0.8;
   double v_min = 0.05;  ///< [m/s] floor of the cruise speed when the limits demand less
 };

@@ -11,10 +11,8 @@
 #include "plan/Plan.hpp"
 #include "planning/AlgorithmSelector.hpp"
 #include "planning/ClRrtPathPlanner.hpp"
+#include "planning/PlanPostProcessor.hpp"
 #include "planning/Planner.hpp"
-#include "trajectory/BetaSplineSmoother.hpp"
-#include "trajectory/ClosedLoopConnection.hpp"
-#include "trajectory/SpeedProfile.hpp"
 
 namespace dockpilot::io {
 
@@ -40,43 +38,19 @@ struct PlannerInstance {
 PlannerInstance make_planner(const std::string& name, const VehicleParams& vehicle,
                              const PlannerOptions& options = {});
 
-struct PostProcessed {
-  Plan plan;
-  ConnectionStatus connection = ConnectionStatus::InvalidPlan;
-  /// [m] truck arc length at the start of the first maneuver that is the simulated connection
-  /// (0 without one).
-  double connection_length = 0.0;
-  /// Maneuver junctions where the next maneuver was connected from the previous one's end pose
-  /// (the residual IAM leaves at P2).
-  int junctions_connected = 0;
-  /// The start connection was made but could not be smoothed, and the plan without it could:
-  /// that one is used (connection_length 0; the controller absorbs the start error).
-  bool connection_dropped = false;
-  SmoothingStatus smoothing = SmoothingStatus::Rejected;
-  /// False when the plan must not be driven from `vehicle_pose`: unsolved, or the steering
-  /// connection from the vehicle collides or jackknifes.
-  bool drivable = false;
-};
+/// The post-processing of 1.4 lives in core (planning/PlanPostProcessor), so that the online
+/// planner's trajectories go through the same chain; these names keep the edge's callers.
+using PostProcessed = dockpilot::PostProcessed;
 
-/// The speed limits of post_process(): the comfort limits of 4.7 (SpeedLimits defaults), and
-/// the cruise speed may demand at most 40 % of alpha_rate_max on the steepest curvature change
-/// (SpeedLimits::steering_rate_fraction), leaving the controllers 60 %. On the lagged plant
-/// (0.2 s steering lag + 0.1 s dead time) plans demanding 80 % let the forward controller fall
-/// up to 0.3 m behind an M1/M2 curvature reversal at 2.45 m/s and 5 of 22 executed IAM plans
-/// missed the field-test figures (`dockpilot bench plan`, docs/bench_plan.md); runs take about
-/// 20 % longer.
-SpeedLimits post_process_speed_limits();
+/// PlanPostProcessor::default_limits(): 40 % of alpha_rate_max for the cruise speed.
+inline SpeedLimits post_process_speed_limits() {
+  return PlanPostProcessor::default_limits();
+}
 
-/// The chain of 1.4 for a plan and the vehicle's real pose (trailer-axle form): closed-loop
-/// steering connection (4.5) when the pose is off the plan's start (a connection that cannot
-/// converge within the first maneuver leaves the plan unchanged for the controller to absorb;
-/// one that collides or jackknifes makes the plan not drivable); the same connection at every
-/// maneuver junction whose next maneuver does not start at the previous one's end pose (IAM
-/// leaves its M1/M2 residual there; a junction connection that fails leaves the residual to
-/// the controller, as before); smoothing (4.6) with
-/// re-collision-check (repair or keep the checked plan), then the jerk-optimal speed profile
-/// (4.7).
-PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
-                           const TrailerAxleState& vehicle_pose);
+/// PlanPostProcessor().process(raw, chk, vehicle_pose).
+inline PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
+                                  const TrailerAxleState& vehicle_pose) {
+  return PlanPostProcessor().process(raw, chk, vehicle_pose);
+}
 
 }  // namespace dockpilot::io
