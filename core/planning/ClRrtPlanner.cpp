@@ -32,7 +32,7 @@ ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleP
   for (int tree = 0; tree < p.max_trees && found.empty() && !cancelled; ++tree) {
     ++res.stats.trees;
     search.reset_tree();
-    search.try_goal(0);
+    search.try_goal(search.base());
     const int solved_budget =
         static_cast<int>(std::ceil(p.solved_budget_fraction * p.iterations_per_tree));
     for (int it = 0; it < p.iterations_per_tree; ++it) {
@@ -126,6 +126,10 @@ ClRrtPlanner::ClRrtPlanner(const VehicleParams& vehicle, const ClRrtParams& para
     throw std::invalid_argument("ClRrtParams::mu_b: must be in [0, 1]");
   if (!(params.index_cell > 0.0) || !(params.sample_cell > 0.0) || !(params.arc_check_step > 0.0))
     throw std::invalid_argument("ClRrtParams: cell sizes and steps must be > 0");
+  if (!(params.root_straight >= 0.0))
+    throw std::invalid_argument("ClRrtParams::root_straight: must be >= 0 [m]");
+  if (!(params.max_reverse_driven_hitch > 0.0))
+    throw std::invalid_argument("ClRrtParams::max_reverse_driven_hitch: must be > 0 [rad]");
 }
 
 ClRrtResult ClRrtPlanner::solve(const ClRrtProblem& problem, const StateValidityChecker& checker,

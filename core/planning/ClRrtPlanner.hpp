@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -81,6 +82,19 @@ struct ClRrtParams {
   double min_branch_length = 1.0;   ///< [m] shorter runs are not added
   double arc_check_step = 1.0;      ///< [m] spacing of the pure-pursuit arc pre-check
   double index_cell = 4.0;          ///< [m] cell of the nearest-node hash
+  /// [m] the tree's first branch runs straight out of the slot along its axis (cut short where
+  /// it would collide) and every other branch grows from its end, so every plan ends with this
+  /// much straight reverse travel into the slot, hitch angle zero. Without it the last metres
+  /// are the forward controller's first steering from the slot driven backwards: the hitch
+  /// angle falls from ~0.3 rad to 0 within 3 m, which the reverse controller on the lagged
+  /// plant cannot follow (final truck-yaw errors of 10-15 deg in the dynamic suite).
+  /// [0 = off, the thesis's tree; OnlineClRrt's default 20 m]
+  double root_straight = 0.0;
+  /// [rad] largest |hitch angle| on the branches the truck will drive in reverse (the tree's
+  /// forward branches). The reverse pure pursuit cuts the trailer path's curves by about
+  /// L_d^2 K / 2, so sharp reverse curves become lateral errors of 0.5 m on the lagged plant.
+  /// [infinity = only gamma_max, the thesis's tree; OnlineClRrt's default 0.22]
+  double max_reverse_driven_hitch = std::numeric_limits<double>::infinity();
 
   // --- path optimisation (Algorithm 3) ---
   bool optimize = true;

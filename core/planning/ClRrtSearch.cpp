@@ -36,14 +36,18 @@ Arc pure_pursuit_arc(const Pose2& from, double px, double py) {
 class BranchLimitCheck {
  public:
   BranchLimitCheck(const ClRrtParams& p, const StateValidityChecker& checker, bool ranges,
-                   const TruckAxleState& start)
-      : p_(p), checker_(checker), ranges_(ranges) {
+                   const TruckAxleState& start, Direction dir)
+      : p_(p),
+        checker_(checker),
+        ranges_(ranges),
+        max_hitch_(dir == Direction::Forward ? p.max_reverse_driven_hitch : kInf) {
     const double g = hitch_angle(start.beta, start.delta);
     g_min_ = g_max_ = g;
     b_min_ = b_max_ = start.beta;
   }
   bool operator()(const TruckAxleState& a, const TruckAxleState& b) {
     const double g = hitch_angle(b.beta, b.delta);
+    if (std::abs(g) > max_hitch_) return false;
     g_min_ = std::min(g_min_, g);
     g_max_ = std::max(g_max_, g);
     b_min_ = std::min(b_min_, b.beta);
@@ -62,6 +66,7 @@ class BranchLimitCheck {
   const ClRrtParams& p_;
   const StateValidityChecker& checker_;
   bool ranges_;
+  double max_hitch_;
   double g_min_, g_max_, b_min_, b_max_;
   double sum_db_ = 0.0, sum_dd_ = 0.0;
 };
@@ -97,16 +102,41 @@ void ClRrtSearch::set_goal(const TrailerAxleState& start) {
   goal_ = to_truck_axle(start, vp_);
 }
 
-void ClRrtSearch::reset_tree() {
+void ClRrtSearch::reset_tree(bool with_straight) {
   nodes_.clear();
   branches_.clear();
   idx_fwd_.clear();
   idx_rev_.clear();
   alive_ = 0;
+  base_ = 0;
   Node r;
   r.s = root_;
   r.trailer = trailer_point(root_);
-  add_node(r, true);
+  // With a straight root branch the slot node itself is not offered to the expansion.
+  Branch straight;
+  straight.dir = Direction::Forward;
+  const double ds = p_.simulation.speed_forward * p_.simulation.dt_forward;
+  const int steps = with_straight ? static_cast<int>(std::floor(p_.root_straight / ds + 1e-9)) : 0;
+  straight.states.push_back(root_);
+  straight.steering.push_back(0.0);
+  for (int i = 1; i <= steps; ++i) {
+    TruckAxleState s = root_;
+    s.x += i * ds * std::cos(root_.beta);
+    s.y += i * ds * std::sin(root_.beta);
+    ++collision_checks_;
+    if (!checker_.is_valid(s)) break;
+    straight.states.push_back(s);
+    straight.steering.push_back(0.0);
+    straight.length = i * ds;
+  }
+  const bool use_straight = straight.states.size() >= 2 && straight.length >= p_.min_branch_length;
+  add_node(r, !use_straight);
+  if (!use_straight) return;
+  straight.max_time = static_cast<double>(straight.states.size() - 1) * p_.simulation.dt_forward;
+  straight.guide.start = {root_.x, root_.y, root_.beta};
+  straight.guide.pieces = {{0.0, straight.length}};
+  straight.guide.extension = 0.0;
+  base_ = attach(0, std::move(straight), true);
 }
 
 Point2 ClRrtSearch::trailer_point(const TruckAxleState& s) const {
@@ -317,7 +347,7 @@ void ClRrtSearch::draw_sample(Direction& dir, double& x, double& y) {
 
 BranchOutcome ClRrtSearch::simulate(const TruckAxleState& s, double steer, Direction dir,
                                     const BranchGuide& guide, double max_time, bool ranges) {
-  BranchLimitCheck check(p_, checker_, ranges, s);
+  BranchLimitCheck check(p_, checker_, ranges, s, dir);
   ++simulations_;
   BranchOutcome o = sim_.simulate(
       s, steer, dir, guide, max_time,
@@ -511,7 +541,8 @@ ClRrtSearch::Solution ClRrtSearch::optimize(Solution sol,
   // and the shortcut is kept only if all of that is collision-free, within the limits, still
   // reaches the goal tolerance, and costs less.
   int attempts = 0;
-  std::size_t cur = 0;
+  // The straight root branch stays: shortcuts start at its end.
+  std::size_t cur = base_ > 0 ? 1 : 0;
   while (sol.branches.size() >= 2 && cur + 1 < sol.branches.size()) {
     const std::size_t m = sol.branches.size();  // nodes 0..m
     bool improved = false;

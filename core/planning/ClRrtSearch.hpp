@@ -62,8 +62,9 @@ class ClRrtSearch {
   ClRrtSearch(const VehicleParams& vehicle, const ClRrtParams& params, const ClRrtProblem& problem,
               const StateValidityChecker& checker, std::uint64_t seed);
 
-  /// Drops every node but a fresh root at the slot.
-  void reset_tree();
+  /// Drops every node but a fresh root at the slot, with the straight root branch of
+  /// ClRrtParams::root_straight unless `straight` is false.
+  void reset_tree(bool straight = true);
   /// One expansion iteration: sample, choose a node, pre-check, simulate. The new node's id, or
   /// -1 when nothing was added.
   int expand();
@@ -92,6 +93,10 @@ class ClRrtSearch {
   int alive_count() const { return alive_; }
   const TruckAxleState& goal() const { return goal_; }
   const TruckAxleState& root() const { return root_; }
+  /// The node every expansion hangs from: the end of the straight root branch
+  /// (ClRrtParams::root_straight), else the root (0). When the straight branch is removed
+  /// (remove_subtree) nothing can grow until reset_tree().
+  int base() const { return base_; }
   const ClRrtProblem& problem() const { return problem_; }
 
   // Effort counters since construction.
@@ -130,6 +135,7 @@ class ClRrtSearch {
   PortableRandom rng_;
   NodeGridIndex idx_fwd_, idx_rev_;
   TruckAxleState goal_, root_;
+  int base_ = 0;
   Point2 mid_;
   double sx_ = 1.0, sy_ = 1.0, s_len_ = 1.0;
   double kappa_fwd_ = 0.0, kappa_rev_ = 0.0;

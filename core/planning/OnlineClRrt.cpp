@@ -9,8 +9,6 @@
 #include "planning/ClRrtSearch.hpp"
 #include "planning/PortableRandom.hpp"
 #include "scene/SceneGeometry.hpp"
-#include "trajectory/BetaSplineSmoother.hpp"
-#include "trajectory/ClosedLoopConnection.hpp"
 
 namespace dockpilot {
 namespace {
@@ -243,22 +241,24 @@ int OnlineClRrt::sample_tree(const TruckAxleState& truck) {
   return removed;
 }
 
-Plan OnlineClRrt::make_plan(const std::vector<ClRrtManeuver>& maneuvers,
-                            const TruckAxleState& start) const {
+Plan OnlineClRrt::raw_plan(const std::vector<ClRrtManeuver>& maneuvers) const {
   ClRrtResult r;
   r.status = ClRrtStatus::Solved;
   r.maneuvers = maneuvers;
-  Plan plan = ClRrtPathPlanner::to_plan(r, vehicle_, "online_clrrt");
-  if (params_.post_process) {
-    // The offline chain (1.4): closed-loop connection from where the truck stands (4.5), then
-    // the beta-spline smoothing with its re-check (4.6); both keep the plan when they fail.
-    const ConnectionResult c = ClosedLoopConnection(vehicle_).connect(
-        plan, to_trailer_axle(start, vehicle_), &static_checker_);
-    if (c.status == ConnectionStatus::Connected) plan = c.plan;
-    plan = BetaSplineSmoother(vehicle_).smooth(plan, &static_checker_).plan;
+  return ClRrtPathPlanner::to_plan(r, vehicle_, "online_clrrt");
+}
+
+std::optional<Plan> OnlineClRrt::make_plan(const Plan& raw, const TruckAxleState& start) const {
+  if (!params_.post_process) {
+    Plan plan = raw;
+    apply_speed_profile(plan, params_.speed);
+    return plan;
   }
-  apply_speed_profile(plan, params_.speed);
-  return plan;
+  // The offline chain (1.4), the same steps as a plan from `dockpilot plan` / the daemon.
+  PostProcessed pp = PlanPostProcessor(params_.speed)
+                         .process(raw, static_checker_, to_trailer_axle(start, vehicle_));
+  if (!pp.drivable || pp.plan.maneuvers.empty()) return std::nullopt;
+  return std::move(pp.plan);
 }
 
 bool OnlineClRrt::near(const TruckAxleState& a, const TruckAxleState& b, Direction dir) const {
@@ -432,7 +432,7 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
     const int id = search_->expand();
     if (id >= 0) search_->try_goal(id);
   }
-  search_->try_goal(0);
+  search_->try_goal(search_->base());
   index_new_nodes();
   if (found.empty()) return;
   // New solutions end at the current goal: they become candidates, cheapest kept.
@@ -440,10 +440,12 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
     ClRrtSearch::Solution best = std::move(sol);
     if (optimize_) best = search_->optimize(std::move(best), should_stop);
     OnlineCandidate c;
-    c.plan = make_plan(search_->to_maneuvers(best), search_->goal());
+    c.raw = raw_plan(search_->to_maneuvers(best));
+    std::optional<Plan> plan = make_plan(c.raw, search_->goal());
+    if (!plan) continue;
+    c.plan = std::move(*plan);
     c.start = search_->goal();
     c.cost = best.cost;
-    if (c.plan.maneuvers.empty()) continue;
     candidates_.push_back(std::move(c));
     ++stats.new_candidates;
   }
@@ -509,7 +511,14 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
   speed_ = truck.speed;
   const bool standing = std::abs(truck.speed) <= params_.standstill_speed;
 
-  // 1. + 2. Tree update and tree sampling.
+  // 1. + 2. Tree update and tree sampling. A tree whose straight slot approach was removed
+  // (an object's zone covered it) can no longer grow: it restarts from the slot itself, without
+  // the straight approach, so that trajectories around an object standing there can be found.
+  if (!search_->nodes()[static_cast<std::size_t>(search_->base())].alive) {
+    search_->reset_tree(false);
+    cell_nodes_.clear();
+    indexed_upto_ = 0;
+  }
   index_new_nodes();
   v.stats.removed_by_objects = remove_in_zones(now_s, object_list_);
   v.stats.removed_by_sampling = sample_tree(truck.state);
@@ -531,6 +540,14 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
     for (std::size_t i = 0; i < candidates_.size(); ++i) {
       const Direction d0 = candidates_[i].plan.maneuvers.front().direction;
       if (!near(candidates_[i].start, truck.state, d0)) continue;
+      // The candidate was planned to where the truck was going to stand; it stands within the
+      // goal tolerance of that. Connect from where it actually stands (4.5), so the follower
+      // starts on the path instead of absorbing up to the tolerance.
+      if (params_.post_process) {
+        std::optional<Plan> from_here = make_plan(candidates_[i].raw, truck.state);
+        if (from_here && !first_conflict(*from_here, 0, 0, now_s, true))
+          candidates_[i].plan = std::move(*from_here);
+      }
       current_ = std::move(candidates_[i].plan);
       candidates_.clear();  // the rest started from the old trajectory's situation
       cursor_ = {};

@@ -14,6 +14,7 @@
 #include "collision/VehicleFootprint.hpp"
 #include "plan/Plan.hpp"
 #include "planning/ClRrtPlanner.hpp"
+#include "planning/PlanPostProcessor.hpp"
 #include "scene/Scenario.hpp"
 #include "trajectory/SpeedProfile.hpp"
 
@@ -28,11 +29,18 @@ struct OnlineClRrtParams {
   /// tighter than Table 6.3's [0.25 m / 0.08 / 0.12 rad forward, 0.3 m / 0.1 / 0.15 rad
   /// reverse]: a new trajectory starts where the truck stands, possibly between obstacles, and
   /// its start residual is left to the controller with nothing in between to absorb it.
-  ClRrtParams planner = tight_goal();
-  static ClRrtParams tight_goal() {
+  ClRrtParams planner = online_planner();
+  static ClRrtParams online_planner() {
     ClRrtParams p;
     p.goal_forward = {0.25, 0.08, 0.12};
     p.goal_reverse = {0.3, 0.10, 0.15};
+    // Trajectories the lagged plant can track (ClRrtParams::root_straight and
+    // max_reverse_driven_hitch): the last 20 m into the slot straight, reverse curves no
+    // sharper than a 0.22 rad hitch angle. Dynamic suite (OnlineParkingSimulationTest):
+    // without them 7 of 50 scenes met 5.1 (final truck-yaw errors of 10-15 deg, MO_lat
+    // 0.5 m on reverse curves).
+    p.root_straight = 20.0;
+    p.max_reverse_driven_hitch = 0.22;
     return p;
   }
   /// Expansion iterations per update while a trajectory exists [25]: bounds the work of one
@@ -80,10 +88,14 @@ struct OnlineClRrtParams {
   /// prefers waiting for an object that is about to pass (a pedestrian crossing) to a detour
   /// that may be far longer; the candidates are kept checked meanwhile.
   double switch_after = 0.0;
-  /// New trajectories go through the offline chain: closed-loop connection from the truck's
-  /// pose (4.5) and beta-spline smoothing (4.6) [true]; then the speed profile (4.7).
+  /// New trajectories go through the offline chain (PlanPostProcessor, as every offline plan):
+  /// closed-loop connection from the truck's pose (4.5) and at the junctions, beta-spline
+  /// smoothing (4.6) with re-check [true]; then the speed profile (4.7) with `speed`. A
+  /// candidate is post-processed again from the truck's actual pose when it is switched to.
   bool post_process = true;
-  SpeedLimits speed;
+  /// [PlanPostProcessor::default_limits(): the cruise speed demands at most 40 % of the
+  /// steering rate, the controllers keep the rest for the lagged plant].
+  SpeedLimits speed = PlanPostProcessor::default_limits();
 };
 
 /// What the control loop does until the next update.
@@ -116,6 +128,7 @@ struct OnlineTruckState {
 /// A candidate trajectory with the pose it starts from.
 struct OnlineCandidate {
   Plan plan;             ///< speed profile applied, t = 0 at its start
+  Plan raw;              ///< the tree's trajectory before post-processing
   TruckAxleState start;  ///< configuration it was planned from (the tree's goal then)
   double cost = 0.0;     ///< (4.12)
 };
@@ -261,7 +274,11 @@ class OnlineClRrt {
   /// the horizon.
   bool standing_safe(const TruckAxleState& s, double from_s) const;
   bool near(const TruckAxleState& a, const TruckAxleState& b, Direction dir) const;
-  Plan make_plan(const std::vector<ClRrtManeuver>& maneuvers, const TruckAxleState& start) const;
+  /// The tree's trajectory as a Plan (before post-processing).
+  Plan raw_plan(const std::vector<ClRrtManeuver>& maneuvers) const;
+  /// `raw` post-processed for a truck standing at `start`; nullopt when the connection from
+  /// there collides or jackknifes (the candidate is then not drivable from that pose).
+  std::optional<Plan> make_plan(const Plan& raw, const TruckAxleState& start) const;
   std::int64_t cell_key(double x, double y) const;
 
   /// The tree's checker: the static environment, and the objects' effective zones of this frame

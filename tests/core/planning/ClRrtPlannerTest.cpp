@@ -97,6 +97,48 @@ TEST(ClRrtPlanner, DockingPlansSatisfyInvariants) {
   EXPECT_GE(solved, 11);
 }
 
+// OnlineClRrt's tree: every plan ends with root_straight of straight reverse travel into the
+// slot (hitch angle and steering zero), and no pose driven in reverse has a hitch angle beyond
+// max_reverse_driven_hitch; the plans still satisfy every invariant.
+TEST(ClRrtPlanner, StraightSlotApproachAndGentleReverseCurves) {
+  ClRrtParams p;
+  p.root_straight = 20.0;
+  p.max_reverse_driven_hitch = 0.22;
+  ClRrtPlanner planner(VehicleParams{}, p);
+  int solved = 0;
+  for (const auto& st : {aligned(20.0, 35.0, 0.0), aligned(70.0, 38.0, std::numbers::pi)}) {
+    const Case c(dock_scene(st));
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const ClRrtResult r = planner.solve(c.problem, c.checker, seed);
+      if (!r.solved()) continue;
+      ++solved;
+      expect_plan_invariants(r, planner, c.checker, c.problem);
+      const ClRrtManeuver& last = r.maneuvers.back();
+      ASSERT_EQ(last.direction, Direction::Reverse);
+      const TruckAxleState& end = last.states.back();
+      double straight = 0.0;
+      for (std::size_t i = last.states.size(); i-- > 1;) {
+        const TruckAxleState& s = last.states[i];
+        if (std::abs(hitch_angle(s.beta, s.delta)) > 1e-9 || std::abs(last.steering[i]) > 1e-12)
+          break;
+        straight = std::hypot(s.x - end.x, s.y - end.y);
+        if (i + 1 < last.states.size()) {
+          // On the slot's axis.
+          EXPECT_NEAR(std::sin(end.beta) * (s.x - end.x) - std::cos(end.beta) * (s.y - end.y), 0.0,
+                      1e-9);
+        }
+      }
+      EXPECT_GE(straight, 19.0) << "seed " << seed;
+      for (const ClRrtManeuver& m : r.maneuvers) {
+        if (m.direction != Direction::Reverse) continue;
+        for (const TruckAxleState& s : m.states)
+          EXPECT_LE(std::abs(hitch_angle(s.beta, s.delta)), 0.22 + 1e-12);
+      }
+    }
+  }
+  EXPECT_GE(solved, 4);
+}
+
 TEST(ClRrtPlanner, SuccessRateOverSeeds) {
   // Statistical: 40 seeds from two starts; the planner must solve at least 90 %.
   ClRrtPlanner planner(VehicleParams{});
@@ -207,6 +249,12 @@ TEST(ClRrtPlanner, RejectsBadParameters) {
   EXPECT_THROW(ClRrtPlanner(vp, p), std::invalid_argument);
   p = {};
   p.mu_b = 1.5;
+  EXPECT_THROW(ClRrtPlanner(vp, p), std::invalid_argument);
+  p = {};
+  p.root_straight = -1.0;
+  EXPECT_THROW(ClRrtPlanner(vp, p), std::invalid_argument);
+  p = {};
+  p.max_reverse_driven_hitch = 0.0;
   EXPECT_THROW(ClRrtPlanner(vp, p), std::invalid_argument);
 }
 

@@ -144,8 +144,18 @@ TEST(OnlineClRrt, TreeSamplingKeepsTheTreeBounded) {
   EXPECT_LT(peak, 3 * p.max_nodes);
 }
 
+// The crossing tests put the car 12 m ahead on the first maneuver. The post-processed speed
+// profile of the default planner (40 % of the steering rate, PlanPostProcessor) is slow on
+// this scene's curved first maneuver: the truck nominally gets there after ~22 s, beyond the
+// default 20 s horizon, so the horizon is widened to keep the crossing inside it.
+OnlineClRrtParams crossing_params() {
+  OnlineClRrtParams p;
+  p.horizon = 40.0;
+  return p;
+}
+
 TEST(OnlineClRrt, SmoothStopBeforeAPredictedCrossing) {
-  Online o;
+  Online o(crossing_params());
   o.initialise();
   const Plan plan = *o.planner.current();
   ASSERT_GT(plan.maneuvers.front().length(), 20.0);
@@ -178,7 +188,7 @@ TEST(OnlineClRrt, EmergencyStopWhenTheCollisionIsTooCloseForASmoothStop) {
 }
 
 TEST(OnlineClRrt, ResumesWhenTheWayClears) {
-  Online o;
+  Online o(crossing_params());
   o.initialise();
   const Crossing c = crossing(*o.planner.current(), 5, 12.0, 1.0, 10.0);
   ASSERT_NE(o.planner.update(10.0, c.truck, {c.obstacle}).action, OnlineAction::Continue);
@@ -207,7 +217,7 @@ TEST(OnlineClRrt, ResumesWhenTheWayClears) {
 }
 
 TEST(OnlineClRrt, SwitchesAtStandstillWhenTheCurrentTrajectoryStaysBlocked) {
-  Online o;
+  Online o(crossing_params());
   o.initialise();
   const Plan old = *o.planner.current();
   // A car parks on the trajectory 15 m ahead and stays (prediction: standing for a minute).
@@ -219,7 +229,7 @@ TEST(OnlineClRrt, SwitchesAtStandstillWhenTheCurrentTrajectoryStaysBlocked) {
   OnlineTruckState standing = o.at_start();
   standing.maneuver = 0;
   bool switched = false;
-  for (int i = 0; i < 200 && !switched; ++i) {
+  for (int i = 0; i < 600 && !switched; ++i) {
     const OnlineVerdict v = o.planner.update(20.0 + 0.1 * i, standing, {blocker});
     if (v.action == OnlineAction::Switched) {
       switched = true;

@@ -13,8 +13,8 @@ namespace {
 // with crossing cars, trucks and pedestrians, in five chunks of ten so that ctest can spread
 // them. Zero collisions in every scene, by the exact geometric reference against the objects'
 // actual motion (which differs from the constant-velocity predictions the planner gets: speeds
-// change on the way); the fraction parked within the criteria of 5.1 is printed (the whole
-// suite: `dockpilot simulate-online --suite 50`).
+// change on the way); the fraction parked within the criteria of 5.1 is printed with each
+// scene's figures and bounded below (the whole suite: `dockpilot simulate-online --suite 50`).
 class DynamicSuite : public testing::TestWithParam<int> {};
 
 TEST_P(DynamicSuite, TenScenesWithoutACollision) {
@@ -43,15 +43,24 @@ TEST_P(DynamicSuite, TenScenesWithoutACollision) {
     resumes += r.resumes;
     std::printf(
         "%-16s %-13s %6.1f s  stops %d/%d  switches %d  resumes %d  yield %.1f s  "
-        "clearance %.2f m\n",
+        "clearance %.2f m  ef_lat %.3f m  ef_beta %.2f deg  ef_delta %.2f deg  MO_lat %.2f m  "
+        "MAE_lat %.3f m%s\n",
         name.c_str(), r.outcome.c_str(), r.duration, r.smooth_stops, r.emergency_stops, r.switches,
-        r.resumes, 0.01 * r.yield_steps, r.min_zone_clearance);
+        r.resumes, 0.01 * r.yield_steps, r.min_zone_clearance, r.metrics.ef_lat_m,
+        r.metrics.ef_beta_deg, r.metrics.ef_delta_deg, r.metrics.mo_lat_m, r.metrics.mae_lat_m,
+        r.success ? "  ok" : "");
   }
   std::printf(
       "chunk %d: parked %d/10, within the 5.1 criteria %d/10; %d stops, %d switches, %d "
       "resumptions; %d scenes with a static contact\n",
       GetParam(), parked, success, stops, switches, resumes, static_contacts);
-  EXPECT_GE(parked, 7);
+  // Measured 2026-12-15: 47 of 50 parked, 34 of 50 within 5.1 (chunks 8, 5, 9, 7, 5 of 10);
+  // before the online trajectories got the offline post-processing, a straight slot approach
+  // and gentler reverse curves (OnlineClRrtParams::online_planner), 7 of 50. The remaining
+  // misses are MO_lat / MAE_lat on reverse curves (the reverse pure pursuit cuts them on the
+  // lagged plant) and three runs that time out.
+  EXPECT_GE(parked, 8);
+  EXPECT_GE(success, 3);
   EXPECT_LE(static_contacts, 2);
 }
 
