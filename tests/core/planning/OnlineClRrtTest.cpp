@@ -248,7 +248,7 @@ TEST(OnlineClRrt, WaitsSwitchAfterSecondsBeforeTakingADetour) {
   // first candidate is switched to at t0; with switch_after the same (seeded) planner keeps the
   // truck standing until 20 s + switch_after, then switches.
   auto first_switch = [](double switch_after) {
-    OnlineClRrtParams p;
+    OnlineClRrtParams p = crossing_params();
     p.switch_after = switch_after;
     Online o(p);
     o.initialise();
@@ -259,7 +259,7 @@ TEST(OnlineClRrt, WaitsSwitchAfterSecondsBeforeTakingADetour) {
         car("blocker", {s[j].x_truck, s[j].y_truck, s[j].beta}, 0.0, 0.0, 0.0, 600.0);
     OnlineTruckState standing = o.at_start();
     standing.maneuver = 0;
-    for (int i = 0; i < 400; ++i) {
+    for (int i = 0; i < 800; ++i) {
       const double t = 20.0 + 0.1 * i;
       const OnlineVerdict v = o.planner.update(t, standing, {blocker});
       if (v.action == OnlineAction::Switched) return t;
@@ -284,7 +284,7 @@ TEST(OnlineClRrt, AdoptedTrajectoryIsCheckedStoppedForAndResumedFromTheProgress)
   Online grown;
   grown.initialise();
   const Plan plan = *grown.planner.current();
-  Online o;
+  Online o(crossing_params());
   EXPECT_THROW(o.planner.adopt(Plan{}), std::invalid_argument);
   o.planner.adopt(plan);
   ASSERT_TRUE(o.planner.current());
