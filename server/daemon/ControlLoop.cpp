@@ -87,6 +87,9 @@ struct ControlLoop::ActiveRun {
   int stops = 0, emergency_stops = 0, switches = 0, resumes = 0;
   double paused_s = 0.0;
   std::string first_stop;
+  // Replanner update times [ms] and verdict count, for the run's metrics.
+  std::int64_t verdicts = 0;
+  double update_ms_sum = 0.0, update_ms_max = 0.0;
 };
 
 ControlLoop::ControlLoop(Params params, const VehicleParams& vehicle, std::unique_ptr<Truck> truck,
@@ -385,6 +388,9 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
                     {"switches", r.switches},
                     {"resumes", r.resumes},
                     {"paused_s", r.paused_s},
+                    {"verdicts", r.verdicts},
+                    {"update_ms_mean", r.verdicts > 0 ? r.update_ms_sum / r.verdicts : 0.0},
+                    {"update_ms_max", r.update_ms_max},
                     {"first_stop", r.first_stop.empty() ? json(nullptr) : json(r.first_stop)}};
   }
   if (r.fault_to_stop_ms >= 0.0) {
@@ -470,6 +476,9 @@ void ControlLoop::online_step(const TruckState& st, SteadyTime now) {
     r.online_braking = r.online_held = r.online_emergency = r.online_stale = false;
   };
   if (replanner_->take(r.online_gen, v)) {
+    ++r.verdicts;
+    r.update_ms_sum += v.update_ms;
+    r.update_ms_max = std::max(r.update_ms_max, v.update_ms);
     const bool changed = v.action != r.last_action || v.reason != r.last_reason;
     switch (v.action) {
       case OnlineAction::SmoothStop:

@@ -190,6 +190,8 @@ TEST(OnlineReplanning, StopsForAPredictedCrossingThenResumesAndParks) {
   EXPECT_EQ(online["emergency_stops"], 0) << online.dump();
   EXPECT_NE(online["first_stop"].get<std::string>().find("ped-1"), std::string::npos);
   EXPECT_GT(online["paused_s"], 1.0);
+  // 10 Hz over the run (~35 s), each bounded by the period.
+  EXPECT_GT(online["verdicts"], 200);
 
   // The WebSocket showed the stop (with the object) and the resumption, in that order.
   const auto items = ws.snapshot();
@@ -232,11 +234,12 @@ TEST(OnlineReplanning, StopsForAPredictedCrossingThenResumesAndParks) {
   std::printf(
       "[online] push -> smooth_stop event %.0f ms, push -> standstill %.2f s, trailer rear "
       "%.2f m from the pedestrian's path (zone 1.5 m), paused %.1f s, then parked: ef_lat "
-      "%.3f m, mo_lat %.3f m\n",
+      "%.3f m, mo_lat %.3f m; %d replanner verdicts, update mean %.1f ms, max %.1f ms\n",
       std::chrono::duration<double, std::milli>(stop_event_at - pushed_at).count(),
       std::chrono::duration<double>(standstill_at - pushed_at).count(), kept,
       online["paused_s"].get<double>(), end["metrics"]["ef_lat_m"].get<double>(),
-      end["metrics"]["mo_lat_m"].get<double>());
+      end["metrics"]["mo_lat_m"].get<double>(), online["verdicts"].get<int>(),
+      online["update_ms_mean"].get<double>(), online["update_ms_max"].get<double>());
 }
 
 // (a') An object standing in the lane without a prediction: the truck stands until the object
