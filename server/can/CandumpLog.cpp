@@ -149,8 +149,11 @@ CandumpWriter::CandumpWriter(const std::string& path) : path_(path), out_(path, 
   // the 100 Hz threads neither allocate nor free while they log, and the flusher never frees
   // memory of their malloc arenas (a free takes the arena's lock, which has no priority
   // inheritance).
-  pending_.reserve(kBufferBytes);
-  spare_.reserve(kBufferBytes);
+  // Touched here too (resize writes every page), so that no page fault hits a 100 Hz thread.
+  pending_.resize(kBufferBytes);
+  pending_.clear();
+  spare_.resize(kBufferBytes);
+  spare_.clear();
   flusher_ = std::thread([this] {
     std::unique_lock lock(mutex_);
     while (!stop_) {

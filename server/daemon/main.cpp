@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "can/RealtimeThread.hpp"
 #include "daemon/Config.hpp"
 #include "daemon/Server.hpp"
 
@@ -27,6 +28,13 @@ int main(int argc, char** argv) {
   }
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
   spdlog::set_level(spdlog::level::from_str(config.log_level));
+  if (config.realtime_priority > 0) {
+    // Before any thread exists: the 100 Hz threads' stacks and everything the daemon maps later
+    // are resident, so a period never includes a page fault, which can wait for the memory-map
+    // lock held by a normally scheduled thread (mmap/munmap in the planners, SQLite, malloc).
+    if (auto why = dockpilot::can::lock_memory(); !why.empty())
+      spdlog::warn("memory not locked ({}): page faults may delay the control loop", why);
+  }
   try {
     return run_daemon(config);
   } catch (const std::exception& e) {

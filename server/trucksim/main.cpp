@@ -53,7 +53,8 @@ const char* kUsage = R"(usage: dockpilot-trucksim [options]
   --candump PATH                   log every frame sent and received (candump -l format)
   --duration S                     exit after S seconds (default: run until SIGINT/SIGTERM)
   --realtime-priority N            SCHED_FIFO priority 1..99 of the 100 Hz loop (default 0: normal
-                                   scheduling); keeps the period on a loaded machine
+                                   scheduling) and memory locked in RAM (mlockall); keeps
+                                   the period on a loaded machine
 )";
 
 struct Options {
@@ -285,6 +286,10 @@ class Runner {
     });
     if (auto why = can::set_realtime_priority(opt_.realtime_priority); !why.empty())
       std::cerr << "trucksim: normal scheduling (" << why << ")\n";
+    if (opt_.realtime_priority > 0) {
+      if (auto why = can::lock_memory(); !why.empty())
+        std::cerr << "trucksim: memory not locked (" << why << ")\n";
+    }
     start_ = std::chrono::steady_clock::now();
     next_ = start_ + period_;
     arm();
