@@ -150,11 +150,12 @@ std::int64_t first_fault_heartbeat(const std::vector<LogFrame>& log, std::int64_
 }
 
 // The largest gap [ms] between consecutive VehicleFeedback frames of a candump log: in the truck's
-// own log when it sent them, in the daemon's when they arrived.
-double largest_feedback_gap_ms(const std::vector<LogFrame>& log) {
+// own log when it sent them, in the daemon's when they arrived; frames from `from_us` on (both
+// logs are stamped by the same system clock).
+double largest_feedback_gap_ms(const std::vector<LogFrame>& log, std::int64_t from_us = 0) {
   std::int64_t prev = -1, gap = 0;
   for (const auto& f : log) {
-    if (f.frame.id != VehicleFeedback::kId) continue;
+    if (f.frame.id != VehicleFeedback::kId || f.us < from_us) continue;
     if (prev >= 0) gap = std::max(gap, f.us - prev);
     prev = f.us;
   }
@@ -241,13 +242,16 @@ TEST(CanRun, ParkingRunOverTheBusMeetsTheSuccessCriteria) {
   EXPECT_EQ(refused.status, 409) << refused.body;
   EXPECT_NE(refused.body.find("truck_not_ready"), std::string::npos) << refused.body;
 
-  // On this shared 2-core machine a process can be starved for 100 ms (the feedback timeout):
-  // the daemon then stops the truck, as it must. Such an attempt is reported and the run is
-  // repeated from the start with a fresh truck (at most 3 attempts); any other outcome counts.
+  // The daemon's side does not lose its 100 Hz on a loaded machine (SCHED_FIFO threads, locks
+  // with priority inheritance, no allocation handed between them and other threads): a run it
+  // stops on stale feedback although the truck kept sending fails this test. The one exception
+  // is the simulated truck itself, a test fixture standing for a real truck's ECU, starved by
+  // the machine for the feedback timeout: its own log then shows the gap, the daemon was right
+  // to stop, and the run is repeated once with a fresh truck and daemon (reported).
   std::unique_ptr<TruckSimProcess> truck;
   std::string rid;
   json r;
-  for (int attempt = 1; attempt <= 3; ++attempt) {
+  for (int attempt = 1; attempt <= 2; ++attempt) {
     truck.reset();      // the old truck off the bus before anything new is on it
     if (attempt > 1) {  // a fresh daemon too (the same database): its counters start anew
       dm.reset();
@@ -268,19 +272,25 @@ TEST(CanRun, ParkingRunOverTheBusMeetsTheSuccessCriteria) {
     // (sent, but not received in time); the truck's log is complete once it has exited.
     truck->stop();
     auto cd_run = http(port, "GET", "/api/v1/runs/" + rid + "/candump", "", kViewer);
+    const auto run_log = parse_log(cd_run.body);
+    const std::int64_t run_start_us = run_log.empty() ? 0 : run_log.front().us;
+    const double sent_gap =
+        largest_feedback_gap_ms(parse_log(slurp(truck_candump(d.path))), run_start_us);
     std::cout << "[figures] feedback during the run: largest VehicleFeedback gap as sent by the "
-              << "truck " << largest_feedback_gap_ms(parse_log(slurp(truck_candump(d.path))))
-              << " ms, as received by the daemon "
-              << largest_feedback_gap_ms(parse_log(cd_run.body))
+              << "truck " << sent_gap << " ms, as received by the daemon "
+              << largest_feedback_gap_ms(run_log)
               << " ms; oldest feedback the control loop saw while driving "
               << r["metrics"]["control_loop"].value("feedback_age_max_ms", -1.0)
               << " ms (limit 100 ms); trucksim late periods " << trucksim_late_periods(truck->log())
               << "\n";
-    const bool starved =
+    const bool stale_stop =
         r["status"] == "safety_stopped" &&
         r["reason"].get<std::string>().find("feedback older than") != std::string::npos;
-    if (!starved) break;
-    std::cout << "[figures] attempt " << attempt << " starved: " << r["reason"] << "\n";
+    // 90 ms: the truck's silence, plus the up to 10 ms until the daemon's next period.
+    const bool truck_starved = stale_stop && sent_gap >= 90.0;
+    if (!truck_starved) break;
+    std::cout << "[figures] attempt " << attempt << ": the simulated truck was starved ("
+              << sent_gap << " ms without sending): " << r["reason"] << "\n";
   }
   ASSERT_EQ(r["status"], "parked") << r.dump() << "\n" << dm->log();
   const json& m = r["metrics"];
