@@ -2,13 +2,18 @@
 // planner on main is listed in planners(); add new ones there.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "PlanningTestScenes.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
+#include "planning/AlgorithmSelector.hpp"
+#include "planning/CascadePlanner.hpp"
 #include "planning/ClRrtPathPlanner.hpp"
 #include "planning/IamPlanner.hpp"
 #include "planning/Planner.hpp"
@@ -19,19 +24,43 @@ namespace {
 using testing_scenes::aligned;
 using testing_scenes::dock_scene;
 
+// A start in dock_scene() that every planner on main solves: IAM's driver-like scheme (forward
+// past the slot, one reverse maneuver in) included, so the contract is checked for each of them.
+const TrailerAxleState kSolvableStart = aligned(20.0, 21.0, 0.0);
+
+// A selector that takes IAM for starts around kSolvableStart in dock_scene() (the fitted model in
+// data/selector_v1.json is loaded at the edge; core tests do not read it).
+SelectorModel selector_around_solvable_start() {
+  const Scenario sc = dock_scene(kSolvableStart);
+  SelectorModel m;
+  m.start_mean = AlgorithmSelector::relative_start(sc.initial, sc.slots[0]);
+  m.start_cov = Eigen::Vector4d(25.0, 25.0, 0.1, 0.1).asDiagonal();
+  m.box_mean = Eigen::Vector4d(0.0, -20.0, 30.0, 20.0);
+  m.box_cov = Eigen::Vector4d(0.01, 0.01, 0.01, 0.01).asDiagonal();
+  return m;
+}
+
 struct Factory {
   const char* name;
   std::function<std::unique_ptr<Planner>()> make;
-  bool always_solves_open_dock;  // deterministic planners may legitimately fail a given start
+  /// Plan::planner of a solved plan: the planner itself, or the one a cascade delegated to.
+  std::vector<std::string> producers;
 };
 
 std::vector<Factory> planners() {
   return {
-      {"clrrt", [] { return std::make_unique<ClRrtPathPlanner>(); }, true},
+      {"clrrt", [] { return std::make_unique<ClRrtPathPlanner>(); }, {"clrrt"}},
       {"clrrt_parallel",
        [] { return std::make_unique<ClRrtPathPlanner>(ClRrtParams{}, 2, 2, "clrrt_parallel"); },
-       true},
-      {"iam", [] { return std::make_unique<IamPlanner>(VehicleParams{}); }, false},
+       {"clrrt_parallel"}},
+      {"iam", [] { return std::make_unique<IamPlanner>(VehicleParams{}); }, {"iam"}},
+      {"cascade",
+       [] {
+         return std::make_unique<CascadePlanner>(
+             AlgorithmSelector(selector_around_solvable_start()),
+             std::make_unique<IamPlanner>(VehicleParams{}), std::make_unique<ClRrtPathPlanner>());
+       },
+       {"iam", "clrrt"}},
   };
 }
 
@@ -41,16 +70,16 @@ class PlannerContract : public ::testing::TestWithParam<std::size_t> {
 };
 
 TEST_P(PlannerContract, SolvedPlanEndsInTheSlotAndIsConsistent) {
-  // A start every planner on main solves (IAM's four-maneuver scheme included).
-  const Scenario scene = dock_scene(aligned(25.0, 30.0, 0.0));
+  const Scenario scene = dock_scene(kSolvableStart);
   const TwoLevelCollisionChecker checker(scene);
   auto planner = f().make();
   PlanningRequest req(scene, checker);
   req.seed = 3;
   const Plan plan = planner->plan(req);
-  if (!f().always_solves_open_dock && !plan.solved()) GTEST_SKIP() << to_string(plan.status);
   ASSERT_TRUE(plan.solved()) << to_string(plan.status);
-  EXPECT_EQ(plan.planner, planner->name());
+  const auto& producers = f().producers;
+  EXPECT_NE(std::find(producers.begin(), producers.end(), plan.planner), producers.end())
+      << plan.planner;
   ASSERT_FALSE(plan.maneuvers.empty());
   const PlanSample& last = plan.maneuvers.back().samples.back();
   EXPECT_NEAR(last.x_trailer, 45.0, 1e-6);
