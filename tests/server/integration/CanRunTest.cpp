@@ -75,24 +75,6 @@ json line_scenario() {
           {"target_slot", "A"}};
 }
 
-std::string make_plan(unsigned short port, const json& scenario, const std::string& planner) {
-  auto sc = http(port, "POST", "/api/v1/scenarios", scenario.dump());
-  EXPECT_EQ(sc.status, 201) << sc.body;
-  auto pl = http(port, "POST", "/api/v1/plans",
-                 json{{"scenario_id", sc.json()["id"]}, {"planner", planner}, {"seed", 1}}.dump());
-  EXPECT_EQ(pl.status, 202) << pl.body;
-  const std::string id = pl.json()["id"];
-  for (int i = 0; i < 3000; ++i) {
-    json p = http(port, "GET", "/api/v1/plans/" + id).json();
-    if (p["status"] != "queued" && p["status"] != "running") {
-      EXPECT_EQ(p["status"], "succeeded") << p.dump().substr(0, 2000);
-      break;
-    }
-    std::this_thread::sleep_for(20ms);
-  }
-  return id;
-}
-
 json health(unsigned short port) {
   return http(port, "GET", "/api/v1/health", "", "").json();
 }
@@ -105,17 +87,6 @@ bool wait_truck_ready(unsigned short port, std::chrono::seconds timeout) {
     std::this_thread::sleep_for(20ms);
   }
   return false;
-}
-
-json wait_run_end(unsigned short port, const std::string& id, std::chrono::seconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  json r;
-  while (std::chrono::steady_clock::now() < deadline) {
-    r = http(port, "GET", "/api/v1/runs/" + id).json();
-    if (r["status"] != "active") return r;
-    std::this_thread::sleep_for(100ms);
-  }
-  return r;
 }
 
 struct LogFrame {
@@ -220,7 +191,7 @@ TEST(CanRun, ParkingRunOverTheBusMeetsTheSuccessCriteria) {
   // Planned through the API as a fleet system would: the cascade planner (selector, IAM or
   // CL-RRT, the daemon's smoothing and speed profile).
   const json scenario = docking_scenario();
-  const std::string pid = make_plan(port, scenario, "cascade");
+  const std::string pid = plan_scenario(port, scenario, "cascade", std::chrono::seconds(60));
   const json plan = http(port, "GET", "/api/v1/plans/" + pid).json();
   ASSERT_EQ(plan["outcome"], "solved") << plan.dump().substr(0, 2000);
   int forward = 0, reverse = 0;
@@ -361,7 +332,7 @@ TEST(CanRun, EachInjectedFaultStopsTheTruckAndTheRunRecordsWhy) {
     TruckSimProcess& truck = *truck_process;
     Daemon dm(d.path, can_config(d.path));
     const auto port = dm.port();
-    const std::string pid = make_plan(port, line_scenario(), "direct");
+    const std::string pid = plan_scenario(port, line_scenario(), "direct");
     ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump() << truck.log();
     auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
     ASSERT_EQ(run.status, 201) << run.body;
@@ -451,7 +422,7 @@ TEST(CanRun, EmergencyStopReachesTheBusAtOnce) {
   auto truck = start_truck(d.path, kLineStart);
   Daemon dm(d.path, can_config(d.path));
   const auto port = dm.port();
-  const std::string pid = make_plan(port, line_scenario(), "direct");
+  const std::string pid = plan_scenario(port, line_scenario(), "direct");
   ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump();
   auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
   ASSERT_EQ(run.status, 201) << run.body;

@@ -16,33 +16,6 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 using dockpilot::server::test::expect_speed_profiled;
 
-namespace {
-
-/// Scenario + direct plan; returns the plan id.
-std::string solved_plan(unsigned short port, double start_x) {
-  auto sc = http(port, "POST", "/api/v1/scenarios", dock_scenario(start_x).dump());
-  EXPECT_EQ(sc.status, 201) << sc.body;
-  auto pl = http(port, "POST", "/api/v1/plans",
-                 json{{"scenario_id", sc.json()["id"]}, {"planner", "direct"}}.dump());
-  EXPECT_EQ(pl.status, 202) << pl.body;
-  json p = wait_plan(port, pl.json()["id"]);
-  EXPECT_EQ(p["status"], "succeeded") << p.dump();
-  return pl.json()["id"];
-}
-
-json wait_run_end(unsigned short port, const std::string& id, std::chrono::seconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  json r;
-  while (std::chrono::steady_clock::now() < deadline) {
-    r = http(port, "GET", "/api/v1/runs/" + id).json();
-    if (r["status"] != "active") return r;
-    std::this_thread::sleep_for(50ms);
-  }
-  return r;
-}
-
-}  // namespace
-
 TEST(Daemon, StartupErrorsNameTheSetting) {
   auto [code, out] = run_daemon_once({});
   EXPECT_EQ(code, 2);
@@ -100,7 +73,7 @@ TEST(Daemon, EveryErrorStatusAndNothingChanges) {
   EXPECT_EQ(http(port, "GET", "/api/v1/runs/run-unknown").status, 404);
   EXPECT_EQ(http(port, "GET", "/api/v1/nothing-here").status, 404);
 
-  const std::string pid = solved_plan(port, 60.0);
+  const std::string pid = direct_plan(port, 60.0);
   auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
   ASSERT_EQ(run.status, 201) << run.body;
   auto second = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
@@ -191,7 +164,7 @@ TEST(Daemon, RunParksWithTelemetryOverWebSocketAndInTheStore) {
   TempDir d;
   Daemon dm(d.path, test_config(d.path));
   const auto port = dm.port();
-  const std::string pid = solved_plan(port, 24.0);  // 4 m straight reverse into the slot
+  const std::string pid = direct_plan(port, 24.0);  // 4 m straight reverse into the slot
   WsClient ws(port, "/api/v1/telemetry", std::string("Bearer ") + kViewer);
   auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
   ASSERT_EQ(run.status, 201) << run.body;
@@ -243,7 +216,7 @@ TEST(Daemon, SigtermStopsTheTruckAndExitsZero) {
   std::string rid;
   {
     Daemon dm(d.path, test_config(d.path));
-    const std::string pid = solved_plan(dm.port(), 60.0);
+    const std::string pid = direct_plan(dm.port(), 60.0);
     rid = http(dm.port(), "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump()).json()["id"];
     std::this_thread::sleep_for(1500ms);  // moving by now
     dm.signal(SIGTERM);
@@ -270,7 +243,7 @@ TEST(Daemon, SigkillMidRunThenRestartMarksTheRunAborted) {
   std::string rid;
   {
     Daemon dm(d.path, test_config(d.path));
-    const std::string pid = solved_plan(dm.port(), 60.0);
+    const std::string pid = direct_plan(dm.port(), 60.0);
     rid = http(dm.port(), "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump()).json()["id"];
     std::this_thread::sleep_for(1500ms);
     dm.signal(SIGKILL);
@@ -335,7 +308,7 @@ TEST(Daemon, VehicleSetThroughTheApiSurvivesARestart) {
   const auto port = again.port();
   EXPECT_EQ(http(port, "GET", "/api/v1/vehicle").json(), v);
   // And it is the vehicle plans are made for.
-  const std::string pid = solved_plan(port, 30.0);
+  const std::string pid = direct_plan(port, 30.0);
   json p = http(port, "GET", "/api/v1/plans/" + pid).json();
   EXPECT_EQ(p["plan"]["vehicle"]["L1"], 10.5);
 }

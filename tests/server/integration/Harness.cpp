@@ -1,5 +1,7 @@
 #include "Harness.hpp"
 
+#include <gtest/gtest.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -37,13 +39,47 @@ json test_config(const std::filesystem::path& dir) {
   return j;
 }
 
-json wait_plan(unsigned short port, const std::string& id) {
-  for (int i = 0; i < 500; ++i) {
+json wait_plan(unsigned short port, const std::string& id, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  do {
     json p = http(port, "GET", "/api/v1/plans/" + id).json();
     if (p["status"] != "queued" && p["status"] != "running") return p;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  } while (std::chrono::steady_clock::now() < deadline);
   return nullptr;
+}
+
+std::string plan_scenario(unsigned short port, const json& scenario, const std::string& planner,
+                          std::chrono::milliseconds timeout) {
+  auto sc = http(port, "POST", "/api/v1/scenarios", scenario.dump());
+  EXPECT_EQ(sc.status, 201) << sc.body;
+  auto pl = http(port, "POST", "/api/v1/plans",
+                 json{{"scenario_id", sc.json()["id"]}, {"planner", planner}, {"seed", 1}}.dump());
+  EXPECT_EQ(pl.status, 202) << pl.body;
+  const std::string id = pl.json()["id"];
+  const json p = wait_plan(port, id, timeout);
+  EXPECT_EQ(p["status"], "succeeded") << p.dump().substr(0, 2000);
+  return id;
+}
+
+std::string direct_plan(unsigned short port, double start_x) {
+  return plan_scenario(port, dock_scenario(start_x), "direct");
+}
+
+json wait_run(unsigned short port, const std::string& id, std::chrono::milliseconds timeout,
+              const std::function<bool(const json&)>& pred) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  json r;
+  while (std::chrono::steady_clock::now() < deadline) {
+    r = http(port, "GET", "/api/v1/runs/" + id).json();
+    if (pred(r)) return r;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return r;
+}
+
+json wait_run_end(unsigned short port, const std::string& id, std::chrono::milliseconds timeout) {
+  return wait_run(port, id, timeout, [](const json& r) { return r["status"] != "active"; });
 }
 
 static pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {

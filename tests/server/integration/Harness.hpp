@@ -4,6 +4,7 @@
 // and WebSocket to it over loopback (Beast client, compiled in Harness.cpp only).
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -26,8 +27,26 @@ using server::test::TempDir;
 /// HTTP limits, 20 Hz telemetry, reverse cruise 0.8 m/s and stop deceleration 0.8 m/s^2.
 nlohmann::json test_config(const std::filesystem::path& dir);
 
-/// Polls GET /api/v1/plans/{id} until the job is no longer queued or running (null after 5 s).
-nlohmann::json wait_plan(unsigned short port, const std::string& id);
+/// Polls GET /api/v1/plans/{id} until the job is no longer queued or running (null after
+/// `timeout`).
+nlohmann::json wait_plan(unsigned short port, const std::string& id,
+                         std::chrono::milliseconds timeout = std::chrono::seconds(5));
+
+/// Stores `scenario`, plans it with `planner` (seed 1) and waits up to `timeout` for the job,
+/// expecting each step to succeed (gtest EXPECTs). Returns the plan id.
+std::string plan_scenario(unsigned short port, const nlohmann::json& scenario,
+                          const std::string& planner,
+                          std::chrono::milliseconds timeout = std::chrono::seconds(5));
+/// dock_scenario(start_x) planned by the "direct" planner: a straight reverse into slot A.
+std::string direct_plan(unsigned short port, double start_x);
+
+/// Polls GET /api/v1/runs/{id} every 20 ms until pred(run) or `timeout`; the last document read.
+nlohmann::json wait_run(unsigned short port, const std::string& id,
+                        std::chrono::milliseconds timeout,
+                        const std::function<bool(const nlohmann::json&)>& pred);
+/// wait_run until the run is no longer active.
+nlohmann::json wait_run_end(unsigned short port, const std::string& id,
+                            std::chrono::milliseconds timeout);
 
 /// One dockpilotd process on 127.0.0.1 with an OS-chosen port.
 class Daemon {

@@ -22,17 +22,6 @@ namespace {
 // x = start_x to x = 20. The trailer's rear is 3.1 m behind its axle (rear_overhang).
 constexpr double kRearOverhang = 3.1;
 
-std::string direct_plan(unsigned short port, double start_x) {
-  auto sc = http(port, "POST", "/api/v1/scenarios", dock_scenario(start_x).dump());
-  EXPECT_EQ(sc.status, 201) << sc.body;
-  auto pl = http(port, "POST", "/api/v1/plans",
-                 json{{"scenario_id", sc.json()["id"]}, {"planner", "direct"}}.dump());
-  EXPECT_EQ(pl.status, 202) << pl.body;
-  json p = wait_plan(port, pl.json()["id"]);
-  EXPECT_EQ(p["status"], "succeeded") << p.dump();
-  return pl.json()["id"];
-}
-
 // Every WebSocket message with its arrival time, read on a thread of its own.
 struct WsRecorder {
   struct Item {
@@ -75,19 +64,6 @@ struct WsRecorder {
 
 json run_get(unsigned short port, const std::string& id) {
   return http(port, "GET", "/api/v1/runs/" + id).json();
-}
-
-// Polls until pred(run) or the timeout; returns the last run document.
-template <class Pred>
-json wait_run(unsigned short port, const std::string& id, std::chrono::seconds timeout, Pred pred) {
-  const auto deadline = clock_type::now() + timeout;
-  json r;
-  while (clock_type::now() < deadline) {
-    r = run_get(port, id);
-    if (pred(r)) return r;
-    std::this_thread::sleep_for(20ms);
-  }
-  return r;
 }
 
 json pose(double x, double y, double yaw = 0.0) {
@@ -175,7 +151,7 @@ TEST(OnlineReplanning, StopsForAPredictedCrossingThenResumesAndParks) {
   EXPECT_NE(paused["live"]["paused"].get<std::string>().find("ped-1"), std::string::npos);
   EXPECT_EQ(paused["status"], "active");
 
-  json end = wait_run(port, rid, 90s, [](const json& r) { return r["status"] != "active"; });
+  json end = wait_run_end(port, rid, 90s);
   if (end["status"] != "parked") {
     int k = 0;
     for (const auto& s : stored_telemetry(port, rid))
@@ -274,7 +250,7 @@ TEST(OnlineReplanning, HoldsForAStandingObjectUntilItIsDeleted) {
   EXPECT_EQ(http(port, "DELETE", "/api/v1/dynamic-objects/crate", "", kViewer).status, 403);
   EXPECT_EQ(http(port, "DELETE", "/api/v1/dynamic-objects/crate").status, 204);
   EXPECT_TRUE(http(port, "GET", "/api/v1/dynamic-objects").json()["objects"].empty());
-  json end = wait_run(port, rid, 90s, [](const json& r) { return r["status"] != "active"; });
+  json end = wait_run_end(port, rid, 90s);
   ASSERT_EQ(end["status"], "parked") << end.dump();
   EXPECT_TRUE(end["metrics"]["success"]) << end["metrics"].dump();
   EXPECT_FALSE(ws.events("resumed").empty());
@@ -335,7 +311,7 @@ TEST(OnlineReplanning, EmergencyStopForAnObjectTooCloseForASmoothStop) {
   ASSERT_FALSE(stops.empty()) << "no emergency_stop event";
   EXPECT_EQ(stops.front()["object"], "crate");
   ASSERT_EQ(http(port, "DELETE", "/api/v1/dynamic-objects/crate").status, 204);
-  json end = wait_run(port, rid, 90s, [](const json& r) { return r["status"] != "active"; });
+  json end = wait_run_end(port, rid, 90s);
   ASSERT_EQ(end["status"], "parked") << end.dump();
   EXPECT_GE(end["metrics"]["online"]["emergency_stops"], 1);
   // Stood still before the crate's body (it may have entered the zone: that is what an
@@ -374,7 +350,7 @@ TEST(OnlineReplanning, ObjectsAwayFromThePathDoNotStopTheRun) {
       http(port, "POST", "/api/v1/dynamic-objects", json{{"objects", {walker, behind}}}.dump())
           .status,
       202);
-  json end = wait_run(port, rid, 90s, [](const json& r) { return r["status"] != "active"; });
+  json end = wait_run_end(port, rid, 90s);
   ASSERT_EQ(end["status"], "parked") << end.dump();
   EXPECT_TRUE(end["metrics"]["success"]);
   EXPECT_EQ(end["metrics"]["online"]["stops"], 0) << end["metrics"].dump();
