@@ -301,6 +301,37 @@ describe('depot HMI', { concurrency: false }, () => {
     await waitState(page, (x) => x.liveObjects.includes('walker (live)'), 'live object drawn', 10000);
   });
 
+  test('an object in the way pauses the run; the HMI says why, and the run parks once it is gone', async () => {
+    await page.click('nav.tabs button[data-tab="run"]');
+    await page.selectOption('#planner', PLANNER);
+    await page.fill('#budget', '20');
+    await page.click('#plan-btn');
+    await waitState(page, (x) => x.planStatus === 'succeeded', 'plan', 60000);
+    // A crate standing on the planned path, half way along its last maneuver (this push replaces
+    // the walker of the test before).
+    const maneuvers = await page.evaluate(() => window.__hmi.app.plan.plan.maneuvers);
+    const last = maneuvers[maneuvers.length - 1].samples;
+    const at = last[Math.floor(last.length / 2)];
+    const push = await api(daemon, 'POST', '/api/v1/dynamic-objects', {
+      objects: [{ id: 'crate', type: 'generic', length: 1, width: 1, pose: { x: at.x_trailer, y: at.y_trailer, yaw: 0 } }],
+    });
+    assert.equal(push.status, 202);
+    await page.click('#run-start');
+    const s = await waitState(page, (x) => x.runActive && x.lastState?.state.state === 'paused' &&
+                                           ['smooth_stop', 'emergency_stop'].includes(x.replanAction), 'run paused', 40000);
+    assert.ok(await page.isVisible('#run-replan'));
+    assert.match(await page.textContent('#run-replan'), /(Stopping|Emergency braking) for a moving object: .*crate/);
+    const run = await api(daemon, 'GET', `/api/v1/runs/${s.runId}`);
+    assert.equal(run.json.live.state, 'paused');
+    assert.match(run.json.live.paused, /crate/);
+    await screenshot(page, '08b-paused-for-object');
+    assert.equal((await api(daemon, 'DELETE', '/api/v1/dynamic-objects/crate')).status, 204);
+    await waitState(page, (x) => x.replanAction === 'resumed', 'resumed', 30000);
+    assert.match(await page.textContent('#run-replan'), /Driving on/);
+    const end = await waitState(page, (x) => x.runStatus && x.runStatus !== 'active', 'run end', 120000);
+    assert.equal(end.runStatus, 'parked', await page.textContent('#run-result'));
+  });
+
   test('a viewer token hides the operator controls', async () => {
     await page.click('#signout');
     await signIn(page, daemon.url, VIEWER);

@@ -94,6 +94,8 @@ class App {
   runActive = false;
   private refreshing = false;
   lastState: TelemetryState | null = null;
+  /** The online replanner's latest decision for the followed run (telemetry `replanning` events). */
+  replan: { action: string; message: string } | null = null;
   telemetryCount = 0;
   runTelemetry = 0;
   events: TelemetryEvent[] = [];
@@ -266,6 +268,7 @@ class App {
       void this.refreshHistory();
     }
     if (e.kind === 'dynamic_objects') void this.refreshDynamicObjects();
+    if (e.kind === 'replanning' && e.run_id && e.run_id === this.run?.id) this.showReplan(e.action ?? '', e.message ?? '');
     if (e.kind === 'emergency_stop') $('estop-msg').textContent = 'Emergency stop active: the truck stops.';
   }
 
@@ -648,6 +651,23 @@ class App {
   }
 
   // ---- runs ------------------------------------------------------------------------------
+  /** Why the truck stands or drives on: the replanner's decision in words, beside the run status. */
+  showReplan(action: string, message: string) {
+    const words: Record<string, string> = {
+      smooth_stop: 'Stopping for a moving object',
+      emergency_stop: 'Emergency braking for a moving object',
+      switched: 'Switched to another trajectory',
+      resumed: 'Driving on',
+      stale: 'Replanner late: stopping',
+    };
+    this.replan = action ? { action, message } : null;
+    const el = $('run-replan');
+    el.hidden = !this.replan;
+    el.dataset.action = action;
+    el.className = `msg ${action === 'resumed' || action === 'switched' ? '' : 'error'}`;
+    el.textContent = this.replan ? `${words[action] ?? action}: ${message}` : '';
+  }
+
   async startRun(planId?: string) {
     const id = planId ?? this.plan?.id;
     if (!id) return;
@@ -659,6 +679,7 @@ class App {
     this.yard.clearTrail();
     $('run-result').hidden = true;
     $('estop-msg').textContent = '';
+    this.showReplan('', '');
     $('run-status').textContent = `run ${run.id} started`;
     this.updateButtons();
   }
@@ -975,6 +996,7 @@ const app = new App();
       runId: app.run?.id ?? null,
       runStatus: app.run?.status ?? null,
       runActive: app.runActive,
+      replanAction: app.replan?.action ?? null,
       telemetryCount: app.telemetryCount,
       runTelemetry: app.runTelemetry,
       plotted: app.plots.count,

@@ -182,4 +182,8 @@ export interface TelemetryEvent {
   message?: string;
   metrics?: RunMetrics;
   outcome?: string;
+  /** replanning: smooth_stop, emergency_stop, switched, resumed or stale */
+  action?: string;
+  /** replanning: the moving object of the predicted collision */
+  object?: string;
 }
