@@ -89,6 +89,15 @@ bool wait_truck_ready(unsigned short port, std::chrono::seconds timeout) {
   return false;
 }
 
+/// Polls the truck state every 10 ms until it reverses faster than 0.3 m/s (up to 10 s).
+bool wait_reversing(unsigned short port) {
+  for (int i = 0; i < 1000; ++i) {
+    if (health(port)["truck_state"]["speed"].get<double>() < -0.3) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
 struct LogFrame {
   std::int64_t us;
   CanFrame frame;
@@ -338,12 +347,7 @@ TEST(CanRun, EachInjectedFaultStopsTheTruckAndTheRunRecordsWhy) {
     ASSERT_EQ(run.status, 201) << run.body;
     const std::string rid = run.json()["id"];
     // Moving in reverse at > 0.3 m/s, then the fault.
-    bool moving = false;
-    for (int i = 0; i < 1000 && !moving; ++i) {
-      moving = health(port)["truck_state"]["speed"].get<double>() < -0.3;
-      if (!moving) std::this_thread::sleep_for(10ms);
-    }
-    ASSERT_TRUE(moving) << http(port, "GET", "/api/v1/runs/" + rid).body;
+    ASSERT_TRUE(wait_reversing(port)) << http(port, "GET", "/api/v1/runs/" + rid).body;
     ASSERT_EQ(truck.control(std::string(c.fault) + " on"), "ok");
     const json r = wait_run_end(port, rid, 20s);
     EXPECT_EQ(r["status"], "safety_stopped") << r.dump();
@@ -427,12 +431,7 @@ TEST(CanRun, EmergencyStopReachesTheBusAtOnce) {
   auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
   ASSERT_EQ(run.status, 201) << run.body;
   const std::string rid = run.json()["id"];
-  bool moving = false;
-  for (int i = 0; i < 1000 && !moving; ++i) {
-    moving = health(port)["truck_state"]["speed"].get<double>() < -0.3;
-    if (!moving) std::this_thread::sleep_for(10ms);
-  }
-  ASSERT_TRUE(moving);
+  ASSERT_TRUE(wait_reversing(port));
   const std::int64_t before_us = unix_time_us();
   EXPECT_EQ(http(port, "POST", "/api/v1/emergency-stop", "", kViewer).status, 202);
   const std::int64_t after_us = unix_time_us();
