@@ -2,6 +2,7 @@
 // WebSocket (listed only; served by HttpSession), static HMI files.
 #include <memory>
 
+#include "daemon/Utf8.hpp"
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
 #include "daemon/StaticFiles.hpp"
@@ -116,7 +117,7 @@ void App::register_misc_routes() {
         if (!control_->set_vehicle(v))
           throw ApiError{409, "run_active", "the vehicle cannot change while a run is active", ""};
         try {  // persisted, so a restart keeps it (migrations/0005_vehicle.sql)
-          store_->save_vehicle(vehicle_to_json(v).dump(), who.name);
+          store_->save_vehicle(dump_json(vehicle_to_json(v)), who.name);
         } catch (...) {
           control_->set_vehicle(before);  // not stored: not in effect either
           throw;

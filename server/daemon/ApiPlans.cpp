@@ -1,4 +1,5 @@
 // Routes: /api/v1/plans (submit -> 202, list, get with status/plan/stats/tree, cancel).
+#include "daemon/Utf8.hpp"
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
 #include "daemon/ScenarioView.hpp"
@@ -21,10 +22,10 @@ void App::on_plan_done(const PlanJob& job) {
   json stats = snap.outcome.stats;
   stats["elapsed_ms"] = snap.elapsed_ms;
   stats["outcome"] = snap.outcome.status;
-  row.stats = stats.dump();
+  row.stats = dump_json(stats);
   row.reason = snap.outcome.reason;
-  if (snap.outcome.solved) row.result = snap.outcome.plan.dump();
-  if (!snap.outcome.tree.is_null()) row.tree = snap.outcome.tree.dump();
+  if (snap.outcome.solved) row.result = dump_json(snap.outcome.plan);
+  if (!snap.outcome.tree.is_null()) row.tree = dump_json(snap.outcome.tree);
   row.finished_at = Store::now_iso();
   store_->update_plan(row);
   queue_event({{"type", "event"},
@@ -120,7 +121,7 @@ void App::register_plan_routes() {
         PlanRow row;
         row.id = job->id;
         row.scenario_id = scenario_id;
-        row.request = body.dump();
+        row.request = dump_json(body);
         row.status = "queued";
         row.planner = job->request.planner;
         row.created_at = Store::now_iso();

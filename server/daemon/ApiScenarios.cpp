@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "daemon/Utf8.hpp"
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
 #include "daemon/ScenarioView.hpp"
@@ -41,7 +42,7 @@ void App::register_scenario_routes() {
                 ScenarioRow row;
                 row.id = new_id("sc-");
                 row.name = body.at("name").get<std::string>();
-                row.body = body.dump();
+                row.body = dump_json(body);
                 row.created_at = row.updated_at = Store::now_iso();
                 store_->insert_scenario(row);
                 Response r = json_response(201, scenario_json(row, true));
@@ -63,7 +64,7 @@ void App::register_scenario_routes() {
           throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
         json body = parse_json_body(req.body);
         check(body);
-        if (!store_->replace_scenario(p.at("id"), body.at("name").get<std::string>(), body.dump()))
+        if (!store_->replace_scenario(p.at("id"), body.at("name").get<std::string>(), dump_json(body)))
           throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
         return json_response(200, scenario_json(*store_->get_scenario(p.at("id")), true));
       });
@@ -97,7 +98,7 @@ void App::register_scenario_routes() {
       ScenarioRow row;
       row.id = new_id("sc-");
       row.name = body.at("name").get<std::string>();
-      row.body = body.dump();
+      row.body = dump_json(body);
       row.created_at = row.updated_at = Store::now_iso();
       store_->insert_scenario(row);
       spdlog::info("seeded scenario {} ({}) from {}", row.id, row.name, file);

@@ -9,6 +9,7 @@
 #include "daemon/CorePlannerAdapter.hpp"
 #include "daemon/Foxglove.hpp"
 #include "daemon/VehicleJson.hpp"
+#include "daemon/Utf8.hpp"
 #include "io/SelectorJson.hpp"
 
 namespace dockpilot::server {
@@ -157,7 +158,7 @@ std::vector<TelemetryItem> App::telemetry_items() {
     events.swap(events_);
   }
   for (auto& e : events) {
-    auto text = std::make_shared<const std::string>(e.dump());
+    auto text = std::make_shared<const std::string>(dump_json(e));
     out.push_back(TelemetryItem{Channel::Events, stamp, text, text});
   }
   const TelemetrySample s = control_->latest();
@@ -167,7 +168,7 @@ std::vector<TelemetryItem> App::telemetry_items() {
          {"run_status", view ? "active" : "idle"},
          {"maneuvers", view ? view->maneuvers : 0},
          {"state", s}};
-  auto text = std::make_shared<const std::string>(j.dump());
+  auto text = std::make_shared<const std::string>(dump_json(j));
   out.push_back(TelemetryItem{Channel::State, stamp, text, text});
   return out;
 }

@@ -47,7 +47,21 @@ CanTruck::CanTruck(const Params& params) : params_(params), work_(io_.get_execut
   io_thread_ = std::thread([this] {
     if (auto why = set_realtime_priority(params_.realtime_priority); !why.empty())
       spdlog::warn("can reader: normal scheduling ({})", why);
-    io_.run();
+    // Last resort: a handler that throws latches a fault (the control loop stops the truck on
+    // it) and the reader goes on; the thread never ends with std::terminate.
+    for (;;) {
+      try {
+        io_.run();
+        return;
+      } catch (const std::exception& e) {
+        spdlog::error("can reader: {}", e.what());
+        latch(std::string("internal error in the CAN reader: ") + e.what(),
+              std::chrono::steady_clock::now());
+      } catch (...) {
+        spdlog::error("can reader: non-standard exception");
+        latch("internal error in the CAN reader", std::chrono::steady_clock::now());
+      }
+    }
   });
 }
 

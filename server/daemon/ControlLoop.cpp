@@ -10,6 +10,7 @@
 
 #include "can/RealtimeThread.hpp"
 #include "daemon/Store.hpp"
+#include "daemon/Utf8.hpp"
 
 namespace dockpilot::server {
 
@@ -273,7 +274,13 @@ void ControlLoop::thread_main() {
       }
       if (run_) begin_stop(StopKind::Operator, "aborted", reason, truck_state_, start);
     }
-    tick(start, measured);
+    try {
+      tick(start, measured);
+    } catch (const std::exception& e) {
+      tick_failed(e.what(), start);
+    } catch (...) {
+      tick_failed("a non-standard exception", start);
+    }
     metrics_.control_ticks.fetch_add(1, std::memory_order_relaxed);
     if (quitting) {
       // Leave once the truck stands still (the run then has ended), or after the deadline.
@@ -298,6 +305,42 @@ void ControlLoop::thread_main() {
       // Never burst to catch up: resume the grid from now.
       if (end > next + period) next = end;
     }
+  }
+}
+
+void ControlLoop::tick_failed(const std::string& what, SteadyTime now) {
+  // Last resort: an exception in a period must not end the thread with the truck moving. The
+  // run ends as a fault through the emergency stop (held by the following periods, whose tick
+  // may fail again: then this runs again), and the bus gets the emergency stop at once.
+  metrics_.control_internal_errors.fetch_add(1, std::memory_order_relaxed);
+  const std::string reason = "internal error in the control loop: " + log_safe(what);
+  try {
+    spdlog::error("{}", reason);
+    if (run_) {
+      begin_stop(StopKind::Emergency, "aborted", reason, truck_state_, now);
+    } else {
+      estop_active_ = true;
+      estop_deadline_ = now + std::chrono::seconds(10);
+    }
+  } catch (...) {
+  }
+  try {
+    truck_->emergency_now();
+    TruckCommand cmd;
+    cmd.mode = TruckMode::Fault;
+    cmd.emergency_stop = true;
+    cmd.steering = last_cmd_.steering;
+    {
+      std::lock_guard lock(mutex_);
+      cmd.steering_rate = vehicle_.alpha_rate_max;
+    }
+    cmd.steering_enable = true;
+    cmd.gear = last_cmd_.gear;
+    cmd.accel = -params_.estop_decel;
+    truck_->command(cmd);
+    last_cmd_ = cmd;
+  } catch (...) {
+    // The bus itself failed: the truck's own feedback timeout stops it.
   }
 }
 
@@ -408,7 +451,7 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
       u.bind(2);
     else
       u.bind(2, final_reason);
-    u.bind(3, mj.dump());
+    u.bind(3, dump_json(mj));
     u.bind(4, ended);
     u.bind(5, id);
     u.exec();

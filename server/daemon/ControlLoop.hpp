@@ -120,6 +120,7 @@ class ControlLoop {
   void thread_main();
   void tick(SteadyTime now, double measured_period);
   void finish(const std::string& status, const std::string& reason, const TruckState& st);
+  void tick_failed(const std::string& what, SteadyTime now);
   void begin_stop(StopKind kind, const std::string& status, const std::string& reason,
                   const TruckState& st, SteadyTime evidence);
   /// Publishes the truck to the online replanner and applies its latest verdict.

@@ -2,18 +2,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "daemon/Utf8.hpp"
+
 namespace dockpilot::server::foxglove {
 
 using nlohmann::json;
 
 std::string server_info(const std::string& session_id) {
-  return json{{"op", "serverInfo"},
-              {"name", "dockpilotd"},
-              {"capabilities", json::array()},
-              {"supportedEncodings", json::array()},
-              {"metadata", json::object()},
-              {"sessionId", session_id}}
-      .dump();
+  return dump_json(json{{"op", "serverInfo"},
+                        {"name", "dockpilotd"},
+                        {"capabilities", json::array()},
+                        {"supportedEncodings", json::array()},
+                        {"metadata", json::object()},
+                        {"sessionId", session_id}});
 }
 
 std::string advertise(const std::string& state_schema, const std::string& event_schema) {
@@ -30,11 +31,11 @@ std::string advertise(const std::string& state_schema, const std::string& event_
                       {"schemaName", "dockpilot.TelemetryEvent"},
                       {"schema", event_schema},
                       {"schemaEncoding", "jsonschema"}});
-  return json{{"op", "advertise"}, {"channels", channels}}.dump();
+  return dump_json(json{{"op", "advertise"}, {"channels", channels}});
 }
 
 std::string status_error(const std::string& message) {
-  return json{{"op", "status"}, {"level", 2}, {"message", message}}.dump();
+  return dump_json(json{{"op", "status"}, {"level", 2}, {"message", message}});
 }
 
 std::string message_data(std::uint32_t sub, std::uint64_t stamp, const std::string& payload) {
@@ -64,7 +65,11 @@ std::optional<std::string> apply_client_message(const std::string& text,
       if (ch != static_cast<std::uint32_t>(Channel::State) &&
           ch != static_cast<std::uint32_t>(Channel::Events))
         return "subscribe: unknown channel " + std::to_string(ch);
-      subs[s["id"].get<std::uint32_t>()] = static_cast<Channel>(ch);
+      const auto id = s["id"].get<std::uint32_t>();
+      if (!subs.count(id) && subs.size() >= kMaxSubscriptions)
+        return "subscribe: at most " + std::to_string(kMaxSubscriptions) +
+               " subscriptions per client";
+      subs[id] = static_cast<Channel>(ch);
     }
     return std::nullopt;
   }

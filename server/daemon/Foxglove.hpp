@@ -27,6 +27,9 @@ std::string status_error(const std::string& message);
 std::string message_data(std::uint32_t subscription_id, std::uint64_t stamp_ns,
                          const std::string& payload);
 
+/// Subscriptions one client may hold: a client cannot grow the daemon's memory by subscribing.
+inline constexpr std::size_t kMaxSubscriptions = 64;
+
 /// Applies a client text message to a session's subscriptions (subscription id -> channel).
 /// Returns an error message for malformed or unsupported ops, nullopt on success.
 std::optional<std::string> apply_client_message(const std::string& text,

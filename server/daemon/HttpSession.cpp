@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "daemon/Foxglove.hpp"
+#include "daemon/Utf8.hpp"
 #include "daemon/WebSocketSession.hpp"
 
 namespace dockpilot::server {
@@ -51,8 +52,8 @@ void HttpSession::log(const std::string& method, const std::string& target, int 
   const int cls = status / 100;
   ctx_.metrics->http_by_class[cls >= 1 && cls <= 5 ? cls : 0].fetch_add(1,
                                                                         std::memory_order_relaxed);
-  spdlog::info("{} {} {} {} {}B {:.2f}ms", remote_, method, redact_target(target), status, bytes,
-               ms);
+  spdlog::info("{} {} {} {} {}B {:.2f}ms", remote_, log_safe(method),
+               log_safe(redact_target(target)), status, bytes, ms);
 }
 
 void HttpSession::on_read(beast::error_code ec, std::size_t) {
@@ -73,7 +74,20 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
     log("-", "-", 400, r.body.size());
     return send(to_beast(r, 11, false), true);
   }
-  http::request<http::string_body> req = parser_->release();
+  // Last resort: whatever a request throws outside the router's own guard (building the
+  // response, the upgrade, logging) answers 500 and closes this connection; the daemon lives on.
+  try {
+    handle_request(parser_->release());
+  } catch (const std::exception& e) {
+    spdlog::error("{}: request failed: {}", remote_, log_safe(e.what()));
+    send(to_beast(error_response(500, "internal", "internal error"), 11, false), true);
+  } catch (...) {
+    spdlog::error("{}: request failed with a non-standard exception", remote_);
+    send(to_beast(error_response(500, "internal", "internal error"), 11, false), true);
+  }
+}
+
+void HttpSession::handle_request(http::request<http::string_body>&& req) {
   if (websocket::is_upgrade(req)) return upgrade(std::move(req));
 
   Request r;

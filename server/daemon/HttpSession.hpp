@@ -20,6 +20,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
  private:
   void do_read();
   void on_read(beast::error_code ec, std::size_t n);
+  void handle_request(http::request<http::string_body>&& req);
   void upgrade(http::request<http::string_body>&& req);
   void send(http::response<http::string_body>&& res, bool close);
   void on_write(bool close, beast::error_code ec, std::size_t n);

@@ -1,4 +1,5 @@
 #include "daemon/HttpTypes.hpp"
+#include "daemon/Utf8.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -65,7 +66,7 @@ bool parse_target(const std::string& target, std::string& path,
 Response json_response(int status, const nlohmann::json& body) {
   Response r;
   r.status = status;
-  r.body = body.dump();
+  r.body = dump_json(body);
   return r;
 }
 

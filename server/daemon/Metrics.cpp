@@ -79,6 +79,13 @@ std::string Metrics::render() const {
   counter(out, "dockpilot_control_deadline_misses_total",
           "control-loop periods whose work ended after the next period started",
           control_deadline_misses.load());
+  counter(out, "dockpilot_control_internal_errors_total",
+          "control-loop periods that threw and stopped the truck (last-resort guard)",
+          control_internal_errors.load());
+  counter(out, "dockpilot_thread_internal_errors_total",
+          "unexpected exceptions caught by the last-resort guard of io, planner, replanner and "
+          "writer threads",
+          thread_internal_errors.load());
   control_period_seconds.render(out, "dockpilot_control_period_seconds",
                                 "measured control-loop period (start to start)");
   out +=

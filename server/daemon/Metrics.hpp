@@ -43,6 +43,10 @@ struct Metrics {
 
   // Control loop
   std::atomic<std::uint64_t> control_ticks{0}, control_deadline_misses{0};
+  /// Periods whose tick threw (the truck was stopped by the last-resort guard).
+  std::atomic<std::uint64_t> control_internal_errors{0};
+  /// Unexpected exceptions caught by the last-resort guard of the other daemon threads.
+  std::atomic<std::uint64_t> thread_internal_errors{0};
   Histogram control_period_seconds;  ///< measured start-to-start period
   std::atomic<std::uint64_t> control_max_period_ns{0};
   std::atomic<std::uint64_t> runs_started{0}, runs_finished{0};

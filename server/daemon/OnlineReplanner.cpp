@@ -5,6 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "daemon/Utf8.hpp"
+
 #include "collision/TwoLevelCollisionChecker.hpp"
 
 namespace dockpilot::server {
@@ -134,6 +136,35 @@ bool OnlineReplanner::take(std::uint64_t generation, Verdict& out) {
 }
 
 void OnlineReplanner::thread_main() {
+  // Last resort: an unexpected exception stops the run it was checking (a smooth stop with the
+  // reason) and the thread starts over, without the run; it never ends with std::terminate.
+  for (;;) {
+    try {
+      thread_loop();
+      return;
+    } catch (const std::exception& e) {
+      fail_run(std::string("online replanner: internal error: ") + log_safe(e.what()));
+    } catch (...) {
+      fail_run("online replanner: internal error (non-standard exception)");
+    }
+  }
+}
+
+void OnlineReplanner::fail_run(const std::string& why) {
+  spdlog::error("{}", why);
+  std::lock_guard lock(mutex_);
+  Verdict v;
+  v.seq = verdict_.seq + 1;
+  v.action = OnlineAction::SmoothStop;
+  v.reason = OnlineReason::NoTrajectory;
+  v.decel = params_.online.comfort_decel;
+  v.error = why;
+  v.at = clock_type::now();
+  verdict_ = std::move(v);
+  verdict_generation_ = generation_;
+}
+
+void OnlineReplanner::thread_loop() {
   const auto period = std::chrono::duration_cast<clock_type::duration>(
       std::chrono::duration<double>(params_.period_s));
   // Owned by this thread only. The checker outlives the planner (kept by reference).

@@ -108,6 +108,8 @@ class OnlineReplanner {
 
  private:
   void thread_main();
+  void thread_loop();
+  void fail_run(const std::string& why);
 
   Params params_;
 

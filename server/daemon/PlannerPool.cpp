@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "daemon/Utf8.hpp"
+
 namespace dockpilot::server {
 
 PlannerPool::PlannerPool(int threads, std::map<std::string, std::shared_ptr<Planner>> planners,
@@ -64,7 +66,20 @@ void PlannerPool::worker() {
       queue_.pop_front();
     }
     metrics_.plans_queued.fetch_sub(1);
-    run(*job);
+    // Last resort: run() guards the planner and the store; anything else fails this job only.
+    try {
+      run(*job);
+    } catch (...) {
+      metrics_.thread_internal_errors.fetch_add(1);
+      try {
+        std::lock_guard lock(job->mutex);
+        job->state.status = "failed";
+        job->state.outcome.status = "error";
+        job->state.outcome.reason = "internal error in the planner pool";
+        spdlog::error("plan {}: internal error in the planner pool", job->id);
+      } catch (...) {
+      }
+    }
   }
 }
 
@@ -92,6 +107,11 @@ void PlannerPool::run(PlanJob& job) {
       out = PlanOutcome{};
       out.status = "error";
       out.reason = std::string("planner failed: ") + e.what();
+      spdlog::error("plan {}: {}", job.id, log_safe(out.reason));
+    } catch (...) {
+      out = PlanOutcome{};
+      out.status = "error";
+      out.reason = "planner failed with a non-standard exception";
       spdlog::error("plan {}: {}", job.id, out.reason);
     }
     metrics_.plans_running.fetch_sub(1);
@@ -121,7 +141,9 @@ void PlannerPool::run(PlanJob& job) {
     try {
       on_done_(job);
     } catch (const std::exception& e) {
-      spdlog::error("plan {}: storing the result failed: {}", job.id, e.what());
+      spdlog::error("plan {}: storing the result failed: {}", job.id, log_safe(e.what()));
+    } catch (...) {
+      spdlog::error("plan {}: storing the result failed (non-standard exception)", job.id);
     }
   }
 }

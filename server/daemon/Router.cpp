@@ -5,6 +5,8 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
+#include "daemon/Utf8.hpp"
+
 namespace dockpilot::server {
 
 void Router::add(std::string method, std::string pattern, Role required, Handler handler) {
@@ -27,17 +29,20 @@ static std::vector<std::string> split_path(const std::string& p) {
   return out;
 }
 
-bool Router::match(const std::string& pattern, const std::string& path, PathParams& params) {
+bool Router::match(const std::string& pattern, const std::string& raw_path, PathParams& params) {
   auto ps = split_path(pattern);
-  auto xs = split_path(path);
+  auto xs = split_path(raw_path);
   if (ps.size() != xs.size()) return false;
   PathParams captured;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const auto& p = ps[i];
+    // Segments are decoded one by one, after splitting: an id "a/b" arrives as a%2Fb.
+    std::string x;
+    if (!percent_decode(xs[i], x, false)) return false;
     if (p.size() > 2 && p.front() == '{' && p.back() == '}') {
-      if (xs[i].empty()) return false;
-      captured[p.substr(1, p.size() - 2)] = xs[i];
-    } else if (p != xs[i]) {
+      if (x.empty()) return false;
+      captured[p.substr(1, p.size() - 2)] = std::move(x);
+    } else if (p != x) {
       return false;
     }
   }
@@ -45,11 +50,27 @@ bool Router::match(const std::string& pattern, const std::string& path, PathPara
   return true;
 }
 
+/// The first part of the request that is not UTF-8, or empty.
+static std::string non_utf8_part(const Request& req) {
+  if (!is_valid_utf8(req.path)) return "the path";
+  for (const auto& [k, v] : req.query) {
+    if (!is_valid_utf8(k)) return "a query parameter name";
+    if (!is_valid_utf8(v)) return "query parameter '" + k + "'";
+  }
+  return "";
+}
+
 Response Router::handle(const Request& req) const {
+  if (auto part = non_utf8_part(req); !part.empty())
+    return error_response(400, "invalid_utf8", part + " is not UTF-8 after percent-decoding");
+  // Routing works on the raw path (segments decoded after splitting); requests built without a
+  // target (tests) route on the decoded path.
+  const std::string raw_path =
+      req.target.empty() ? req.path : req.target.substr(0, req.target.find('?'));
   std::string allowed;
   for (const auto& r : routes_) {
     PathParams params;
-    if (!match(r.pattern, req.path, params)) continue;
+    if (!match(r.pattern, raw_path, params)) continue;
     if (r.method != req.method) {
       allowed += (allowed.empty() ? "" : ", ") + r.method;
       continue;
@@ -82,7 +103,12 @@ Response Router::handle(const Request& req) const {
     } catch (const ApiError& e) {
       return error_response(e.status, e.code, e.message, e.pointer);
     } catch (const std::exception& e) {
-      spdlog::error("handler {} {} failed: {}", req.method, req.path, e.what());
+      spdlog::error("handler {} {} failed: {}", log_safe(req.method), log_safe(req.path),
+                    log_safe(e.what()));
+      return error_response(500, "internal", "internal error");
+    } catch (...) {
+      spdlog::error("handler {} {} failed with a non-standard exception", log_safe(req.method),
+                    log_safe(req.path));
       return error_response(500, "internal", "internal error");
     }
   }

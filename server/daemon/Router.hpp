@@ -44,7 +44,7 @@ class Router {
   void add_listed(std::string method, std::string pattern, Role required);
 
  private:
-  static bool match(const std::string& pattern, const std::string& path, PathParams& params);
+  static bool match(const std::string& pattern, const std::string& raw_path, PathParams& params);
 
   const Auth& auth_;
   std::vector<Route> routes_;

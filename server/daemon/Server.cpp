@@ -12,6 +12,7 @@
 
 #include "daemon/App.hpp"
 #include "daemon/HttpSession.hpp"
+#include "daemon/Utf8.hpp"
 
 namespace dockpilot::server {
 
@@ -27,8 +28,8 @@ static void write_port_file(const std::string& path, unsigned short port) {
 
 int run_daemon(const Config& config) {
   App app(config);
-  net::io_context ioc{config.io_threads};
-
+  // Declared before the io_context, so it outlives the handlers destroyed with it (a
+  // WebSocketSession's destructor leaves ctx.hub and counts in ctx.metrics).
   ServerContext ctx;
   ctx.router = &app.router();
   ctx.auth = &app.auth();
@@ -39,6 +40,7 @@ int run_daemon(const Config& config) {
   ctx.ws_queue_limit = config.ws_queue_limit;
   ctx.ws_send_buffer = config.ws_send_buffer;
   ctx.foxglove_advertise = app.foxglove_advertise();
+  net::io_context ioc{config.io_threads};
 
   boost::system::error_code ec;
   std::string host = config.listen_host == "localhost" ? "127.0.0.1" : config.listen_host;
@@ -81,9 +83,25 @@ int run_daemon(const Config& config) {
     ioc.stop();
   });
 
+  // Last resort on every io thread: a handler that throws (none should: sessions and the router
+  // turn exceptions into responses) is logged and the thread goes back to serving.
+  auto serve = [&ioc, &app] {
+    for (;;) {
+      try {
+        ioc.run();
+        return;
+      } catch (const std::exception& e) {
+        app.metrics().thread_internal_errors.fetch_add(1);
+        spdlog::error("io thread: unexpected exception: {}", log_safe(e.what()));
+      } catch (...) {
+        app.metrics().thread_internal_errors.fetch_add(1);
+        spdlog::error("io thread: unexpected non-standard exception");
+      }
+    }
+  };
   std::vector<std::thread> threads;
-  for (int i = 1; i < config.io_threads; ++i) threads.emplace_back([&ioc] { ioc.run(); });
-  ioc.run();
+  for (int i = 1; i < config.io_threads; ++i) threads.emplace_back(serve);
+  serve();
   for (auto& t : threads) t.join();
   app.shutdown("daemon stopped");
   spdlog::info("dockpilotd exited cleanly");

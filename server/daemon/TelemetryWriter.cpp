@@ -1,5 +1,7 @@
 #include "daemon/TelemetryWriter.hpp"
 
+#include "daemon/Utf8.hpp"
+
 #include <chrono>
 
 #include <SQLiteCpp/SQLiteCpp.h>
@@ -112,7 +114,17 @@ void TelemetryWriter::write_batch(std::vector<Item>& batch) {
         ins.reset();
         ++n;
       } else {
-        std::get<Action>(item)(*db_);
+        // One failing action (a run record, a log line) neither loses the batch's samples nor
+        // ends the writer thread.
+        try {
+          std::get<Action>(item)(*db_);
+        } catch (const std::exception& e) {
+          errors_.fetch_add(1);
+          spdlog::error("telemetry writer: action failed: {}", log_safe(e.what()));
+        } catch (...) {
+          errors_.fetch_add(1);
+          spdlog::error("telemetry writer: action failed (non-standard exception)");
+        }
       }
     }
     tx.commit();
@@ -120,7 +132,12 @@ void TelemetryWriter::write_batch(std::vector<Item>& batch) {
     batches_.fetch_add(1);
   } catch (const std::exception& e) {
     errors_.fetch_add(1);
-    spdlog::error("telemetry writer: batch of {} items lost: {}", batch.size(), e.what());
+    spdlog::error("telemetry writer: batch of {} items lost: {}", batch.size(),
+                  log_safe(e.what()));
+  } catch (...) {
+    errors_.fetch_add(1);
+    spdlog::error("telemetry writer: batch of {} items lost (non-standard exception)",
+                  batch.size());
   }
 }
 

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "daemon/Foxglove.hpp"
+#include "daemon/Utf8.hpp"
 
 namespace dockpilot::server {
 
@@ -70,7 +71,7 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
     closed_ = true;
     return;
   }
-  if (foxglove_) {
+  if (foxglove_) try {
     if (!ws_.got_text()) {
       enqueue({std::make_shared<const std::string>(
                    foxglove::status_error("client publishing is not supported")),
@@ -80,6 +81,10 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
           foxglove::apply_client_message(beast::buffers_to_string(buffer_.data()), subscriptions_);
       if (err) enqueue({std::make_shared<const std::string>(foxglove::status_error(*err)), false});
     }
+  } catch (const std::exception& e) {
+    // A client message never ends the daemon; the client gets an error status.
+    spdlog::error("ws {}: client message failed: {}", id_, log_safe(e.what()));
+    enqueue({std::make_shared<const std::string>(foxglove::status_error("internal error")), false});
   }
   buffer_.consume(buffer_.size());
   do_read();

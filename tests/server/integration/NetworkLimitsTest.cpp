@@ -259,3 +259,42 @@ TEST(NetworkLimits, SlowWebSocketClientLosesItsOldestMessagesNotTheControlLoop) 
             << " of the newest kept); control loop " << ticks << " ticks, " << misses
             << " deadline misses\n";
 }
+
+// Bytes that are not UTF-8, raw in the request line, percent-encoded in the target, in header
+// values and in JSON bodies: each request gets a valid JSON error and the daemon keeps serving
+// (one such request once ended it: the error message quoting the bytes could not be serialised).
+TEST(NetworkLimits, BytesThatAreNotUtf8NeverEndTheDaemon) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  auto expect_json_error = [&](const std::string& request, int status) {
+    RawConn c(port);
+    ASSERT_GE(c.fd, 0);
+    ASSERT_TRUE(c.send(request));
+    std::string got;
+    EXPECT_TRUE(c.read_until_closed(5s, got)) << request;
+    EXPECT_EQ(got.rfind("HTTP/1.1 " + std::to_string(status), 0), 0u) << got;
+    const auto body = got.find("\r\n\r\n");
+    ASSERT_NE(body, std::string::npos) << got;
+    const json e = json::parse(got.substr(body + 4));  // valid UTF-8 JSON
+    EXPECT_EQ(e["status"], status);
+  };
+  const std::string auth = std::string("Authorization: Bearer ") + kOperator + "\r\n";
+  expect_json_error("GET /api/%FF HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 400);
+  expect_json_error("GET /api/v1/runs/%ff%fe HTTP/1.1\r\nHost: x\r\n" + auth +
+                        "Connection: close\r\n\r\n",
+                    400);
+  expect_json_error("GET /api/\xFF\xFE HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 400);
+  expect_json_error("GET /api/v1/runs HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer \xFF\xFE\r\n"
+                    "Connection: close\r\n\r\n",
+                    401);
+  const std::string body = "{\"name\": \"\xFF\"}";
+  expect_json_error("POST /api/v1/scenarios HTTP/1.1\r\nHost: x\r\n" + auth +
+                        "Content-Type: application/json\r\nContent-Length: " +
+                        std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" + body,
+                    400);
+  // Still serving, and nothing was stored.
+  EXPECT_EQ(http(port, "GET", "/api/v1/health", "", "").status, 200);
+  EXPECT_TRUE(http(port, "GET", "/api/v1/scenarios").json()["scenarios"].empty());
+  EXPECT_EQ(dm.wait(1ms), -1) << "the daemon exited";
+}

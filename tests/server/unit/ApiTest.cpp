@@ -13,6 +13,7 @@
 #include "TestConfig.hpp"
 #include "daemon/App.hpp"
 #include "daemon/Migrations.hpp"
+#include "daemon/Utf8.hpp"
 
 using namespace dockpilot::server;
 using namespace dockpilot::server::test;
@@ -380,4 +381,91 @@ TEST_F(ApiFixture, VehicleAndDynamicObjects) {
             "/objects/0/prediction/1/t");
   objs["objects"][0]["type"] = "dragon";
   EXPECT_EQ(call_json("POST", "/api/v1/dynamic-objects", 422, objs)["pointer"], "/objects/0/type");
+}
+
+// Bytes that are not UTF-8 anywhere in a request (path, query, body keys and values) are refused
+// with 400 and a valid JSON error naming where; nothing is stored. They once ended the daemon:
+// the error message quoting them could not be serialised.
+TEST_F(ApiFixture, InvalidUtf8AnywhereIsRefusedAndNothingIsStored) {
+  const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario())["id"];
+  const json vehicle = call_json("GET", "/api/v1/vehicle", 200);
+  const std::string bad_value = "\"dock \xFF\xFE\"";
+  const std::string bad_key = "\"k\xC3\"";
+
+  struct Endpoint {
+    std::string method, target;
+    json body;
+  };
+  std::vector<Endpoint> endpoints = {
+      {"POST", "/api/v1/scenarios", dock_scenario()},
+      {"PUT", "/api/v1/scenarios/" + sid, dock_scenario()},
+      {"PUT", "/api/v1/vehicle", vehicle},
+      {"POST", "/api/v1/plans", {{"scenario_id", sid}, {"planner", "direct"}}},
+      {"POST", "/api/v1/runs", {{"plan_id", "plan-x"}}},
+      {"POST", "/api/v1/dynamic-objects", {{"objects", json::array()}}},
+  };
+  for (const auto& ep : endpoints) {
+    // A string value with bad bytes, at the first key of the body.
+    const std::string text = dump_json(ep.body);
+    const auto first_key_end = text.find("\":") + 2;
+    const std::string first_key = text.substr(2, text.find('"', 2) - 2);
+    std::string in_value = "{\"" + first_key + "\":" + bad_value + "," +
+                           text.substr(text.find(',', first_key_end) + 1);
+    if (ep.body.size() == 1) in_value = "{\"" + first_key + "\":" + bad_value + "}";
+    Response r = call(ep.method, ep.target, in_value);
+    EXPECT_EQ(r.status, 400) << ep.method << " " << ep.target << ": " << r.body;
+    ASSERT_TRUE(is_valid_utf8(r.body)) << ep.target;
+    json e = json::parse(r.body);
+    EXPECT_EQ(e["error"], "invalid_utf8") << ep.target;
+    EXPECT_EQ(e["pointer"], "/" + first_key) << ep.target;
+
+    // A key with bad bytes.
+    std::string in_key = "{" + bad_key + ": 1, " + text.substr(1);
+    r = call(ep.method, ep.target, in_key);
+    EXPECT_EQ(r.status, 400) << ep.method << " " << ep.target << ": " << r.body;
+    EXPECT_EQ(json::parse(r.body)["pointer"], "/") << ep.target;
+  }
+  // Nothing of it was stored.
+  EXPECT_EQ(call_json("GET", "/api/v1/scenarios", 200)["scenarios"].size(), 1u);
+  EXPECT_EQ(call_json("GET", "/api/v1/scenarios/" + sid, 200)["scenario"], dock_scenario());
+  EXPECT_EQ(call_json("GET", "/api/v1/vehicle", 200), vehicle);
+  EXPECT_TRUE(call_json("GET", "/api/v1/plans", 200)["plans"].empty());
+  EXPECT_TRUE(call_json("GET", "/api/v1/runs", 200)["runs"].empty());
+  EXPECT_TRUE(call_json("GET", "/api/v1/dynamic-objects", 200)["objects"].empty());
+
+  // In the URL: path segments, ids, query values, with and without a token.
+  for (const std::string& target : std::vector<std::string>
+       {"/api/%FF", "/api/v1/runs/%ff%fe", "/api/v1/scenarios/%C3", "/api/v1/plans/%ED%A0%80",
+        "/api/v1/runs?x=%FF", "/api/v1/runs/r1/telemetry?%FE=1", "/%C0%AF"}) {
+    for (const std::string& token : {std::string(kOperatorToken), std::string()}) {
+      for (const char* method : {"GET", "DELETE", "POST"}) {
+        Response r = call(method, target, "", token);
+        EXPECT_EQ(r.status, 400) << method << " " << target;
+        ASSERT_TRUE(is_valid_utf8(r.body)) << target;
+        EXPECT_EQ(json::parse(r.body)["error"], "invalid_utf8") << target;
+      }
+    }
+  }
+  // Valid UTF-8 in an id is an id like any other.
+  EXPECT_EQ(call("GET", "/api/v1/runs/B%C3%A4r").status, 404);
+}
+
+TEST_F(ApiFixture, IdsArePercentDecodedPerSegment) {
+  json objs = {{"objects",
+                {{{"id", "a/b"},
+                  {"type", "pedestrian"},
+                  {"length", 0.5},
+                  {"width", 0.5},
+                  {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}},
+                  {"prediction",
+                   {{{"t", 0.0}, {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}}},
+                    {{"t", 1.0}, {"pose", {{"x", 2}, {"y", 2}, {"yaw", 0}}}}}}}}}};
+  objs["objects"].push_back(objs["objects"][0]);
+  objs["objects"][1]["id"] = "c d";
+  EXPECT_EQ(call_json("POST", "/api/v1/dynamic-objects", 202, objs)["accepted"], 2);
+  EXPECT_LT(call("DELETE", "/api/v1/dynamic-objects/a%2Fb").status, 300);
+  EXPECT_LT(call("DELETE", "/api/v1/dynamic-objects/c%20d").status, 300);
+  EXPECT_TRUE(call_json("GET", "/api/v1/dynamic-objects", 200)["objects"].empty());
+  // An encoded slash does not reach another route.
+  EXPECT_EQ(call("GET", "/api/v1%2Fruns").status, 404);
 }
