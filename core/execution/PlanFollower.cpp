@@ -130,6 +130,13 @@ bool PlanFollower::begin_maneuver(const FollowerFeedback&) {
   return false;
 }
 
+double PlanFollower::maneuver_time_limit(int k) const {
+  if (k < 0 || k >= static_cast<int>(plan_.maneuvers.size())) return params_.maneuver_time_margin;
+  const Maneuver& m = plan_.maneuvers[static_cast<std::size_t>(k)];
+  const double planned = m.duration() > 0.0 ? m.duration() : m.length() / 0.5;
+  return params_.maneuver_time_factor * planned + params_.maneuver_time_margin;
+}
+
 FollowerCommand PlanFollower::standstill(const FollowerFeedback&) const {
   FollowerCommand c;
   c.steering = last_steering_;
@@ -182,7 +189,7 @@ FollowerCommand PlanFollower::step(const FollowerFeedback& fb, double dt) {
       phase_ = DrivePhase::Driving;
       phase_t_ = 0.0;
     }
-    if (!(phase_t_ < params_.max_maneuver_time)) {
+    if (!(phase_t_ < maneuver_time_limit(maneuver_))) {
       finished_ = true;
       status_ = ExecutionStatus::Timeout;
       return standstill(fb);

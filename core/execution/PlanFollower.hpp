@@ -28,9 +28,13 @@ struct ExecutionParams {
   LongitudinalParams longitudinal;              ///< 5.3
   double steer_tolerance = 0.01;                ///< [rad] standstill steering is done within this
   double max_steer_time = 10.0;                 ///< [s] standstill steering time limit per maneuver
-  double max_maneuver_time = 180.0;             ///< [s] per maneuver
-  double max_lateral_error = 5.0;               ///< [m] the run is aborted beyond this
-  double record_every = 0.05;                   ///< [s] spacing of the recorded driven samples
+  /// A maneuver's driving time limit is derived from the plan: factor x its profiled duration
+  /// (speed profile 4.7; its length at 0.5 m/s when it has none) + margin [s]. A fixed limit
+  /// stopped plans whose maneuvers legitimately take 180-290 s short of the slot.
+  double maneuver_time_factor = 2.0;
+  double maneuver_time_margin = 30.0;  ///< [s]
+  double max_lateral_error = 5.0;      ///< [m] the run is aborted beyond this
+  double record_every = 0.05;          ///< [s] spacing of the recorded driven samples
   ParkingSuccessCriteria criteria;
   MetricsDefinition metrics;  ///< on_path_tolerance decides how MO_lat treats a maneuver's start
 };
@@ -117,7 +121,8 @@ class PlanFollower {
   FollowerCommand step(const FollowerFeedback& feedback, double dt);
 
   /// The run has ended: the last maneuver stopped precisely (Completed), or a failure
-  /// (Jackknife: |gamma| > gamma_max measured; Diverged: |e_lat| > max_lateral_error; Timeout).
+  /// (Jackknife: |gamma| > gamma_max measured; Diverged: |e_lat| > max_lateral_error; Timeout:
+  /// a maneuver drove longer than maneuver_time_limit()).
   bool finished() const { return finished_; }
   /// Completed while running; the outcome once finished().
   ExecutionStatus status() const { return status_; }
@@ -129,6 +134,8 @@ class PlanFollower {
   /// [m] the guidance point's latest lateral error (kept through standstill phases).
   double lateral_error() const { return last_e_; }
   int maneuver() const { return maneuver_; }
+  /// [s] driving time limit of maneuver k (ExecutionParams::maneuver_time_factor / _margin).
+  double maneuver_time_limit(int k) const;
   int maneuver_count() const { return static_cast<int>(plan_.maneuvers.size()); }
   DrivePhase phase() const { return phase_; }
   const Plan& plan() const { return plan_; }

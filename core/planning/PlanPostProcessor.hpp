@@ -3,10 +3,13 @@
 // `run`, POST /api/v1/plans through server/io/PlanningPipeline) and online (OnlineClRrt's
 // candidates): closed-loop steering connection (4.5) from the vehicle's real pose and at the
 // maneuver junctions, smoothing (4.6) with re-check, then the jerk-optimal speed profile (4.7).
+#include <string>
+
 #include "collision/StateValidityChecker.hpp"
 #include "plan/Plan.hpp"
 #include "trajectory/BetaSplineSmoother.hpp"
 #include "trajectory/ClosedLoopConnection.hpp"
+#include "trajectory/ClosedLoopRollout.hpp"
 #include "trajectory/SpeedProfile.hpp"
 
 namespace dockpilot {
@@ -24,19 +27,33 @@ struct PostProcessed {
   /// that one is used (connection_length 0; the controller absorbs the start error).
   bool connection_dropped = false;
   SmoothingStatus smoothing = SmoothingStatus::Rejected;
-  /// False when the plan must not be driven from the vehicle's pose: unsolved, or the steering
-  /// connection from the vehicle collides or jackknifes.
+  /// The closed-loop rollout from the vehicle's pose that made the driven plan (Ok when
+  /// drivable); its end errors against the planner's end pose.
+  RolloutResult rollout;
+  /// False when the plan must not be driven from the vehicle's pose; `why` says why.
   bool drivable = false;
+  std::string why;
 };
 
-/// The chain of 1.4 for a plan and the vehicle's real pose (trailer-axle form): closed-loop
-/// steering connection (4.5) when the pose is off the plan's start (a connection that cannot
-/// converge within the first maneuver leaves the plan unchanged for the controller to absorb;
-/// one that collides or jackknifes makes the plan not drivable); the same connection at every
-/// maneuver junction whose next maneuver does not start at the previous one's end pose (IAM
-/// leaves its M1/M2 residual there; a junction connection that fails leaves the residual to
-/// the controller); smoothing (4.6) with re-collision-check (repair or keep the checked plan),
-/// then the jerk-optimal speed profile (4.7) with `limits`.
+/// When a rolled-out plan counts as ending where the planner's plan ends (the slot). The
+/// executor's own end error adds to these, within the (5.1) bounds of 0.10 m and 3 deg.
+struct RolloutAcceptance {
+  double end_distance = 0.04;                       ///< [m] guidance point to the planned end
+  double end_angle = 1.0 * 3.14159265358979 / 180;  ///< [rad] truck and trailer yaw
+};
+
+/// The chain of 1.4 for a plan and the vehicle's real pose (trailer-axle form), made so that the
+/// plan handed to a run is drivable: smoothing (4.6) with re-collision-check gives the reference
+/// (the planner's plan when smoothing is rejected); the closed-loop rollout (ClosedLoopRollout:
+/// the controllers of chapter 5 on model (3.1)) drives it from the vehicle's pose, maneuver by
+/// maneuver; the rolled-out states are the plan, which therefore starts exactly at the vehicle,
+/// is continuous at every junction, follows (3.1) within the steering limits and is swept
+/// collision-checked; then the jerk-optimal speed profile (4.7) with `limits`. A rollout that
+/// collides, jackknifes, diverges or ends off the planned end (RolloutAcceptance) leaves the
+/// plan not drivable, with the reason; the smoothed and the planner's reference are both tried.
+/// (The merging connection of 4.5, ClosedLoopConnection, is no longer part of the chain: a
+/// merging jump or a connection that could not converge within the first maneuver left plans
+/// that started up to 1.8 m off the truck.)
 class PlanPostProcessor {
  public:
   /// The speed limits of the driven plans: the comfort limits of 4.7 (SpeedLimits defaults),
@@ -48,7 +65,10 @@ class PlanPostProcessor {
   /// docs/bench_plan.md); runs take about 20 % longer.
   static SpeedLimits default_limits();
 
-  explicit PlanPostProcessor(const SpeedLimits& limits = default_limits()) : limits_(limits) {}
+  explicit PlanPostProcessor(const SpeedLimits& limits = default_limits(),
+                             ClosedLoopRolloutParams rollout = {},
+                             RolloutAcceptance acceptance = {})
+      : limits_(limits), rollout_(rollout), acceptance_(acceptance) {}
 
   PostProcessed process(const Plan& raw, const StateValidityChecker& chk,
                         const TrailerAxleState& vehicle_pose) const;
@@ -57,6 +77,8 @@ class PlanPostProcessor {
 
  private:
   SpeedLimits limits_;
+  ClosedLoopRolloutParams rollout_;
+  RolloutAcceptance acceptance_;
 };
 
 }  // namespace dockpilot

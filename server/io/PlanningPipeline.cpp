@@ -1,5 +1,6 @@
 #include "io/PlanningPipeline.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 #include "io/SelectorJson.hpp"
@@ -8,15 +9,23 @@
 
 namespace dockpilot::io {
 
+ClRrtParams drivable_clrrt_params(double max_reverse_driven_hitch) {
+  ClRrtParams p;
+  p.root_straight = 20.0;
+  p.max_reverse_driven_hitch = max_reverse_driven_hitch;
+  return p;
+}
+
 bool is_planner_name(const std::string& name) {
   return name == "iam" || name == "cascade" || name == "clrrt";
 }
 
-PlannerInstance make_planner(const std::string& name, const VehicleParams& vehicle,
-                             const PlannerOptions& options) {
+namespace {
+PlannerInstance make_planner_with(const std::string& name, const VehicleParams& vehicle,
+                                  const PlannerOptions& options, const ClRrtParams& params) {
   PlannerInstance out;
   auto clrrt = [&] {
-    auto p = std::make_unique<ClRrtPathPlanner>();
+    auto p = std::make_unique<ClRrtPathPlanner>(params);
     p->set_record_tree(options.record_tree);
     out.clrrt = p.get();
     return p;
@@ -34,6 +43,38 @@ PlannerInstance make_planner(const std::string& name, const VehicleParams& vehic
     throw std::invalid_argument("unknown planner '" + name + "' (expected iam, cascade or clrrt)");
   }
   return out;
+}
+}  // namespace
+
+PlannerInstance make_planner(const std::string& name, const VehicleParams& vehicle,
+                             const PlannerOptions& options) {
+  return make_planner_with(name, vehicle, options, drivable_clrrt_params());
+}
+
+DrivablePlanning make_drivable_planning(const std::string& name, const VehicleParams& vehicle,
+                                        const PlannerOptions& options) {
+  DrivablePlanning out;
+  std::vector<DrivableAttempt> attempts;
+  out.instances.push_back(make_planner_with(name, vehicle, options, drivable_clrrt_params()));
+  attempts.push_back({out.instances.back().planner.get(), name != "iam"});
+  if (name != "iam") {
+    // The CL-RRT alone with a tighter, then without a reverse-hitch bound: the tighter tree's
+    // plans track better, the unbounded one plans where the bound leaves no path (mazes, long
+    // docking rows); each keeps the 20 m straight approach.
+    for (double hitch : {0.22, std::numeric_limits<double>::infinity()}) {
+      out.instances.push_back(
+          make_planner_with("clrrt", vehicle, options, drivable_clrrt_params(hitch)));
+      attempts.push_back({out.instances.back().planner.get(), true});
+    }
+  }
+  out.search = std::make_unique<DrivablePlanSearch>(std::move(attempts));
+  return out;
+}
+
+const ClRrtPathPlanner* DrivablePlanning::clrrt(const DrivablePlanResult& r) const {
+  const int i =
+      r.accepted_attempt >= 0 ? r.accepted_attempt : static_cast<int>(instances.size()) - 1;
+  return instances[static_cast<std::size_t>(i)].clrrt;
 }
 
 }  // namespace dockpilot::io

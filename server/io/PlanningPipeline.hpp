@@ -6,15 +6,25 @@
 // same steps.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "collision/StateValidityChecker.hpp"
 #include "plan/Plan.hpp"
 #include "planning/AlgorithmSelector.hpp"
 #include "planning/ClRrtPathPlanner.hpp"
+#include "planning/DrivablePlanSearch.hpp"
 #include "planning/PlanPostProcessor.hpp"
 #include "planning/Planner.hpp"
 
 namespace dockpilot::io {
+
+/// The CL-RRT of the product's planners (make_planner): Tables 4.1-6.3 with the drivability
+/// settings of ClRrtParams: root_straight 20 m (the last 20 m into the slot straight, hitch
+/// angle zero, so the reverse controller can align the truck) and max_reverse_driven_hitch
+/// [rad] (0.35 by default: OnlineClRrt's 0.22 leaves no path in 33 of 141 standard scenes).
+/// With the thesis's tree, 97 of 141 standard plans rolled out from the truck ended 5-12 deg of
+/// truck yaw off the slot (docs/bench_park.md).
+ClRrtParams drivable_clrrt_params(double max_reverse_driven_hitch = 0.35);
 
 /// True for the names make_planner accepts: "iam", "cascade", "clrrt".
 bool is_planner_name(const std::string& name);
@@ -37,6 +47,19 @@ struct PlannerInstance {
 /// bad selector file (the message names the file and field).
 PlannerInstance make_planner(const std::string& name, const VehicleParams& vehicle,
                              const PlannerOptions& options = {});
+
+/// The planners of a drivable search (DrivablePlanSearch), owned, in the order they are tried:
+/// `name` itself (cascade, clrrt or iam), then for the sampling planners the CL-RRT with a
+/// reverse-hitch bound of 0.22 rad and without one. A plan is a result only when it is drivable.
+struct DrivablePlanning {
+  std::vector<PlannerInstance> instances;
+  std::unique_ptr<DrivablePlanSearch> search;
+  /// The CL-RRT that made the accepted plan (else the last attempt's); null for IAM.
+  const ClRrtPathPlanner* clrrt(const DrivablePlanResult& r) const;
+};
+/// Throws std::invalid_argument as make_planner does.
+DrivablePlanning make_drivable_planning(const std::string& name, const VehicleParams& vehicle,
+                                        const PlannerOptions& options = {});
 
 /// The post-processing of 1.4 lives in core (planning/PlanPostProcessor), so that the online
 /// planner's trajectories go through the same chain; these names keep the edge's callers.

@@ -49,12 +49,12 @@ int run_plan(const std::vector<std::string>& args) {
   try {
     const Scenario sc = load_scenario_file(opt.scenario);
     const TwoLevelCollisionChecker chk(sc);
-    const TimedPlan tp = plan_scenario(opt, sc, chk);
     PostProcessed pp;
     if (raw) {
-      pp.plan = tp.plan;
+      pp.plan = plan_scenario(opt, sc, chk).plan;
     } else {
-      pp = post_process(tp.plan, chk, sc.initial);
+      pp = plan_drivable(opt, sc, chk, sc.initial).result.processed;
+      if (!pp.drivable) std::fprintf(stderr, "dockpilot plan: %s\n", pp.why.c_str());
     }
     Plan& result = pp.plan;
     result.vehicle = sc.vehicle;

@@ -31,6 +31,27 @@ TimedPlan plan_scenario(const PlanOptions& o, const Scenario& sc, const StateVal
   return plan_with_budget(*planner, sc, chk, o.seed, o.budget_ms);
 }
 
+DrivableTimedPlan plan_drivable(const PlanOptions& o, const Scenario& sc,
+                                const StateValidityChecker& chk,
+                                const TrailerAxleState& vehicle_pose) {
+  if (!io::is_planner_name(o.planner))
+    throw std::invalid_argument("--planner: unknown planner '" + o.planner +
+                                "' (expected iam, cascade or clrrt)");
+  using clock = std::chrono::steady_clock;
+  io::DrivablePlanning planning = io::make_drivable_planning(o.planner, sc.vehicle);
+  const auto t0 = clock::now();
+  const auto deadline = t0 + std::chrono::microseconds(static_cast<long long>(o.budget_ms * 1000));
+  PlanningRequest req(sc, chk);
+  req.seed = o.seed;
+  req.should_stop = [deadline] { return clock::now() >= deadline; };
+  DrivableTimedPlan out;
+  out.result = planning.search->search(req, vehicle_pose);
+  out.ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  out.result.raw.stats.planning_ms = out.ms;
+  out.result.processed.plan.stats.planning_ms = out.ms;
+  return out;
+}
+
 TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateValidityChecker& chk,
                            std::uint64_t seed, double budget_ms) {
   using clock = std::chrono::steady_clock;

@@ -45,6 +45,17 @@ bool take_plan_option(ArgCursor& c, PlanOptions& o);
 /// Loads nothing: plans `sc` under `o` (planner, seed, budget), before post-processing.
 TimedPlan plan_scenario(const PlanOptions& o, const Scenario& sc, const StateValidityChecker& chk);
 
+/// A drivable plan (io::make_drivable_planning, DrivablePlanSearch) for `o` within its budget:
+/// planned from the scenario's start, post-processed from `vehicle_pose`. `ms` is the whole
+/// search including post-processing (the end-to-end planning time).
+struct DrivableTimedPlan {
+  DrivablePlanResult result;
+  double ms = 0.0;
+};
+DrivableTimedPlan plan_drivable(const PlanOptions& o, const Scenario& sc,
+                                const StateValidityChecker& chk,
+                                const TrailerAxleState& vehicle_pose);
+
 using io::post_process;
 using io::post_process_speed_limits;
 using io::PostProcessed;

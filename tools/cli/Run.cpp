@@ -102,8 +102,8 @@ int run_run(const std::vector<std::string>& args) {
     const TrailerAxleState actual =
         offset.empty() ? sc.initial : parse_start_offset_option(offset, sc.initial, sc.vehicle);
     const TwoLevelCollisionChecker chk(sc);
-    const TimedPlan tp = plan_scenario(opt, sc, chk);
-    PostProcessed pp = post_process(tp.plan, chk, actual);
+    DrivableTimedPlan dp = plan_drivable(opt, sc, chk, actual);
+    PostProcessed& pp = dp.result.processed;
     pp.plan.vehicle = sc.vehicle;
     nlohmann::json j;
     j["plan"] = io::plan_to_json(pp.plan);
@@ -117,6 +117,19 @@ int run_run(const std::vector<std::string>& args) {
                          {"x_trailer", actual.x},
                          {"y_trailer", actual.y}}}};
     j["smoothing"] = to_string(pp.smoothing);
+    j["search"] = {{"attempts", dp.result.attempts},
+                   {"accepted_seed", dp.result.accepted_seed},
+                   {"failures", dp.result.failures},
+                   {"ms", dp.ms}};
+    j["drivable"] = pp.drivable;
+    j["not_drivable_because"] = pp.drivable ? nlohmann::json(nullptr) : nlohmann::json(pp.why);
+    j["rollout"] = {{"status", to_string(pp.rollout.status)},
+                    {"start_offset_m", pp.rollout.start_offset},
+                    {"end_distance_m", pp.rollout.end_distance},
+                    {"end_beta_rad", pp.rollout.end_beta},
+                    {"end_delta_rad", pp.rollout.end_delta},
+                    {"max_lateral_m", pp.rollout.max_lateral},
+                    {"maneuver_end_distance_m", pp.rollout.maneuver_end_distance}};
     bool success = false;
     ExecutionResult r;
     if (pp.plan.solved() && pp.drivable) {
@@ -131,9 +144,7 @@ int run_run(const std::vector<std::string>& args) {
       j["metrics"] = nullptr;
     }
     if (!pp.drivable && pp.plan.solved())
-      std::fprintf(stderr,
-                   "dockpilot run: not driven: steering connection from the start failed (%s)\n",
-                   to_string(pp.connection));
+      std::fprintf(stderr, "dockpilot run: not driven: %s\n", pp.why.c_str());
     const std::string text = j.dump(1) + "\n";
     std::vector<std::pair<std::string, std::string>> files;
     if (!out.empty()) files.emplace_back(out, text);

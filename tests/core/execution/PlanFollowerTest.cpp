@@ -160,21 +160,37 @@ TEST(PlanFollower, MoLatCountsFromTheRiseOfEachManeuverAsIn51) {
   EXPECT_LT(off.m.ef_lat_m, 0.10);
 }
 
-TEST(PlanFollower, AStuckTruckTimesOut) {
+TEST(PlanFollower, AStuckTruckTimesOutAfterTheLimitDerivedFromThePlan) {
   const VehicleParams v;
   ExecutionParams ep;
   ep.plant = PlantOptions{};
-  ep.max_maneuver_time = 2.0;
-  PlanFollower f(v, ep, forward_then_reverse(v, 20.0));
+  ep.maneuver_time_factor = 2.0;
+  ep.maneuver_time_margin = 1.0;
+  const Plan plan = forward_then_reverse(v, 20.0);
+  const double planned = plan.maneuvers[0].duration();
+  ASSERT_GT(planned, 5.0);
+  PlanFollower f(v, ep, plan);
+  EXPECT_DOUBLE_EQ(f.maneuver_time_limit(0), 2.0 * planned + 1.0);
   FollowerFeedback fb;  // never moves, wheels straight
   int n = 0;
-  while (!f.finished() && n < 10000) {
+  while (!f.finished() && n < 100000) {
     f.step(fb, 0.01);
     ++n;
   }
   EXPECT_EQ(f.status(), ExecutionStatus::Timeout);
-  EXPECT_NEAR(n * 0.01, 2.0 + 0.01 * 2, 0.05);  // the standstill steering check + 2 s driving
+  // the standstill steering check + the derived limit of driving
+  EXPECT_NEAR(n * 0.01, 2.0 * planned + 1.0 + 0.01 * 2, 0.05);
   EXPECT_FALSE(f.metrics(fb.measured, n * 0.01).success);
+}
+
+TEST(PlanFollower, ALongManeuverIsNotCutShortByAFixedLimit) {
+  // A 300 m maneuver at a 1.39 m/s cruise takes over 200 s: the old fixed 180 s limit ended
+  // such runs 25-80 m short of the slot.
+  const VehicleParams v;
+  const Plan plan = forward_then_reverse(v, 300.0);
+  ASSERT_GT(plan.maneuvers[1].duration(), 180.0);
+  PlanFollower f(v, ExecutionParams{}, plan);
+  EXPECT_GT(f.maneuver_time_limit(1), 2.0 * plan.maneuvers[1].duration());
 }
 
 TEST(PlanFollower, AMeasuredJackknifeOrDivergenceEndsTheRun) {

@@ -1,0 +1,88 @@
+#include "planning/DrivablePlanSearch.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace dockpilot {
+
+DrivablePlanSearch::DrivablePlanSearch(std::vector<DrivableAttempt> attempts,
+                                       PlanPostProcessor post_processor, int max_rounds)
+    : attempts_(std::move(attempts)),
+      post_processor_(std::move(post_processor)),
+      max_rounds_(max_rounds) {
+  if (attempts_.empty()) throw std::invalid_argument("DrivablePlanSearch: no attempts");
+  for (const auto& a : attempts_)
+    if (a.planner == nullptr) throw std::invalid_argument("DrivablePlanSearch: null planner");
+  if (max_rounds_ < 1) throw std::invalid_argument("DrivablePlanSearch: max_rounds must be >= 1");
+}
+
+namespace {
+// Statuses that say the request itself cannot be planned: another seed changes nothing.
+bool request_failure(PlanStatus s) {
+  return s == PlanStatus::StartInCollision || s == PlanStatus::GoalInCollision ||
+         s == PlanStatus::InvalidInput || s == PlanStatus::NoEscape;
+}
+}  // namespace
+
+DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
+                                              const TrailerAxleState& vehicle_pose) const {
+  DrivablePlanResult out;
+  PlanningRequest req = request;
+  bool any_solved = false, any_no_solution = false, spent = false;
+  for (int round = 0; round < max_rounds_ && !spent; ++round) {
+    for (std::size_t i = 0; i < attempts_.size(); ++i) {
+      const DrivableAttempt& a = attempts_[i];
+      if (round > 0 && !a.seeded) continue;
+      if (out.attempts > 0 && request.stop_requested()) {
+        spent = true;
+        break;
+      }
+      // Rounds step the seed by a large odd number so that the seeds of round r never meet
+      // those a caller would pass for its next request (seed + 1).
+      req.seed = request.seed + static_cast<std::uint64_t>(round) * 7919u;
+      Plan raw = a.planner->plan(req);
+      ++out.attempts;
+      const std::string who = a.planner->name() + " seed " + std::to_string(req.seed);
+      if (!raw.solved()) {
+        out.failures.push_back(who + ": " + to_string(raw.status));
+        if (request_failure(raw.status) && !any_solved) {
+          out.raw = std::move(raw);
+          out.processed.plan = out.raw;
+          out.processed.why =
+              std::string("the request cannot be planned: ") + to_string(out.raw.status);
+          return out;
+        }
+        any_no_solution = any_no_solution || raw.status == PlanStatus::NoSolution;
+        out.raw = std::move(raw);
+        continue;
+      }
+      any_solved = true;
+      PostProcessed pp = post_processor_.process(raw, req.checker, vehicle_pose);
+      if (pp.drivable) {
+        out.raw = std::move(raw);
+        out.processed = std::move(pp);
+        out.accepted_attempt = static_cast<int>(i);
+        out.accepted_seed = req.seed;
+        return out;
+      }
+      out.failures.push_back(who + ": solved, not drivable: " + pp.why);
+      out.raw = std::move(raw);
+    }
+  }
+  out.processed = PostProcessed{};
+  out.processed.plan = out.raw;
+  out.processed.plan.maneuvers.clear();
+  // Never `solved` without a drivable plan; the budget's own status only when no attempt
+  // finished before it fired.
+  out.processed.plan.status =
+      any_solved || any_no_solution ? PlanStatus::NoSolution : out.raw.status;
+  if (out.processed.plan.status == PlanStatus::Solved)
+    out.processed.plan.status = PlanStatus::NoSolution;
+  std::string why = "no drivable plan after " + std::to_string(out.attempts) + " attempt" +
+                    (out.attempts == 1 ? "" : "s");
+  if (!out.failures.empty()) why += " (last: " + out.failures.back() + ")";
+  out.processed.why = why;
+  return out;
+}
+
+}  // namespace dockpilot

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "planning/PlanPostProcessor.hpp"
+#include "planning/Planner.hpp"
+
+namespace dockpilot {
+
+/// One try of the search: a planner and how it is seeded. Not owned.
+struct DrivableAttempt {
+  Planner* planner = nullptr;
+  /// The planner samples (CL-RRT, the cascade's fallback): later rounds run it with other seeds.
+  /// A deterministic planner (IAM) runs in the first round only.
+  bool seeded = true;
+};
+
+struct DrivablePlanResult {
+  /// The planner's plan of the accepted attempt (or of the last attempt when none was).
+  Plan raw;
+  /// The post-processed plan (PlanPostProcessor). processed.drivable says whether a drivable
+  /// plan was found; when not, processed.plan is an unsolved plan (NoSolution, or the planner's
+  /// own status when the request itself cannot be planned) and processed.why says why.
+  PostProcessed processed;
+  int attempts = 0;           ///< planner calls made
+  int accepted_attempt = -1;  ///< index into the attempts of the accepted one, -1 when none
+  std::uint64_t accepted_seed = 0;
+  /// One line per failed attempt: "<planner> seed <n>: <why>".
+  std::vector<std::string> failures;
+  bool found() const { return processed.drivable; }
+};
+
+/// A plan is a result only when it is drivable: runs the attempts in order, round after round
+/// with new seeds, until one planner's plan survives the post-processing (PlanPostProcessor:
+/// the closed-loop rollout from the vehicle's pose, collision-checked, ending at the planned
+/// end), the request's should_stop fires, or max_rounds rounds are spent. Planners that
+/// sample often find a drivable plan with another seed or another tree configuration when the
+/// first one's rollout collides or ends off the slot. A request that no attempt could plan for
+/// a reason of the request itself (start or goal in collision, invalid input) is not retried.
+/// Deterministic for a given request seed.
+class DrivablePlanSearch {
+ public:
+  explicit DrivablePlanSearch(std::vector<DrivableAttempt> attempts,
+                              PlanPostProcessor post_processor = PlanPostProcessor(),
+                              int max_rounds = 8);
+
+  /// Plans `request` and post-processes from `vehicle_pose` (trailer-axle form; usually
+  /// request.start).
+  DrivablePlanResult search(const PlanningRequest& request,
+                            const TrailerAxleState& vehicle_pose) const;
+
+  const PlanPostProcessor& post_processor() const { return post_processor_; }
+
+ private:
+  std::vector<DrivableAttempt> attempts_;
+  PlanPostProcessor post_processor_;
+  int max_rounds_;
+};
+
+}  // namespace dockpilot
