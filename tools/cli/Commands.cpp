@@ -19,9 +19,12 @@ int run_bench(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "plan") {
     return run_bench_plan(std::vector<std::string>(args.begin() + 1, args.end()));
   }
+  if (!args.empty() && args[0] == "park") {
+    return run_bench_park(std::vector<std::string>(args.begin() + 1, args.end()));
+  }
   std::fprintf(stderr,
                "dockpilot bench: unknown benchmark '%s' (available: control, collision, clrrt, "
-               "plan)\n",
+               "plan, park)\n",
                args.empty() ? "" : args[0].c_str());
   return 2;
 }
@@ -36,7 +39,9 @@ const std::vector<Command>& commands() {
        run_render_tree},
       {"bench",
        "run a benchmark: bench control [--json PATH] [--svg PATH] [--quick]; bench collision "
-       "[--json PATH]; bench clrrt; bench plan --json PATH",
+       "[--json PATH]; bench clrrt; bench plan --json PATH; bench park [--planners LIST] [--cases "
+       "A,B] [--runs N] [--shard K/N] [--json PATH] | bench park --merge A.json B.json --json "
+       "OUT.json",
        run_bench},
       {"plan", "plan a scenario: plan SCENARIO.json [--planner cascade|iam|clrrt] [--seed N]",
        run_plan},

@@ -33,6 +33,12 @@ int run_bench_clrrt(const std::vector<std::string>& args);
 /// args after "collision".
 int run_bench_collision(const std::vector<std::string>& args);
 
+/// `dockpilot bench park [--planners LIST] [--scenes DIR] [--cases A,B] [--runs N] [--seed S]
+/// [--budget-ms MS] [--plant lagged|kinematic] [--shard K/N] [--json PATH] [--markdown PATH]`
+/// and `bench park --merge A.json B.json ... --json OUT.json` (BenchPark.cpp): plan,
+/// post-process, drive and check every case end to end; args after "park".
+int run_bench_park(const std::vector<std::string>& args);
+
 int run_plan(const std::vector<std::string>& args);        // Plan.cpp
 int run_run(const std::vector<std::string>& args);         // Run.cpp
 int run_bench_plan(const std::vector<std::string>& args);  // BenchPlan.cpp
