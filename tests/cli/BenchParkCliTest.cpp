@@ -80,6 +80,8 @@ TEST_F(BenchParkCli, WritesTheSchemaFormatWithConsistentCountsAndMergesShards) {
   EXPECT_EQ(s["drivable"], drivable);
   EXPECT_EQ(s["parked"], parked);
   EXPECT_EQ(s["executed"], executed);
+  EXPECT_LE(s["parked"].get<int>(), s["met_5_1"].get<int>());
+  EXPECT_LE(s["met_5_1"].get<int>(), executed);
   EXPECT_LE(parked, drivable);
   EXPECT_LE(drivable, claimed);
   EXPECT_LE(claimed, planned);

@@ -469,7 +469,7 @@ json summarize(const json& config, const json& rows) {
   json out = json::array();
   for (const auto& p : config["planners"]) {
     const std::string name = p.get<std::string>();
-    int attempts = 0, planned = 0, claimed = 0, drivable = 0, executed = 0, parked = 0;
+    int attempts = 0, planned = 0, claimed = 0, drivable = 0, executed = 0, parked = 0, met = 0;
     int collision_runs = 0, contact_samples = 0;
     std::set<std::string> cases;
     std::map<std::string, int> defect_plans, defect_occ, reasons;
@@ -494,6 +494,7 @@ json summarize(const json& config, const json& rows) {
         }
       if (r["execution"].is_null()) continue;
       ++executed;
+      met += r["execution"]["success"].get<bool>();
       const int hits = r["driven_collision"]["contact_samples"].get<int>();
       collision_runs += hits > 0;
       contact_samples += hits;
@@ -521,6 +522,7 @@ json summarize(const json& config, const json& rows) {
                    {"drivable_claimed", claimed},
                    {"drivable", drivable},
                    {"executed", executed},
+                   {"met_5_1", met},
                    {"parked", parked},
                    {"planned_rate", rate(planned)},
                    {"drivable_rate", rate(drivable)},
@@ -539,9 +541,10 @@ json summarize(const json& config, const json& rows) {
 std::string markdown(const json& doc) {
   const json& cfg = doc["config"];
   std::ostringstream md;
-  md << "| planner | attempts | planned | drivable (claimed) | parked within 5.1 + slot | driven "
-        "collisions | e2e planning mean / p50 / p95 [ms] | first drivable p50 [ms] |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+  md << "| planner | attempts | planned | drivable (claimed) | met 5.1 | parked within 5.1 + slot "
+        "| "
+        "driven collisions | e2e planning mean / p50 / p95 [ms] | first drivable p50 [ms] |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   auto pct = [](const json& s, const char* n) {
     const int a = s["attempts"].get<int>();
     return fmt("%.1f %%", a ? 100.0 * s[n].get<int>() / a : 0.0) + " (" +
@@ -550,8 +553,8 @@ std::string markdown(const json& doc) {
   for (const auto& s : doc["summary"]) {
     md << "| " << s["planner"].get<std::string>() << " | " << s["attempts"].get<int>() << " | "
        << pct(s, "planned") << " | " << pct(s, "drivable") << " ("
-       << s["drivable_claimed"].get<int>() << ") | " << pct(s, "parked") << " | "
-       << s["driven_collision_runs"].get<int>() << " | "
+       << s["drivable_claimed"].get<int>() << ") | " << pct(s, "met_5_1") << " | "
+       << pct(s, "parked") << " | " << s["driven_collision_runs"].get<int>() << " | "
        << fmt("%.1f / %.1f / %.1f", s["e2e_ms"]["mean"].get<double>(),
               s["e2e_ms"]["p50"].get<double>(), s["e2e_ms"]["p95"].get<double>())
        << " | "
