@@ -22,5 +22,26 @@ services:
     # The operator token of config/dockpilotd.example.json (change both together).
     environment: {DOCKPILOT_TOKEN: local-operator-token-change-me}
     command: ["python3", "tools/harness/drive_scenario.py", "--url", "http://dockpilotd:8080"]
+  # `dockpilot bench park` shards (docs/bench_park.md); profile "bench", so `up` leaves it out.
+  # Compose has no indexed replicas: run one container per shard, then merge:
+  #   for k in 0 1 2 3; do SHARD=$k/4 docker compose -f docker/compose.yaml --profile bench \
+  #     run -d --rm bench-park; done   # wait for them, then:
+  #   docker compose -f docker/compose.yaml --profile bench run --rm --entrypoint \
+  #     ./build/tools/cli/dockpilot bench-park bench park --merge /results/shard-0_4.json \
+  #     /results/shard-1_4.json /results/shard-2_4.json /results/shard-3_4.json \
+  #     --json /results/bench_park.json --markdown /results/bench_park.md
+  bench-park:
+    image: dockpilot:latest
+    profiles: ["bench"]
+    environment:
+      SHARD: ${SHARD:-0/1}
+      BENCH_ARGS: ${BENCH_ARGS:---runs 3}
+    volumes: ["bench-park-results:/results"]
+    entrypoint: ["sh", "-c"]
+    command:
+      - >-
+        ./build/tools/cli/dockpilot bench park $$BENCH_ARGS --shard "$$SHARD"
+        --json "/results/shard-$$(echo $$SHARD | tr / _).json"
 volumes:
   dockpilot-data: {}
+  bench-park-results: {}
