@@ -115,8 +115,8 @@ struct DynamicObstacle {
 struct ParkingSlot {
   std::string id;
   Pose2 pose;
-  double width = 3.5;   ///< [m] w_park
-  double depth = 18.0;  ///< [m] h_park
+  double width = 3.5;                   ///< [m] w_park
+  double depth = 18.0;                  ///< [m] h_park
   std::vector<std::string> neighbours;  ///< ids of the adjacent slots of a docking row
   /// [m] from the pose back to the closed (dock) edge; default: trailer rear overhang 3.1 m plus
   /// 0.5 m to the dock. (Last member, so that aggregate initialisers written before it existed
@@ -125,6 +125,18 @@ struct ParkingSlot {
 };
 
 enum class Layout { Docking, ConstructionSite, Maze, Custom };
+
+/// What a generated test scene is meant to be (the hard set, tests/data/scenarios/hard): whether
+/// a collision-free plan into the target slot exists, and why or why not. Informative for
+/// planners; the benchmarks compare their outcome with it.
+struct ScenarioExpectation {
+  bool feasible = true;
+  std::string why;   ///< one sentence: what makes the scene hard, or what blocks it
+  std::string kind;  ///< scene family, e.g. "funnel", "narrow_slot", "walled_slot"
+  /// A feasible scene whose reference path (hard/certificates/<case>.json) passed the exact
+  /// check when it was generated; absent for infeasible scenes.
+  std::optional<bool> certified;
+};
 
 /// A parking scene: everything a planner needs besides its own parameters.
 struct Scenario {
@@ -139,6 +151,8 @@ struct Scenario {
   TrailerAxleState initial;  ///< initial truck-trailer configuration P
   SafetyZones safety;
   VehicleParams vehicle;  ///< the vehicle the scene is planned for
+  /// Test scenes only; absent in operational scenes (and in the standard set).
+  std::optional<ScenarioExpectation> expected;
 };
 
 }  // namespace dockpilot

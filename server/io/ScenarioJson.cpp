@@ -144,6 +144,11 @@ ObstacleType read_type(const json& v, const std::string& ptr) {
   fail(ptr, "unknown obstacle type '" + s + "' (pedestrian, bicycle, car, truck, generic)");
 }
 
+bool read_bool(const json& v, const std::string& ptr) {
+  if (!v.is_boolean()) fail(ptr, std::string("must be a boolean, got ") + v.type_name());
+  return v.get<bool>();
+}
+
 Shape read_shape(Obj& o) {
   const bool has_box = o.has("box"), has_poly = o.has("polygon");
   if (has_box == has_poly) {
@@ -559,6 +564,16 @@ Scenario scenario_from_json(const json& doc, const ScenarioReadOptions& opt) {
     }
   }
   s.target_slot = root.string("target_slot");
+  if (const json* e = root.find("expected")) {
+    Obj o(*e, "/expected");
+    ScenarioExpectation x;
+    x.feasible = read_bool(o.get("feasible"), o.at("feasible"));
+    x.why = o.string("why");
+    if (o.has("kind")) x.kind = o.string("kind");
+    if (const json* c = o.find("certified")) x.certified = read_bool(*c, o.at("certified"));
+    o.finish();
+    s.expected = std::move(x);
+  }
   {
     Obj p(root.get("initial"), "/initial");
     s.initial = {p.number("beta"), p.number("delta"), p.number("x"), p.number("y")};
@@ -695,6 +710,13 @@ json scenario_to_json(const Scenario& s) {
   }
   j["slots"] = std::move(slots);
   j["target_slot"] = s.target_slot;
+  // Written only when present, so that scenes without it keep their bytes.
+  if (s.expected) {
+    json e = {{"feasible", s.expected->feasible}, {"why", s.expected->why}};
+    if (!s.expected->kind.empty()) e["kind"] = s.expected->kind;
+    if (s.expected->certified) e["certified"] = *s.expected->certified;
+    j["expected"] = std::move(e);
+  }
   j["initial"] = {
       {"beta", s.initial.beta}, {"delta", s.initial.delta}, {"x", s.initial.x}, {"y", s.initial.y}};
   return j;
