@@ -132,6 +132,17 @@ class ScenarioGenerator {
                                                 const MovingObjectParams& moving = {},
                                                 const ScenarioGeneratorParams& base = {});
 
+  /// The hard set (tests/data/scenarios/hard): hand-shaped scene families with random detail,
+  /// each case carrying Scenario::expected (feasible or not, why, kind; `certified` is left for
+  /// the edge's certification to fill). Names "hard_s<seed>_<kind>_<k>". The standard set's
+  /// draws are untouched: every hard case has its own sub-seed. Kinds: funnel (obstacles in the
+  /// approach funnel and the corridor), narrow_slot (3.2-3.5 m between parked trailers),
+  /// far_start (facing away, far across the yard, 0.4 rad hitch angle), hitch_behind (H < 0),
+  /// long_trailer (16 m), parallel (a gap along a kerb), kinked_corridor, bug_trap, and the
+  /// infeasible walled_slot, too_narrow, enclosed_start, slot_taken.
+  static std::vector<GeneratedCase> hard_set(std::uint64_t seed,
+                                             const ScenarioGeneratorParams& base = {});
+
   const ScenarioGeneratorParams& params() const { return p_; }
 
  private:
