@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "Commands.hpp"
+#include "io/AtomicFile.hpp"
+#include "io/ScenarioCertificate.hpp"
 #include "io/ScenarioJson.hpp"
 #include "scene/ScenarioGenerator.hpp"
 
@@ -14,13 +16,17 @@ namespace dockpilot::cli {
 namespace {
 
 void usage() {
-  std::fprintf(stderr,
-               "usage: dockpilot generate --layout docking|construction|maze|standard --seed N\n"
-               "                          [--count K] --out DIR\n"
-               "  writes DIR/<layout>_s<seed>_p<pose>_e<env>_c<slot choice>.json; the same seed\n"
-               "  gives byte-identical files. --count K: the first K cases of the family\n"
-               "  (default: 5 poses x 8-12 environments x 3 slot choices). --layout standard:\n"
-               "  the 141-case benchmark set (120 docking, 12 construction site, 9 maze).\n");
+  std::fprintf(
+      stderr,
+      "usage: dockpilot generate --layout docking|construction|maze|standard|hard --seed N\n"
+      "                          [--count K] --out DIR\n"
+      "  writes DIR/<layout>_s<seed>_p<pose>_e<env>_c<slot choice>.json; the same seed\n"
+      "  gives byte-identical files. --count K: the first K cases of the family\n"
+      "  (default: 5 poses x 8-12 environments x 3 slot choices). --layout standard:\n"
+      "  the 141-case benchmark set (120 docking, 12 construction site, 9 maze).\n"
+      "  --layout hard: the hard set (tests/data/scenarios/hard/README.md); every\n"
+      "  feasible scene is certified by a planned reference path that passes the exact\n"
+      "  check, written to DIR/certificates/<case>.json.\n");
 }
 
 bool parse_u64(const std::string& s, std::uint64_t& v) {
@@ -75,9 +81,11 @@ int run_generate(const std::vector<std::string>& args) {
   const std::map<std::string, Layout> layouts = {{"docking", Layout::Docking},
                                                  {"construction", Layout::ConstructionSite},
                                                  {"maze", Layout::Maze}};
-  if (layout != "standard" && !layouts.count(layout)) {
-    std::fprintf(stderr,
-                 "dockpilot generate: --layout: must be docking, construction, maze or standard\n");
+  const bool fixed_set = layout == "standard" || layout == "hard";
+  if (!fixed_set && !layouts.count(layout)) {
+    std::fprintf(
+        stderr,
+        "dockpilot generate: --layout: must be docking, construction, maze, standard or hard\n");
     return 2;
   }
   if (!have_seed) {
@@ -88,15 +96,29 @@ int run_generate(const std::vector<std::string>& args) {
     std::fprintf(stderr, "dockpilot generate: --out: missing\n");
     return 2;
   }
-  if (layout == "standard" && have_count) {
-    std::fprintf(stderr, "dockpilot generate: --count: not used with --layout standard\n");
+  if (fixed_set && have_count) {
+    std::fprintf(stderr, "dockpilot generate: --count: not used with --layout %s\n",
+                 layout.c_str());
     return 2;
   }
 
   std::vector<GeneratedCase> cases;
+  std::map<std::string, io::Certificate> certificates;
   try {
     if (layout == "standard") {
       cases = ScenarioGenerator::standard_set(seed);
+    } else if (layout == "hard") {
+      cases = ScenarioGenerator::hard_set(seed);
+      for (auto& c : cases) {
+        if (!c.scenario.expected || !c.scenario.expected->feasible) continue;
+        const auto cert = io::certify_scenario(c.scenario);
+        c.scenario.expected->certified = cert.has_value();
+        std::fprintf(
+            stderr, "%s: %s\n", c.name.c_str(),
+            cert ? ("certified by " + cert->planner + " seed " + std::to_string(cert->seed)).c_str()
+                 : "NOT certified");
+        if (cert) certificates.emplace(c.name, *cert);
+      }
     } else {
       cases = ScenarioGenerator().generate(layouts.at(layout), seed, static_cast<int>(count));
     }
@@ -117,11 +139,19 @@ int run_generate(const std::vector<std::string>& args) {
       save_scenario_file(c.scenario, std::filesystem::path(out) / (c.name + ".json"));
       ++per_layout[c.scenario.layout];
     }
+    if (!certificates.empty()) {
+      const std::filesystem::path dir = std::filesystem::path(out) / "certificates";
+      std::filesystem::create_directories(dir);
+      for (const auto& [name, cert] : certificates)
+        io::write_file_atomically((dir / (name + ".json")).string(),
+                                  json_to_stable_string(io::certificate_to_json(cert, name)));
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dockpilot generate: %s\n", e.what());
     return 1;
   }
   std::printf("wrote %zu cases to %s:", cases.size(), out.c_str());
+  if (layout == "hard") std::printf(" (%zu certificates)", certificates.size());
   for (const auto& [l, n] : per_layout) std::printf(" %s %d", layout_name(l), n);
   std::printf("\n");
   return 0;
