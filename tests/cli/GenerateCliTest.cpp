@@ -83,6 +83,30 @@ TEST(GenerateCli, CommittedStandardSetIsWhatTheDocumentedCommandRegenerates) {
   fs::remove_all(d);
 }
 
+TEST(GenerateCli, CommittedHardSetIsWhatTheDocumentedCommandRegenerates) {
+  // Certification plans without a time budget (iteration budgets only), so the scenes, their
+  // `certified` flags and the certificates are byte-identical on every run.
+  const fs::path committed = kSource / "tests/data/scenarios/hard";
+  const std::string readme = slurp(committed / "README.md");
+  const std::string cmd =
+      "dockpilot generate --layout hard --seed 1 --out tests/data/scenarios/hard";
+  ASSERT_NE(readme.find(cmd), std::string::npos) << "README.md must carry the regenerate command";
+  const fs::path d = fresh_dir("hard");
+  const CliRun r = run_cli("generate --layout hard --seed 1 --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* sub : {"", "certificates"}) {
+    const auto fresh = json_files(d / sub), kept = json_files(committed / sub);
+    EXPECT_GE(fresh.size(), 20u) << sub;
+    EXPECT_EQ(fresh.size(), kept.size()) << sub;
+    for (const auto& [name, text] : fresh) {
+      const auto it = kept.find(name);
+      ASSERT_NE(it, kept.end()) << sub << "/" << name << " is not committed";
+      EXPECT_TRUE(it->second == text) << sub << "/" << name << " differs from the committed file";
+    }
+  }
+  fs::remove_all(d);
+}
+
 TEST(GenerateCli, BadArgumentsNameTheOption) {
   const fs::path d = fresh_dir("bad");
   CliRun r = run_cli("generate --layout moon --seed 1 --out " + d.string());

@@ -72,6 +72,8 @@ TEST_F(SchemaTest, EveryCommittedScenarioValidatesAndLoads) {
   if (fs::exists(root)) {
     for (const auto& e : fs::recursive_directory_iterator(root)) {
       if (e.path().extension() != ".json") continue;
+      // The hard set's reference paths are certificates, not scenes.
+      if (e.path().parent_path().filename() == "certificates") continue;
       ++n;
       const json doc = read_json(e.path());
       EXPECT_EQ(violations(doc), "") << e.path();
