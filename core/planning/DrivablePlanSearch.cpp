@@ -1,5 +1,6 @@
 #include "planning/DrivablePlanSearch.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -25,18 +26,23 @@ bool request_failure(PlanStatus s) {
 }  // namespace
 
 DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
-                                              const TrailerAxleState& vehicle_pose) const {
+                                              const TrailerAxleState& vehicle_pose,
+                                              const StateValidityChecker* with_margin) const {
   DrivablePlanResult out;
+  std::optional<DrivablePlanResult> fallback;
+  int since_fallback = 0;
   PlanningRequest req = request;
   bool any_solved = false, any_no_solution = false, spent = false;
   for (int round = 0; round < max_rounds_ && !spent; ++round) {
     for (std::size_t i = 0; i < attempts_.size(); ++i) {
       const DrivableAttempt& a = attempts_[i];
       if (round > 0 && !a.seeded) continue;
-      if (out.attempts > 0 && request.stop_requested()) {
+      if ((out.attempts > 0 && request.stop_requested()) ||
+          (fallback && since_fallback >= kFallbackAttempts)) {
         spent = true;
         break;
       }
+      if (fallback) ++since_fallback;
       // Rounds step the seed by a large odd number so that the seeds of round r never meet
       // those a caller would pass for its next request (seed + 1).
       req.seed = request.seed + static_cast<std::uint64_t>(round) * 7919u;
@@ -57,7 +63,8 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
         continue;
       }
       any_solved = true;
-      PostProcessed pp = post_processor_.process(raw, req.checker, vehicle_pose);
+      PostProcessed pp =
+          post_processor_.process(raw, with_margin ? *with_margin : req.checker, vehicle_pose);
       if (pp.drivable) {
         out.raw = std::move(raw);
         out.processed = std::move(pp);
@@ -65,9 +72,25 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
         out.accepted_seed = req.seed;
         return out;
       }
+      if (with_margin && !fallback && pp.rollout.status == RolloutStatus::Collision) {
+        PostProcessed plain = post_processor_.process(raw, req.checker, vehicle_pose);
+        if (plain.drivable) {
+          fallback = out;
+          fallback->raw = raw;
+          fallback->processed = std::move(plain);
+          fallback->accepted_attempt = static_cast<int>(i);
+          fallback->accepted_seed = req.seed;
+          fallback->keeps_margin = false;
+        }
+      }
       out.failures.push_back(who + ": solved, not drivable: " + pp.why);
       out.raw = std::move(raw);
     }
+  }
+  if (fallback) {
+    fallback->attempts = out.attempts;
+    fallback->failures = std::move(out.failures);
+    return std::move(*fallback);
   }
   out.processed = PostProcessed{};
   out.processed.plan = out.raw;

@@ -27,6 +27,8 @@ struct DrivablePlanResult {
   int attempts = 0;           ///< planner calls made
   int accepted_attempt = -1;  ///< index into the attempts of the accepted one, -1 when none
   std::uint64_t accepted_seed = 0;
+  /// The accepted plan keeps the tracking margin (search's `with_margin`; true without one).
+  bool keeps_margin = true;
   /// One line per failed attempt: "<planner> seed <n>: <why>".
   std::vector<std::string> failures;
   bool found() const { return processed.drivable; }
@@ -47,9 +49,14 @@ class DrivablePlanSearch {
                               int max_rounds = 8);
 
   /// Plans `request` and post-processes from `vehicle_pose` (trailer-axle form; usually
-  /// request.start).
-  DrivablePlanResult search(const PlanningRequest& request,
-                            const TrailerAxleState& vehicle_pose) const;
+  /// request.start). With `with_margin` (a checker of the same scene whose vehicle footprint is
+  /// grown by a tracking margin), a plan whose rollout keeps that margin is preferred: one that
+  /// keeps only the request's checker is kept as a fallback, returned when no attempt (at most
+  /// kFallbackAttempts more) keeps the margin - a driven truck is some centimetres off its plan,
+  /// and plans grazing the workspace edge or a safety zone were driven into them.
+  DrivablePlanResult search(const PlanningRequest& request, const TrailerAxleState& vehicle_pose,
+                            const StateValidityChecker* with_margin = nullptr) const;
+  static constexpr int kFallbackAttempts = 3;
 
   const PlanPostProcessor& post_processor() const { return post_processor_; }
 

@@ -71,6 +71,16 @@ DrivablePlanning make_drivable_planning(const std::string& name, const VehiclePa
   return out;
 }
 
+Scenario with_tracking_margin(const Scenario& scenario, double margin) {
+  Scenario out = scenario;
+  for (Footprint* f : {&out.vehicle.truck, &out.vehicle.trailer}) {
+    f->length += 2.0 * margin;
+    f->width += 2.0 * margin;
+    f->rear_overhang += margin;
+  }
+  return out;
+}
+
 const ClRrtPathPlanner* DrivablePlanning::clrrt(const DrivablePlanResult& r) const {
   const int i =
       r.accepted_attempt >= 0 ? r.accepted_attempt : static_cast<int>(instances.size()) - 1;

@@ -57,6 +57,15 @@ struct DrivablePlanning {
   /// The CL-RRT that made the accepted plan (else the last attempt's); null for IAM.
   const ClRrtPathPlanner* clrrt(const DrivablePlanResult& r) const;
 };
+/// The scene with the vehicle's truck and trailer footprints grown by `margin` [m] on every side:
+/// its checker is DrivablePlanSearch's `with_margin` (the driven truck's tracking error).
+Scenario with_tracking_margin(const Scenario& scenario, double margin);
+/// [m] the tracking margin the product's plans keep where they can (DrivablePlanSearch): the
+/// p95 MO_lat of driven standard plans is about 0.4 m on the lagged plant, mostly on the
+/// curves in open space; 0.15 m keeps the plans off the workspace edge and the safety zones
+/// they were driven into, without closing 3.2 m slots for the parking itself.
+inline constexpr double kTrackingMargin = 0.15;
+
 /// Throws std::invalid_argument as make_planner does.
 DrivablePlanning make_drivable_planning(const std::string& name, const VehicleParams& vehicle,
                                         const PlannerOptions& options = {});

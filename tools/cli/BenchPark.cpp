@@ -332,19 +332,24 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
   o.budget_ms = cfg.budget_ms;
   json row = {{"planner", planner}, {"case", case_name}, {"seed", seed}};
   const auto t0 = clock::now();
-  const TimedPlan tp = plan_scenario(o, sc, chk);
-  const auto t1 = clock::now();
-  const bool planned = tp.plan.solved();
-  PostProcessed pp;
-  if (planned) pp = post_process(tp.plan, chk, sc.initial);
+  // The product's chain: a plan is a result only when it is drivable (DrivablePlanSearch over
+  // planners and seeds, each plan post-processed from the truck's pose).
+  const DrivableTimedPlan dp = plan_drivable(o, sc, chk, sc.initial);
   const auto t2 = clock::now();
+  PostProcessed pp = dp.result.processed;
+  bool any_solved = pp.drivable;
+  for (const auto& f : dp.result.failures)
+    any_solved = any_solved || f.find(": solved, not drivable") != std::string::npos;
+  const bool planned = any_solved;
   pp.plan.vehicle = sc.vehicle;
   const double e2e = std::chrono::duration<double, std::milli>(t2 - t0).count();
-  row["plan_status"] = to_string(tp.plan.status);
+  row["plan_status"] = to_string(pp.plan.status);
   row["planned"] = planned;
-  row["plan_ms"] = tp.ms;
-  row["post_ms"] = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  row["plan_ms"] = dp.ms;
+  row["post_ms"] = 0.0;  // inside plan_ms: every attempt is post-processed by the search
   row["e2e_ms"] = e2e;
+  row["attempts"] = dp.result.attempts;
+  row["not_drivable_because"] = pp.drivable ? json(nullptr) : json(pp.why);
   row["connection"] = planned ? json(to_string(pp.connection)) : json(nullptr);
   row["drivable_claimed"] = planned && pp.drivable;
   std::string reason, detail;
@@ -353,7 +358,7 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
     reason = std::move(r);
     detail = std::move(d);
   };
-  if (!planned) fail("no_plan:" + std::string(to_string(tp.plan.status)), "");
+  if (!planned) fail("no_plan:" + std::string(to_string(pp.plan.status)), pp.why);
   bool drivable = false;
   if (planned) {
     const PlanCheck c = check_plan(pp.plan, sc.initial, sc.vehicle, exact);
@@ -372,8 +377,7 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
                     {"max_steering_rad", c.max_steering_rad},
                     {"max_hitch_rad", c.max_hitch_rad}};
     if (!pp.drivable)
-      fail("not_drivable:" + std::string(to_string(pp.connection)),
-           "the post-processing says not drivable");
+      fail("not_drivable:" + std::string(to_string(pp.connection)), pp.why);
     else if (!c.ok())
       fail("not_drivable:" + c.first_defect, c.detail);
     drivable = pp.drivable && c.ok();

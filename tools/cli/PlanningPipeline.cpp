@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "collision/TwoLevelCollisionChecker.hpp"
+
 namespace dockpilot::cli {
 
 std::unique_ptr<Planner> make_planner(const std::string& name, const VehicleParams& vehicle) {
@@ -44,8 +46,9 @@ DrivableTimedPlan plan_drivable(const PlanOptions& o, const Scenario& sc,
   PlanningRequest req(sc, chk);
   req.seed = o.seed;
   req.should_stop = [deadline] { return clock::now() >= deadline; };
+  const TwoLevelCollisionChecker margin(io::with_tracking_margin(sc, io::kTrackingMargin));
   DrivableTimedPlan out;
-  out.result = planning.search->search(req, vehicle_pose);
+  out.result = planning.search->search(req, vehicle_pose, &margin);
   out.ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
   out.result.raw.stats.planning_ms = out.ms;
   out.result.processed.plan.stats.planning_ms = out.ms;
