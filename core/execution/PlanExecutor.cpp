@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 
 namespace dockpilot {
 
 PlanExecutor::PlanExecutor(const VehicleParams& vehicle, ExecutionParams params)
     : vehicle_(vehicle), params_(params) {}
 
-ExecutionResult PlanExecutor::run(const Plan& plan, const TrailerAxleState& start) const {
+ExecutionResult PlanExecutor::run(const Plan& plan, const TrailerAxleState& start,
+                                  const StateValidityChecker* guard_checker) const {
   ExecutionResult res;
   if (!plan.solved() || plan.maneuvers.empty()) return res;
   const double dt = params_.plant.dt;
@@ -32,10 +35,37 @@ ExecutionResult PlanExecutor::run(const Plan& plan, const TrailerAxleState& star
     res.driven.push_back(d);
   };
 
+  std::optional<FootprintGuard> guard;
+  if (guard_checker) guard.emplace(vehicle_, *guard_checker);
+  const int guard_every = std::max(1, static_cast<int>(std::lround(kGuardPeriod / dt)));
+  bool contact_stop = false;
+  int stop_gear = 0;
+  double stop_steering = 0.0;
   for (;;) {
-    const FollowerCommand c =
-        follower.step({plant.measured(), plant.steering(), plant.speed()}, dt);
-    if (follower.finished()) break;
+    FollowerCommand c = follower.step({plant.measured(), plant.steering(), plant.speed()}, dt);
+    if (follower.finished() && !contact_stop) break;
+    if (guard && !contact_stop && step % guard_every == 0 &&
+        c.phase != DrivePhase::SteeringAtStandstill) {
+      const std::size_t k = static_cast<std::size_t>(std::max(0, c.maneuver));
+      const double left = plan.maneuvers[k].length() - arc;  // the truck stops at the end
+      if (auto hit = guard->check(plant.measured(), plant.steering(), plant.speed(), left)) {
+        contact_stop = true;
+        stop_gear = plant.speed() > 0.0 ? 1 : -1;
+        stop_steering = plant.steering();
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+                      "predicted contact in %.2f s (%.2f m) at truck (%.2f, %.2f) in maneuver %d",
+                      hit->time, hit->distance, hit->pose.x, hit->pose.y, c.maneuver + 1);
+        res.stop_reason = buf;
+      }
+    }
+    if (contact_stop) {
+      if (std::abs(plant.speed()) < 0.01) break;
+      c.steering = stop_steering;  // hold the wheels
+      c.gear = stop_gear;
+      c.accel = -stop_gear * kContactDecel;
+      c.phase = DrivePhase::Braking;
+    }
     PlantCommand pc;
     pc.steering = c.steering;
     pc.use_accel = true;
@@ -50,12 +80,13 @@ ExecutionResult PlanExecutor::run(const Plan& plan, const TrailerAxleState& star
     record(c.maneuver, arc, c.e_lat, c.phase);
     ++step;
   }
-  res.status = follower.status();
+  res.status = contact_stop ? ExecutionStatus::StoppedForContact : follower.status();
   // Final record and metrics.
   step = 0;
   record(static_cast<int>(plan.maneuvers.size()) - 1, 0.0, follower.lateral_error(),
          DrivePhase::Braking);
   res.metrics = follower.metrics(plant.truth(), plant.time());
+  if (contact_stop) res.metrics.success = false;
   return res;
 }
 

@@ -1,6 +1,10 @@
 #pragma once
 
+#include <string>
 #include <vector>
+
+#include "collision/StateValidityChecker.hpp"
+#include "execution/FootprintGuard.hpp"
 
 #include "execution/PlanFollower.hpp"
 
@@ -17,6 +21,8 @@ struct DrivenSample {
 
 struct ExecutionResult {
   ExecutionStatus status = ExecutionStatus::InvalidPlan;
+  /// StoppedForContact: what the guard predicted ("trailer ... in 0.8 s"), else empty.
+  std::string stop_reason;
   ExecutionMetrics metrics;
   std::vector<DrivenSample> driven;
 };
@@ -27,8 +33,15 @@ struct ExecutionResult {
 class PlanExecutor {
  public:
   PlanExecutor(const VehicleParams& vehicle, ExecutionParams params = {});
-  /// Runs `plan` from the true initial configuration `start` (trailer-axle form).
-  ExecutionResult run(const Plan& plan, const TrailerAxleState& start) const;
+  /// Runs `plan` from the true initial configuration `start` (trailer-axle form). With `guard`
+  /// (the scene's checker), a FootprintGuard predicts the measured footprint every
+  /// guard_period and brakes the truck to a standstill at the emergency deceleration before a
+  /// predicted contact: the run ends StoppedForContact.
+  ExecutionResult run(const Plan& plan, const TrailerAxleState& start,
+                      const StateValidityChecker* guard = nullptr) const;
+
+  static constexpr double kGuardPeriod = 0.05;  ///< [s] between footprint predictions
+  static constexpr double kContactDecel = 4.0;  ///< [m/s^2] braking on a predicted contact
   const ExecutionParams& params() const { return params_; }
 
  private:

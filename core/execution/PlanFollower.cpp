@@ -20,6 +20,8 @@ const char* to_string(ExecutionStatus s) {
       return "timeout";
     case ExecutionStatus::InvalidPlan:
       return "invalid_plan";
+    case ExecutionStatus::StoppedForContact:
+      return "stopped_predicted_contact";
   }
   return "invalid_plan";
 }

@@ -72,7 +72,9 @@ struct MetricsAccumulator {
                             const ParkingSuccessCriteria& c) const;
 };
 
-enum class ExecutionStatus { Completed, Jackknife, Diverged, Timeout, InvalidPlan };
+/// StoppedForContact: the executor's FootprintGuard predicted a contact and stopped the truck
+/// (PlanExecutor, the daemon's control loop); the follower itself never returns it.
+enum class ExecutionStatus { Completed, Jackknife, Diverged, Timeout, InvalidPlan, StoppedForContact };
 const char* to_string(ExecutionStatus s);
 
 /// What the truck reports each period (measured, never the simulator's truth).

@@ -394,7 +394,7 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
   if (planned && pp.drivable) {
     ExecutionParams ep;
     if (cfg.plant == "kinematic") ep.plant = PlantOptions{};
-    const ExecutionResult r = PlanExecutor(sc.vehicle, ep).run(pp.plan, sc.initial);
+    const ExecutionResult r = PlanExecutor(sc.vehicle, ep).run(pp.plan, sc.initial, &chk);
     const ExecutionMetrics& m = r.metrics;
     row["execution"] = {{"status", to_string(r.status)},     {"ef_lat_m", num(m.ef_lat_m)},
                         {"ef_beta_deg", num(m.ef_beta_deg)}, {"ef_delta_deg", num(m.ef_delta_deg)},

@@ -63,6 +63,8 @@ nlohmann::json execution_to_json(const Plan& plan, const ExecutionResult& r) {
   }
   const auto& m = r.metrics;
   return {{"status", to_string(r.status)},
+          {"stop_reason",
+           r.stop_reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stop_reason)},
           {"maneuvers", std::move(driven)},
           {"metrics",
            {{"ef_lat_m", m.ef_lat_m},
@@ -134,7 +136,7 @@ int run_run(const std::vector<std::string>& args) {
     ExecutionResult r;
     if (pp.plan.solved() && pp.drivable) {
       PlanExecutor ex(sc.vehicle);
-      r = ex.run(pp.plan, actual);
+      r = ex.run(pp.plan, actual, &chk);
       j["driven"] = execution_to_json(pp.plan, r);
       j["metrics"] = j["driven"]["metrics"];
       j["driven"].erase("metrics");
