@@ -101,13 +101,16 @@ components:
         plan_id: {type: string}
         status:
           type: string
-          enum: [active, parked, failed, stopped, emergency_stopped, safety_stopped, aborted]
+          enum: [active, parked, failed, stopped, emergency_stopped, safety_stopped, contact_stopped, aborted]
           description: >-
             parked: completed within the success criteria of 5.1; failed: completed outside them
             or the controller gave up (jackknife, diverged, timeout); stopped: operator stop;
             emergency_stopped: API emergency stop; safety_stopped: stale feedback (> 100 ms),
             checksum or alive-counter error, a fault reported by the truck, driver override or a
-            hitch angle beyond gamma_max (reason names it); aborted: daemon shutdown or crash.
+            hitch angle beyond gamma_max (reason names it); contact_stopped: the footprint predicted
+            1.5 s ahead from the measured state would have entered a safety zone, an occupied cell
+            or the workspace edge (reason says where and when); aborted: daemon shutdown, crash or
+            an internal error (reason names it).
         reason: {type: string, nullable: true}
         candump: {type: string, nullable: true, description: "URL of the run's candump log (CAN trucks)"}
         metrics:

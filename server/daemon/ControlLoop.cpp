@@ -9,6 +9,8 @@
 #include <spdlog/spdlog.h>
 
 #include "can/RealtimeThread.hpp"
+#include "collision/TwoLevelCollisionChecker.hpp"
+#include "execution/FootprintGuard.hpp"
 #include "daemon/Store.hpp"
 #include "daemon/Utf8.hpp"
 
@@ -58,6 +60,9 @@ struct ControlLoop::ActiveRun {
   int maneuver = 0;
   RunPhase phase = RunPhase::SteeringAtStandstill;
   FollowerCommand fc;
+  // Footprint prediction on the run's static scene (none for a run without a scene).
+  std::shared_ptr<const TwoLevelCollisionChecker> guard_checker;
+  std::optional<FootprintGuard> guard;
   bool completed = false;  // the follower ended Completed: finish after this period's sample
   // Stopping.
   bool stopping = false;
@@ -130,6 +135,15 @@ void ControlLoop::shutdown(const std::string& reason) {
 std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Plan plan,
                                                   const std::string& candump_path,
                                                   std::optional<Scenario> scene) {
+  // The footprint guard's checker of the static scene, built before the lock: its integral
+  // image takes milliseconds the control thread must not wait for.
+  std::shared_ptr<const TwoLevelCollisionChecker> guard_checker;
+  if (scene) {
+    Scenario statics = *scene;
+    statics.dynamic_obstacles.clear();
+    statics.vehicle = vehicle();
+    guard_checker = std::make_shared<const TwoLevelCollisionChecker>(statics);
+  }
   std::lock_guard lock(mutex_);
   if (run_active_) return "run " + (view_ ? view_->run_id : std::string("?")) + " is active";
   if (plan.maneuvers.empty() || plan.maneuvers.front().samples.empty())
@@ -167,6 +181,10 @@ std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Pla
   r->id = std::make_shared<const std::string>(run_id);
   r->plan = std::move(plan);
   r->candump_path = candump_path;
+  if (guard_checker) {
+    r->guard_checker = guard_checker;
+    r->guard.emplace(vehicle_, *guard_checker);
+  }
   if (scene) {
     OnlineReplanner::RunSetup setup;
     setup.vehicle = vehicle_;
@@ -688,6 +706,27 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
       std::snprintf(buf, sizeof buf, "safety: hitch angle %.1f deg beyond gamma_max %.1f deg",
                     gamma * 180.0 / std::numbers::pi, vehicle.gamma_max * 180.0 / std::numbers::pi);
       begin_stop(StopKind::Safety, "safety_stopped", buf, st, now);
+    }
+  }
+
+  // 2a. A predicted contact of the measured footprint stops the truck before it enters a safety
+  // zone, an occupied cell or the workspace edge: smoothly when the safety deceleration stops
+  // it short of the contact, else at the emergency deceleration.
+  if (run_ && !run_->stopping && run_->guard && run_->fc.phase == DrivePhase::Driving &&
+      run_->seq % kGuardEvery == 0) {
+    auto& r = *run_;
+    const std::size_t k = static_cast<std::size_t>(std::max(0, r.fc.maneuver));
+    const double left =
+        k < r.plan.maneuvers.size() ? r.plan.maneuvers[k].length() - std::max(0.0, r.fc.s) : 0.0;
+    if (auto hit = r.guard->check(st.pose, st.steering, st.speed, left)) {
+      const double v = std::abs(st.speed);
+      const bool smooth = v * v / (2.0 * params_.safety_decel) + 0.2 < hit->distance;
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "predicted contact: the footprint would enter a safety zone, an occupied "
+                    "cell or the workspace edge in %.2f s (%.2f m) at truck (%.2f, %.2f)",
+                    hit->time, hit->distance, hit->pose.x, hit->pose.y);
+      begin_stop(smooth ? StopKind::Safety : StopKind::Emergency, "contact_stopped", buf, st, now);
     }
   }
 

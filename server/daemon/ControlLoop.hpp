@@ -115,6 +115,7 @@ class ControlLoop {
   std::optional<RunView> run_view() const;
 
  private:
+  static constexpr int kGuardEvery = 5;  ///< control periods between footprint predictions
   struct ActiveRun;
   enum class StopKind { Operator = 0, Safety = 1, Emergency = 2 };
   void thread_main();

@@ -53,18 +53,23 @@ PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& shou
   TwoLevelCollisionChecker checker(scene);
   io::PlannerOptions opts = options_;
   opts.record_tree = r.want_tree;
-  io::PlannerInstance inst = io::make_planner(name_, r.vehicle, opts);
+  // A plan is a result only when it is drivable from the request's start (the truck's pose):
+  // planners and seeds are tried until one's rollout is (DrivablePlanSearch).
+  io::DrivablePlanning planning = io::make_drivable_planning(name_, r.vehicle, opts);
+  const TwoLevelCollisionChecker margin(io::with_tracking_margin(scene, io::kTrackingMargin));
   PlanningRequest req(scene, checker);
   req.start = r.start;
   req.target_slot = r.slot.id;
   req.seed = r.seed;
   req.should_stop = should_stop;
   const auto t0 = clock::now();
-  Plan raw = inst.planner->plan(req);
+  DrivablePlanResult found = planning.search->search(req, r.start, &margin);
+  Plan& raw = found.raw;
   raw.stats.planning_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  const io::PostProcessed& pp = found.processed;
 
   PlanOutcome o;
-  o.status = to_string(raw.status);
+  o.status = to_string(pp.drivable ? PlanStatus::Solved : pp.plan.status);
   o.stats = {{"iterations", raw.stats.iterations},
              {"evaluations", raw.stats.evaluations},
              {"collision_checks", raw.stats.collision_checks},
@@ -72,36 +77,34 @@ PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& shou
              {"cost", raw.stats.cost},
              {"final_error", raw.stats.final_error},
              {"planning_ms", raw.stats.planning_ms},
-             {"maneuvers", raw.maneuvers.size()}};
+             {"maneuvers", raw.maneuvers.size()},
+             {"attempts", found.attempts},
+             {"attempt_failures", found.failures},
+             {"keeps_tracking_margin", found.keeps_margin}};
   if (name_ == "cascade")
     o.stats["selector"] = {{"mu_l", raw.stats.mu_l},
                            {"rho_obs", raw.stats.rho_obs},
                            {"iam_chosen", raw.stats.iam_chosen}};
   // The CL-RRT ran when it is the planner, or when the cascade fell back to it.
-  const bool clrrt_ran = inst.clrrt && inst.clrrt->last_result().stats.trees > 0;
+  const ClRrtPathPlanner* clrrt = planning.clrrt(found);
+  const bool clrrt_ran = clrrt && clrrt->last_result().stats.trees > 0;
   if (clrrt_ran) {
-    const ClRrtStats& cs = inst.clrrt->last_result().stats;
+    const ClRrtStats& cs = clrrt->last_result().stats;
     o.stats["clrrt"] = {{"trees", cs.trees},         {"iterations", cs.iterations},
                         {"nodes", cs.nodes},         {"simulations", cs.simulations},
                         {"solutions", cs.solutions}, {"cost_4_12", cs.cost}};
   }
-  if (r.want_tree && clrrt_ran) o.tree = tree_to_json(inst.clrrt->last_result());
-  if (!raw.solved()) {
-    o.reason = why_not(raw.status, inst.planner->name());
-    return o;
-  }
-
-  // The plan is driven from the request's start (the simulated truck is placed there), so the
-  // steering connection (4.5) starts from it too.
-  const io::PostProcessed pp = io::post_process(raw, checker, r.start);
+  if (r.want_tree && clrrt_ran) o.tree = tree_to_json(clrrt->last_result());
   o.stats["connection"] = {{"status", to_string(pp.connection)},
                            {"length_m", pp.connection_length},
                            {"junctions_connected", pp.junctions_connected}};
   o.stats["smoothing"] = to_string(pp.smoothing);
   if (!pp.drivable) {
-    o.status = "not_drivable";
-    o.reason =
-        std::string("the steering connection from the start failed: ") + to_string(pp.connection);
+    const bool request = pp.plan.status != PlanStatus::NoSolution;
+    o.reason = request ? why_not(pp.plan.status, name_) : pp.why;
+    if (!request && !found.failures.empty())
+      o.reason = "no drivable plan within the budget after " + std::to_string(found.attempts) +
+                 " attempt(s); last: " + found.failures.back();
     return o;
   }
   o.solved = true;

@@ -752,7 +752,7 @@ class App {
     dis('plan-cancel', !this.planning);
     dis('run-start', !solved || this.runActive || this.planning);
     dis('run-stop', !this.runActive);
-    const resumable = !this.runActive && !!this.run && ['stopped', 'emergency_stopped', 'safety_stopped', 'failed', 'aborted'].includes(this.run.status);
+    const resumable = !this.runActive && !!this.run && ['stopped', 'emergency_stopped', 'safety_stopped', 'contact_stopped', 'failed', 'aborted'].includes(this.run.status);
     dis('run-resume', !resumable || this.planning);
   }
 

@@ -141,7 +141,7 @@ export interface RunMetrics {
 export interface Run {
   id: string;
   plan_id: string;
-  status: 'active' | 'parked' | 'failed' | 'stopped' | 'emergency_stopped' | 'safety_stopped' | 'aborted';
+  status: 'active' | 'parked' | 'failed' | 'stopped' | 'emergency_stopped' | 'safety_stopped' | 'contact_stopped' | 'aborted';
   reason: string | null;
   metrics: RunMetrics | null;
   started_at: string;
