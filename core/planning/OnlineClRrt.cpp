@@ -255,7 +255,7 @@ std::optional<Plan> OnlineClRrt::make_plan(const Plan& raw, const TruckAxleState
     return plan;
   }
   // The offline chain (1.4), the same steps as a plan from `dockpilot plan` / the daemon.
-  PostProcessed pp = PlanPostProcessor(params_.speed)
+  PostProcessed pp = PlanPostProcessor(params_.speed, {}, {}, ConnectionMode::Merging)
                          .process(raw, static_checker_, to_trailer_axle(start, vehicle_));
   if (!pp.drivable || pp.plan.maneuvers.empty()) return std::nullopt;
   return std::move(pp.plan);

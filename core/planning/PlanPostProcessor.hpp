@@ -54,6 +54,16 @@ struct RolloutAcceptance {
 /// (The merging connection of 4.5, ClosedLoopConnection, is no longer part of the chain: a
 /// merging jump or a connection that could not converge within the first maneuver left plans
 /// that started up to 1.8 m off the truck.)
+/// How the plan is joined to the vehicle's pose.
+enum class ConnectionMode {
+  Rollout,  ///< the closed-loop rollout of every maneuver (the chain above; offline plans)
+  /// The merging connection of 4.5 (ClosedLoopConnection) from the pose and at the junctions,
+  /// then smoothing and the profile; the plan may keep a start or junction residual. The online
+  /// CL-RRT's candidates still use it: with the rollout, 2 of its 14 tests (a detour around a
+  /// car standing on the trajectory) found no conflict-free candidate within 60 s.
+  Merging,
+};
+
 class PlanPostProcessor {
  public:
   /// The speed limits of the driven plans: the comfort limits of 4.7 (SpeedLimits defaults),
@@ -67,8 +77,9 @@ class PlanPostProcessor {
 
   explicit PlanPostProcessor(const SpeedLimits& limits = default_limits(),
                              ClosedLoopRolloutParams rollout = {},
-                             RolloutAcceptance acceptance = {})
-      : limits_(limits), rollout_(rollout), acceptance_(acceptance) {}
+                             RolloutAcceptance acceptance = {},
+                             ConnectionMode mode = ConnectionMode::Rollout)
+      : limits_(limits), rollout_(rollout), acceptance_(acceptance), mode_(mode) {}
 
   PostProcessed process(const Plan& raw, const StateValidityChecker& chk,
                         const TrailerAxleState& vehicle_pose) const;
@@ -76,9 +87,13 @@ class PlanPostProcessor {
   const SpeedLimits& limits() const { return limits_; }
 
  private:
+  PostProcessed process_merging(const Plan& raw, const StateValidityChecker& chk,
+                                const TrailerAxleState& vehicle_pose) const;
+
   SpeedLimits limits_;
   ClosedLoopRolloutParams rollout_;
   RolloutAcceptance acceptance_;
+  ConnectionMode mode_;
 };
 
 }  // namespace dockpilot

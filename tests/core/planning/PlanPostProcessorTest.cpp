@@ -21,7 +21,10 @@ struct Fixture {
   TwoLevelCollisionChecker checker{scene};
   Plan raw;
   Fixture() {
-    const ClRrtPlanner planner(scene.vehicle);
+    ClRrtParams p;  // the product's tree (io::drivable_clrrt_params)
+    p.root_straight = 20.0;
+    p.max_reverse_driven_hitch = 0.35;
+    const ClRrtPlanner planner(scene.vehicle, p);
     const ClRrtResult r = planner.solve(make_clrrt_problem(scene), checker, 1);
     raw = ClRrtPathPlanner::to_plan(r, scene.vehicle, "clrrt");
   }
@@ -40,15 +43,18 @@ TEST(PlanPostProcessor, ConnectsFromAnOffsetPoseSmoothsAndProfiles) {
   pose.x += 0.4 * -std::sin(pose.delta);
   pose.y += 0.4 * std::cos(pose.delta);
   const PostProcessed pp = PlanPostProcessor().process(f.raw, f.checker, pose);
-  ASSERT_TRUE(pp.drivable);
+  ASSERT_TRUE(pp.drivable) << pp.why;
   EXPECT_EQ(pp.connection, ConnectionStatus::Connected);
-  EXPECT_GT(pp.connection_length, 0.0);
+  EXPECT_EQ(pp.rollout.status, RolloutStatus::Ok);
   const PlanSample& p0 = pp.plan.maneuvers.front().samples.front();
   EXPECT_NEAR(p0.x_trailer, pose.x, 1e-6);
   EXPECT_NEAR(p0.y_trailer, pose.y, 1e-6);
-  // The end in the slot is kept; every maneuver starts and ends at standstill and time runs on.
-  EXPECT_NEAR(pp.plan.maneuvers.back().samples.back().x_trailer,
-              f.raw.maneuvers.back().samples.back().x_trailer, 1e-6);
+  // The end in the slot is kept within the rollout's acceptance; every maneuver starts and ends
+  // at standstill and time runs on.
+  const PlanSample& end = pp.plan.maneuvers.back().samples.back();
+  const PlanSample& slot = f.raw.maneuvers.back().samples.back();
+  EXPECT_LE(std::hypot(end.x_trailer - slot.x_trailer, end.y_trailer - slot.y_trailer),
+            RolloutAcceptance{}.end_distance);
   double t_prev = -1.0;
   for (const Maneuver& m : pp.plan.maneuvers) {
     EXPECT_EQ(m.samples.front().v, 0.0);
@@ -79,6 +85,18 @@ TEST(PlanPostProcessor, UsesItsSpeedLimits) {
   EXPECT_DOUBLE_EQ(plan_duration(PlanPostProcessor().process(f.raw, f.checker, pose).plan), d4);
 }
 
+TEST(PlanPostProcessor, APlanEndingOffTheSlotOrCollidingIsNotDrivableAndSaysWhy) {
+  const Fixture f;
+  ASSERT_TRUE(f.raw.solved());
+  // A truck 3 m beside the start: the rollout cannot reach the plan in time.
+  TrailerAxleState pose = f.raw.maneuvers.front().samples.front().trailer_state();
+  pose.x += 3.0 * -std::sin(pose.delta);
+  pose.y += 3.0 * std::cos(pose.delta);
+  const PostProcessed pp = PlanPostProcessor().process(f.raw, f.checker, pose);
+  EXPECT_FALSE(pp.drivable);
+  EXPECT_NE(pp.why.find("rollout"), std::string::npos) << pp.why;
+}
+
 TEST(PlanPostProcessor, UnsolvedPlanIsNotDrivable) {
   const Fixture f;
   ASSERT_TRUE(f.raw.solved());
@@ -87,6 +105,7 @@ TEST(PlanPostProcessor, UnsolvedPlanIsNotDrivable) {
   const PostProcessed np = PlanPostProcessor().process(
       none, f.checker, none.maneuvers.front().samples.front().trailer_state());
   EXPECT_FALSE(np.drivable);
+  EXPECT_NE(np.why.find("not solved"), std::string::npos) << np.why;
   EXPECT_EQ(np.plan.sample_count(), f.raw.sample_count());
 }
 
