@@ -36,7 +36,8 @@ TEST(PlanCli, WritesThePlanWithTheFixedFieldNames) {
 
 TEST(PlanCli, TheJunctionResidualIsConnectedAway) {
   // IAM leaves its M1/M2 residual at P2: the raw plan's reverse maneuver starts with the trailer
-  // tens of centimetres from where the forward maneuver leaves it; post-processing connects it.
+  // tens of centimetres from where the forward maneuver leaves it; the post-processing's
+  // closed-loop rollout drives the reverse maneuver from where the forward one ended.
   auto trailer_gap = [](const nlohmann::json& plan) {
     const auto& a = plan["maneuvers"][0]["samples"].back();
     const auto& b = plan["maneuvers"][1]["samples"].front();
@@ -50,8 +51,7 @@ TEST(PlanCli, TheJunctionResidualIsConnectedAway) {
   const auto jr = nlohmann::json::parse(raw.output), jp = nlohmann::json::parse(pp.output);
   EXPECT_GT(trailer_gap(jr), 0.05);
   EXPECT_EQ(jp["connection"]["status"], "not_needed");  // IAM starts exactly at the truck
-  EXPECT_EQ(jp["connection"]["junctions_connected"], 1);
-  EXPECT_LT(trailer_gap(jp), 0.02);
+  EXPECT_LT(trailer_gap(jp), 0.01);
 }
 
 TEST(PlanCli, CascadeLoadsTheRepositorySelector) {
@@ -95,7 +95,9 @@ TEST(RunCli, DrivesFromAnOffsetStartThroughTheConnectionAndWritesTheSvg) {
   ASSERT_TRUE(r.code == 0 || r.code == 1) << r.output;
   const auto j = nlohmann::json::parse(slurp(out));
   EXPECT_EQ(j["connection"]["status"], "connected");
-  EXPECT_GT(j["connection"]["length_m"].get<double>(), 1.0);
+  EXPECT_EQ(j["drivable"], true);
+  EXPECT_EQ(j["rollout"]["status"], "ok");
+  EXPECT_GT(j["rollout"]["start_offset_m"].get<double>(), 0.3);
   // The plan now starts where the truck is, not at the scenario's start.
   const auto& first = j["plan"]["maneuvers"][0]["samples"][0];
   EXPECT_NEAR(first["x_trailer"].get<double>(), j["connection"]["start"]["x_trailer"], 1e-6);

@@ -45,8 +45,7 @@ class StraightReverse : public Planner {
     for (int i = 0; i <= 300; ++i) {
       const double x = x0 - (x0 - 30.0) * i / 300.0;
       const TrailerAxleState t{0.0, 0.0, x, y};
-      m.samples.push_back(make_sample(to_truck_axle(t, p.vehicle), p.vehicle,
-                                      (x0 - x), 0.0));
+      m.samples.push_back(make_sample(to_truck_axle(t, p.vehicle), p.vehicle, (x0 - x), 0.0));
     }
     p.maneuvers.push_back(m);
     return p;
@@ -106,7 +105,8 @@ TEST(DrivablePlanSearch, RequestFailuresAreNotRetriedAndTheBudgetIsKept) {
   StraightReverse blocked(0.0, PlanStatus::StartInCollision);
   StraightReverse good(0.0);
   PlanningRequest req(s, chk);
-  const DrivablePlanResult r = DrivablePlanSearch({{&blocked, true}, {&good, true}}).search(req, s.initial);
+  const DrivablePlanResult r =
+      DrivablePlanSearch({{&blocked, true}, {&good, true}}).search(req, s.initial);
   EXPECT_FALSE(r.found());
   EXPECT_EQ(r.processed.plan.status, PlanStatus::StartInCollision);
   EXPECT_EQ(good.calls, 0);
@@ -115,7 +115,8 @@ TEST(DrivablePlanSearch, RequestFailuresAreNotRetriedAndTheBudgetIsKept) {
   StraightReverse off(6.0);
   int polls = 0;
   req.should_stop = [&polls] { return ++polls > 0; };
-  const DrivablePlanResult spent = DrivablePlanSearch({{&off, true}, {&good, true}}).search(req, s.initial);
+  const DrivablePlanResult spent =
+      DrivablePlanSearch({{&off, true}, {&good, true}}).search(req, s.initial);
   EXPECT_FALSE(spent.found());
   EXPECT_EQ(spent.attempts, 1);
   EXPECT_EQ(spent.processed.plan.status, PlanStatus::NoSolution);
