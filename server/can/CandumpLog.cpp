@@ -76,6 +76,8 @@ CanResult<CandumpRecord> parse_candump(std::string_view line) {
   const auto secs = line.substr(1, dot - 1);
   const auto usecs = line.substr(dot + 1, close - dot - 1);
   if (secs.empty() || usecs.size() != 6) return bad("timestamp must have 6 fractional digits");
+  // 12 digits (until the year 33658) keep seconds * 10^6 inside int64: more overflowed (UB).
+  if (secs.size() > 12) return bad("timestamp seconds out of range (at most 12 digits)");
   std::int64_t sec = 0, usec = 0;
   for (char c : secs) {
     if (c < '0' || c > '9') return bad("timestamp seconds not a number");

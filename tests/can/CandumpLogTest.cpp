@@ -114,6 +114,16 @@ TEST(Candump, RejectsMalformedLines) {
   }
 }
 
+// Found by fuzz_candump (tests/fuzz/regressions/fuzz_candump): seconds * 10^6 overflowed int64.
+TEST(Candump, RejectsTimestampsBeyondInt64) {
+  const auto p = parse_candump("(11111111111111111111.000000) vcan0 123#00");
+  EXPECT_EQ(p.status, CanStatus::BadFormat);
+  EXPECT_NE(p.error.find("out of range"), std::string::npos) << p.error;
+  const auto ok = parse_candump("(999999999999.999999) vcan0 123#00");
+  ASSERT_TRUE(ok.ok()) << ok.error;
+  EXPECT_EQ(ok.value.time_us, 999999999999999999);
+}
+
 TEST(CandumpWriter, WritesOneParsableLinePerFrame) {
   const auto path = std::filesystem::temp_directory_path() /
                     ("dp_candump_" + std::to_string(::getpid()) + ".log");
