@@ -5,6 +5,7 @@
 #include "daemon/Utf8.hpp"
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
+#include "daemon/PushedObjects.hpp"
 #include "daemon/StaticFiles.hpp"
 #include "daemon/VehicleJson.hpp"
 #include "io/ScenarioJson.hpp"
@@ -37,7 +38,7 @@ static int limit_param(const Request& req, int fallback, int max) {
 // The validated document's objects as the replanner takes them: an oriented box of length x
 // width centred on the pose, prediction times relative to the push. Checks what the schema
 // cannot: strictly increasing prediction times, unique ids. Throws ApiError 422 naming the field.
-static std::vector<PushedObject> pushed_objects(const json& objs) {
+std::vector<PushedObject> pushed_objects(const json& objs) {
   std::vector<PushedObject> out;
   out.reserve(objs.size());
   auto pose = [](const json& j) {

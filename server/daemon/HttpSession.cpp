@@ -32,8 +32,19 @@ void HttpSession::do_read() {
                    beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
 
-static http::response<http::string_body> to_beast(const Response& r, unsigned version,
-                                                  bool keep_alive) {
+Request to_request(http::request<http::string_body>& req, const std::string& remote) {
+  Request r;
+  r.method = std::string(req.method_string());
+  r.target = std::string(req.target());
+  r.authorization = std::string(req[http::field::authorization]);
+  r.content_type = std::string(req[http::field::content_type]);
+  r.if_none_match = std::string(req[http::field::if_none_match]);
+  r.body = std::move(req.body());
+  r.remote = remote;
+  return r;
+}
+
+http::response<http::string_body> to_beast(const Response& r, unsigned version, bool keep_alive) {
   http::response<http::string_body> res{static_cast<http::status>(r.status), version};
   res.set(http::field::server, "dockpilotd");
   res.set(http::field::content_type, r.content_type);
@@ -90,14 +101,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
 void HttpSession::handle_request(http::request<http::string_body>&& req) {
   if (websocket::is_upgrade(req)) return upgrade(std::move(req));
 
-  Request r;
-  r.method = std::string(req.method_string());
-  r.target = std::string(req.target());
-  r.authorization = std::string(req[http::field::authorization]);
-  r.content_type = std::string(req[http::field::content_type]);
-  r.if_none_match = std::string(req[http::field::if_none_match]);
-  r.body = std::move(req.body());
-  r.remote = remote_;
+  Request r = to_request(req, remote_);
   Response out;
   if (!parse_target(r.target, r.path, r.query)) {
     out = error_response(400, "bad_request", "malformed request target");

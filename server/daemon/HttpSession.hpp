@@ -9,6 +9,12 @@
 
 namespace dockpilot::server {
 
+/// The router's view of a parsed request (the body is moved out). Free functions, so the fuzz
+/// target (tests/fuzz) runs the same conversion as a connection.
+Request to_request(http::request<http::string_body>& req, const std::string& remote);
+/// The Beast response for a router Response.
+http::response<http::string_body> to_beast(const Response& r, unsigned version, bool keep_alive);
+
 /// One HTTP/1.1 connection (advanced-server pattern): reads a request with a body limit and a
 /// timeout, answers it through the Router, keeps the connection alive when asked, and hands a
 /// WebSocket upgrade of /api/v1/telemetry to a WebSocketSession after checking the token.
