@@ -11,6 +11,22 @@ endif()
 
 option(DOCKPILOT_BUILD_TESTS "Build the tests" ON)
 option(DOCKPILOT_BUILD_BENCH "Build the Google Benchmarks" ON)
+option(DOCKPILOT_FUZZ "Build the libFuzzer targets (tests/fuzz) with ASan+UBSan, nothing else" OFF)
+
+if(DOCKPILOT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DOCKPILOT_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # Every library the targets link carries the coverage instrumentation and the sanitizers;
+  # -fno-sanitize-recover makes UBSan findings crash, so libFuzzer stops and keeps the input.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  # The fuzz build is a separate tree (build-fuzz/): the tests, benchmarks, CLI, trucksim and HMI
+  # are the normal build's business and would only lengthen the clang build.
+  set(DOCKPILOT_BUILD_TESTS OFF)
+  set(DOCKPILOT_BUILD_BENCH OFF)
+endif()
 
 # Warnings apply to our own targets only (third-party headers are included as SYSTEM).
 set(DOCKPILOT_WARNINGS -Wall -Wextra -Wpedantic)
@@ -22,6 +38,11 @@ find_package(nlohmann_json 3 REQUIRED)
 add_subdirectory(core)
 add_subdirectory(server)
 add_subdirectory(server/can)
+if(DOCKPILOT_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(server/trucksim)
 add_subdirectory(tools)
 add_subdirectory(web)

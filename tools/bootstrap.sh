@@ -13,6 +13,7 @@ PACKAGES=(
   libexpat1-dev
   chromium fonts-liberation
   python3  # the scenario harness and the load benchmark (tools/harness, tools/bench)
+  clang libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh, docs/fuzzing.md)
 )
 # The HMI's build tools come from npm; Debian's nodejs/npm only when no npm is installed yet (a
 # newer Node from elsewhere is kept). Node 18 (Debian 12) is enough for web/package.json.
