@@ -120,6 +120,9 @@ CanResult<CandumpRecord> parse_candump(std::string_view line) {
   auto data = frame.substr(hash + 1);
   if (!data.empty() && data[0] == '#') return bad("CAN FD frames are not supported");
   if (!data.empty() && (data[0] == 'R' || data[0] == 'r')) {
+    // An error frame's bytes are the error report: it has no remote form (and the writer, which
+    // prints an error frame's data, could not write this record back).
+    if (r.error_frame) return bad("an error frame cannot be a remote frame");
     r.frame.rtr = true;
     if (data.size() == 2 && data[1] >= '0' && data[1] <= '8') {
       r.frame.dlc = static_cast<std::uint8_t>(data[1] - '0');

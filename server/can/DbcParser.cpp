@@ -1,9 +1,17 @@
 #include "can/DbcParser.hpp"
 
+#include <charconv>
 #include <regex>
 #include <sstream>
 
 namespace dockpilot::can {
+
+// A decimal field of at most `max`: false when it does not fit (std::stoul threw out_of_range on
+// those, escaping the CanResult contract, and narrowed silently to unsigned beyond 32 bits).
+static bool parse_uint(const std::string& digits, std::uint64_t max, std::uint64_t& out) {
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), out);
+  return ec == std::errc() && end == digits.data() + digits.size() && out <= max;
+}
 
 const DbcMessage* DbcFile::find(std::uint32_t id) const {
   for (const auto& m : messages) {
@@ -37,11 +45,13 @@ CanResult<DbcFile> parse_dbc(std::string_view text) {
       if (!std::regex_match(line, m, bo))
         return R::failure(CanStatus::BadFormat, where + "malformed BO_");
       DbcMessage msg;
-      const auto raw_id = std::stoull(m[1].str());
+      std::uint64_t raw_id = 0, dlc = 0;
+      if (!parse_uint(m[1].str(), 0xFFFFFFFFULL, raw_id) || !parse_uint(m[3].str(), 0xFFFF, dlc))
+        return R::failure(CanStatus::BadFormat, where + "BO_ id or DLC out of range");
       msg.extended = (raw_id & 0x80000000ULL) != 0;
       msg.id = static_cast<std::uint32_t>(raw_id & 0x1FFFFFFFULL);
       msg.name = m[2].str();
-      msg.dlc = static_cast<unsigned>(std::stoul(m[3].str()));
+      msg.dlc = static_cast<unsigned>(dlc);
       msg.sender = m[4].str();
       out.messages.push_back(std::move(msg));
       current = &out.messages.back();
@@ -58,8 +68,12 @@ CanResult<DbcFile> parse_dbc(std::string_view text) {
       }
       DbcSignal s;
       s.name = m[1].str();
-      s.start_bit = static_cast<unsigned>(std::stoul(m[3].str()));
-      s.length = static_cast<unsigned>(std::stoul(m[4].str()));
+      std::uint64_t start = 0, length = 0;
+      if (!parse_uint(m[3].str(), 0xFFFF, start) || !parse_uint(m[4].str(), 0xFFFF, length))
+        return R::failure(CanStatus::BadFormat,
+                          where + "start bit or length out of range in SG_ " + s.name);
+      s.start_bit = static_cast<unsigned>(start);
+      s.length = static_cast<unsigned>(length);
       s.order = m[5].str() == "1" ? ByteOrder::Intel : ByteOrder::Motorola;
       s.is_signed = m[6].str() == "-";
       try {

@@ -124,6 +124,14 @@ TEST(Candump, RejectsTimestampsBeyondInt64) {
   EXPECT_EQ(ok.value.time_us, 999999999999999999);
 }
 
+// Found by fuzz_candump: an error frame with 'R' parsed, but the writer prints an error frame's
+// data bytes, so the record could not be written back.
+TEST(Candump, RejectsRemoteErrorFrames) {
+  const auto p = parse_candump("(0000000000.000005) vcan0 20000001#R4");
+  EXPECT_EQ(p.status, CanStatus::BadFormat);
+  EXPECT_NE(p.error.find("error frame cannot be a remote frame"), std::string::npos) << p.error;
+}
+
 TEST(CandumpWriter, WritesOneParsableLinePerFrame) {
   const auto path = std::filesystem::temp_directory_path() /
                     ("dp_candump_" + std::to_string(::getpid()) + ".log");

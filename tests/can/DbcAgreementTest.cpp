@@ -97,5 +97,24 @@ TEST(DbcParser, MalformedLinesFailWithTheirLineNumber) {
   EXPECT_NE(r.error.find("line 1: malformed BO_"), std::string::npos) << r.error;
 }
 
+// Found by fuzz_dbc (tests/fuzz/regressions/fuzz_dbc): numbers too large for their field threw
+// std::out_of_range out of parse_dbc instead of failing with BadFormat.
+TEST(DbcParser, NumbersBeyondTheirFieldFailWithBadFormat) {
+  auto r = parse_dbc("BO_ 25555555555555555555555 M: 8 X\n");
+  EXPECT_EQ(r.status, CanStatus::BadFormat);
+  EXPECT_NE(r.error.find("line 1: BO_ id or DLC out of range"), std::string::npos) << r.error;
+  r = parse_dbc("BO_ 4294967296 M: 8 X\n");
+  EXPECT_EQ(r.status, CanStatus::BadFormat) << "id above 32 bits";
+  r = parse_dbc("BO_ 1 M: 99999999999999999999 X\n");
+  EXPECT_EQ(r.status, CanStatus::BadFormat) << "DLC";
+  r = parse_dbc("BO_ 1 M: 8 X\n SG_ A : 4294967296|8@1+ (1,0) [0|1] \"\" Y\n");
+  EXPECT_NE(r.error.find("line 2: start bit or length out of range"), std::string::npos)
+      << r.error;
+  r = parse_dbc("BO_ 2147483649 M: 8 X\n");
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_TRUE(r.value.messages.at(0).extended);
+  EXPECT_EQ(r.value.messages.at(0).id, 1u);
+}
+
 }  // namespace
 }  // namespace dockpilot::can
