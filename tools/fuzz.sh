@@ -74,7 +74,7 @@ for t in "${TARGETS[@]}"; do
     -timeout=25 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art" \
     "$corpus" "$reg" >"$log" 2>&1 || rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}' | tail -1)
-  eps=$(grep -o 'stat::average_exec_per_sec: [0-9]*' "$log" | awk '{print $2}' | tail -1)
+  eps=$(awk '/stat::average_exec_per_sec:/ {print $2}' "$log" | tail -1)
   cov=$(grep -Eo '(DONE|pulse|REDUCE|NEW) +cov: [0-9]+ ft: [0-9]+' "$log" | tail -1 |
         sed -E 's/.*cov: ([0-9]+) ft: ([0-9]+)/cov \1 ft \2/')
   line=$(printf '%-18s %12s execs %8s/s  %s  corpus %s' "$t" "${execs:-?}" "${eps:-?}" \
