@@ -6,6 +6,7 @@
 // one). Contract: every request gets a response; an exception or a crash is a finding.
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -44,8 +45,10 @@ App& app() {
 // POST /api/v1/plans holds a job and a stored row for good (no queue bound yet, issue 14 item
 // 4), so a fuzz run would grow without limit and measure the planner instead of the parser.
 // Their bodies are fuzzed by fuzz_json_bodies; without a token they are fuzzed here (401).
+// DOCKPILOT_FUZZ_ALL_ROUTES=1 routes them too (to watch the memory that costs).
 bool skipped_with_token(const Request& r) {
-  return r.method == "POST" &&
+  static const bool all = std::getenv("DOCKPILOT_FUZZ_ALL_ROUTES") != nullptr;
+  return !all && r.method == "POST" &&
          (r.path.rfind("/api/v1/plans", 0) == 0 || r.path.rfind("/api/v1/runs", 0) == 0);
 }
 
