@@ -108,8 +108,7 @@ TEST(DbcParser, NumbersBeyondTheirFieldFailWithBadFormat) {
   r = parse_dbc("BO_ 1 M: 99999999999999999999 X\n");
   EXPECT_EQ(r.status, CanStatus::BadFormat) << "DLC";
   r = parse_dbc("BO_ 1 M: 8 X\n SG_ A : 4294967296|8@1+ (1,0) [0|1] \"\" Y\n");
-  EXPECT_NE(r.error.find("line 2: start bit or length out of range"), std::string::npos)
-      << r.error;
+  EXPECT_NE(r.error.find("line 2: start bit or length out of range"), std::string::npos) << r.error;
   r = parse_dbc("BO_ 2147483649 M: 8 X\n");
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_TRUE(r.value.messages.at(0).extended);
