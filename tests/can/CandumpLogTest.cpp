@@ -114,6 +114,24 @@ TEST(Candump, RejectsMalformedLines) {
   }
 }
 
+// Found by fuzz_candump (tests/fuzz/regressions/fuzz_candump): seconds * 10^6 overflowed int64.
+TEST(Candump, RejectsTimestampsBeyondInt64) {
+  const auto p = parse_candump("(11111111111111111111.000000) vcan0 123#00");
+  EXPECT_EQ(p.status, CanStatus::BadFormat);
+  EXPECT_NE(p.error.find("out of range"), std::string::npos) << p.error;
+  const auto ok = parse_candump("(999999999999.999999) vcan0 123#00");
+  ASSERT_TRUE(ok.ok()) << ok.error;
+  EXPECT_EQ(ok.value.time_us, 999999999999999999);
+}
+
+// Found by fuzz_candump: an error frame with 'R' parsed, but the writer prints an error frame's
+// data bytes, so the record could not be written back.
+TEST(Candump, RejectsRemoteErrorFrames) {
+  const auto p = parse_candump("(0000000000.000005) vcan0 20000001#R4");
+  EXPECT_EQ(p.status, CanStatus::BadFormat);
+  EXPECT_NE(p.error.find("error frame cannot be a remote frame"), std::string::npos) << p.error;
+}
+
 TEST(CandumpWriter, WritesOneParsableLinePerFrame) {
   const auto path = std::filesystem::temp_directory_path() /
                     ("dp_candump_" + std::to_string(::getpid()) + ".log");
