@@ -46,8 +46,7 @@ ExecutionResult PlanExecutor::run(const Plan& plan, const TrailerAxleState& star
     if (follower.finished() && !contact_stop) break;
     if (guard && !contact_stop && step % guard_every == 0 &&
         c.phase != DrivePhase::SteeringAtStandstill) {
-      const std::size_t k = static_cast<std::size_t>(std::max(0, c.maneuver));
-      const double left = plan.maneuvers[k].length() - arc;  // the truck stops at the end
+      const double left = follower.remaining_distance();  // the truck stops at the end
       if (auto hit = guard->check(plant.measured(), plant.steering(), plant.speed(), left)) {
         contact_stop = true;
         stop_gear = plant.speed() > 0.0 ? 1 : -1;

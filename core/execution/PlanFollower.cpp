@@ -126,6 +126,7 @@ bool PlanFollower::begin_maneuver(const FollowerFeedback&) {
         Active{std::move(path), ProfileTable(m), m.direction == Direction::Forward, target});
     phase_ = DrivePhase::SteeringAtStandstill;
     phase_t_ = 0.0;
+    remaining_ = m.length();
     return true;
   }
   maneuver_ = static_cast<int>(plan_.maneuvers.size()) - 1;
@@ -206,6 +207,7 @@ FollowerCommand PlanFollower::step(const FollowerFeedback& fb, double dt) {
     const ControlOutput out = ctrl.update(in);
     double s_rem = a.profile.length - out.s;
     if (out.past_end) s_rem = std::min(s_rem, 0.0);
+    remaining_ = std::max(0.0, s_rem);
     double v_ref = 0.0, a_ref = 0.0;
     a.profile.at(out.s, v_ref, a_ref);
     const auto lo = lc_.update(v_ref, a_ref, std::abs(fb.speed), s_rem, a.profile.s_decel, dt);

@@ -136,6 +136,9 @@ class PlanFollower {
   /// [m] the guidance point's latest lateral error (kept through standstill phases).
   double lateral_error() const { return last_e_; }
   int maneuver() const { return maneuver_; }
+  /// [m] guidance-point arc left in the active maneuver as of the last driving command (its
+  /// length before it starts): how far the truck still drives before it stops.
+  double remaining_distance() const { return remaining_; }
   /// [s] driving time limit of maneuver k (ExecutionParams::maneuver_time_factor / _margin).
   double maneuver_time_limit(int k) const;
   int maneuver_count() const { return static_cast<int>(plan_.maneuvers.size()); }
@@ -163,6 +166,7 @@ class PlanFollower {
   bool diverged_ = false;  // the last driving command had |e_lat| beyond the bound
   bool drove_ = false;     // the last command was a driving one (gamma checked after it)
   double last_e_ = 0.0;
+  double remaining_ = 0.0;
   double last_steering_ = 0.0;
   double iae_ = 0.0, drive_time_ = 0.0, mo_ = 0.0;
   // MO_lat_k of the maneuver being driven (see ExecutionMetrics::mo_lat_m).

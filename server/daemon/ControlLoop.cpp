@@ -715,9 +715,7 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
   if (run_ && !run_->stopping && run_->guard && run_->fc.phase == DrivePhase::Driving &&
       run_->seq % kGuardEvery == 0) {
     auto& r = *run_;
-    const std::size_t k = static_cast<std::size_t>(std::max(0, r.fc.maneuver));
-    const double left =
-        k < r.plan.maneuvers.size() ? r.plan.maneuvers[k].length() - std::max(0.0, r.fc.s) : 0.0;
+    const double left = r.follower->remaining_distance();  // the truck stops at the end
     if (auto hit = r.guard->check(st.pose, st.steering, st.speed, left)) {
       const double v = std::abs(st.speed);
       const bool smooth = v * v / (2.0 * params_.safety_decel) + 0.2 < hit->distance;
