@@ -211,6 +211,36 @@ TEST(Daemon, RunParksWithTelemetryOverWebSocketAndInTheStore) {
             << value("dockpilot_control_period_max_seconds") * 1e3 << " ms\n";
 }
 
+// A crate put down on the path after the plan was made (the scene changed): the control loop's
+// footprint prediction stops the truck before its trailer enters the crate's safety zone, and
+// the run ends contact_stopped with the reason, not parked or failed.
+TEST(Daemon, APredictedContactStopsTheTruckBeforeTheZone) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  const std::string pid = direct_plan(port, 50.0);  // 30 m straight reverse to x = 20
+  const std::string sid = http(port, "GET", "/api/v1/plans/" + pid).json()["scenario_id"];
+  json scene = dock_scenario(50.0);
+  // Crate 1 m x 1 m at x = 35 on the trailer's path; its generic zone (0.3 m) ends at x = 35.8.
+  scene["static_obstacles"] = {{{"id", "crate"},
+                                {"type", "generic"},
+                                {"box", {{"x", 35.0}, {"y", 10.0}, {"yaw", 0.0},
+                                         {"length", 1.0}, {"width", 1.0}}}}};
+  ASSERT_EQ(http(port, "PUT", "/api/v1/scenarios/" + sid, scene.dump()).status, 200);
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  ASSERT_EQ(run.status, 201) << run.body;
+  const std::string rid = run.json()["id"];
+  const json r = wait_run_end(port, rid, 90s);
+  EXPECT_EQ(r["status"], "contact_stopped") << r.dump();
+  EXPECT_NE(r["reason"].get<std::string>().find("predicted contact"), std::string::npos);
+  // Standing before the zone: the trailer's rear bumper (3.1 m behind its axle) short of 35.8.
+  json tel = http(port, "GET", "/api/v1/runs/" + rid + "/telemetry?limit=10000").json();
+  double min_x = 1e9;
+  for (const auto& s : tel["samples"]) min_x = std::min(min_x, s["x_trailer"].get<double>());
+  EXPECT_GT(min_x - 3.1, 35.8) << "trailer axle reached x = " << min_x;
+  EXPECT_NEAR(tel["samples"].back()["v"].get<double>(), 0.0, 1e-2);
+}
+
 TEST(Daemon, SigtermStopsTheTruckAndExitsZero) {
   TempDir d;
   std::string rid;
