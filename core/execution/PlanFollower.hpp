@@ -74,7 +74,14 @@ struct MetricsAccumulator {
 
 /// StoppedForContact: the executor's FootprintGuard predicted a contact and stopped the truck
 /// (PlanExecutor, the daemon's control loop); the follower itself never returns it.
-enum class ExecutionStatus { Completed, Jackknife, Diverged, Timeout, InvalidPlan, StoppedForContact };
+enum class ExecutionStatus {
+  Completed,
+  Jackknife,
+  Diverged,
+  Timeout,
+  InvalidPlan,
+  StoppedForContact
+};
 const char* to_string(ExecutionStatus s);
 
 /// What the truck reports each period (measured, never the simulator's truth).

@@ -10,9 +10,9 @@
 
 #include "can/RealtimeThread.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
-#include "execution/FootprintGuard.hpp"
 #include "daemon/Store.hpp"
 #include "daemon/Utf8.hpp"
+#include "execution/FootprintGuard.hpp"
 
 namespace dockpilot::server {
 

@@ -92,3 +92,55 @@ TEST(PlanExecutor, RefusesAnUnsolvedPlan) {
 
 }  // namespace
 }  // namespace dockpilot
+
+namespace dockpilot {
+namespace {
+
+// A straight 30 m reverse in an open yard with a crate put on the path after planning: with
+// the scene's checker the executor's footprint guard brakes the truck before the trailer enters
+// the crate's zone; without it the truck drives into it.
+TEST(PlanExecutor, TheFootprintGuardStopsBeforeAPredictedContact) {
+  Scenario sc;
+  sc.workspace = {0.0, 0.0, 100.0, 40.0};
+  ParkingSlot slot;
+  slot.id = "a";
+  slot.pose = {20.0, 20.0, 0.0};
+  sc.slots.push_back(slot);
+  sc.target_slot = "a";
+  sc.initial = {0.0, 0.0, 50.0, 20.0};
+  Plan plan;
+  plan.status = PlanStatus::Solved;
+  plan.vehicle = sc.vehicle;
+  Maneuver m;
+  m.direction = Direction::Reverse;
+  for (int i = 0; i <= 300; ++i) {
+    const TrailerAxleState t{0.0, 0.0, 50.0 - 0.1 * i, 20.0};
+    m.samples.push_back(make_sample(to_truck_axle(t, sc.vehicle), sc.vehicle, 0.1 * i, 0.0));
+  }
+  plan.maneuvers.push_back(m);
+  apply_speed_profile(plan, SpeedLimits{});
+  StaticObstacle crate;
+  crate.id = "crate";
+  crate.type = ObstacleType::Generic;  // 0.3 m zone: the zone ends at x = 35.8
+  crate.shape = OrientedBox{{35.0, 20.0, 0.0}, 1.0, 1.0};
+  sc.obstacles.push_back(crate);
+  const TwoLevelCollisionChecker chk(sc);
+
+  const PlanExecutor ex(sc.vehicle);
+  const ExecutionResult guarded = ex.run(plan, sc.initial, &chk);
+  EXPECT_EQ(guarded.status, ExecutionStatus::StoppedForContact);
+  EXPECT_NE(guarded.stop_reason.find("predicted contact"), std::string::npos);
+  EXPECT_FALSE(guarded.metrics.success);
+  for (const DrivenSample& d : guarded.driven)
+    ASSERT_TRUE(chk.is_valid(d.sample.truck_state())) << d.sample.x_trailer;
+  EXPECT_NEAR(guarded.driven.back().sample.v, 0.0, 0.02);
+
+  const ExecutionResult blind = ex.run(plan, sc.initial);
+  EXPECT_EQ(blind.status, ExecutionStatus::Completed);
+  bool touched = false;
+  for (const DrivenSample& d : blind.driven) touched |= !chk.is_valid(d.sample.truck_state());
+  EXPECT_TRUE(touched);
+}
+
+}  // namespace
+}  // namespace dockpilot

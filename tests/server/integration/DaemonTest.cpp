@@ -222,10 +222,10 @@ TEST(Daemon, APredictedContactStopsTheTruckBeforeTheZone) {
   const std::string sid = http(port, "GET", "/api/v1/plans/" + pid).json()["scenario_id"];
   json scene = dock_scenario(50.0);
   // Crate 1 m x 1 m at x = 35 on the trailer's path; its generic zone (0.3 m) ends at x = 35.8.
-  scene["static_obstacles"] = {{{"id", "crate"},
-                                {"type", "generic"},
-                                {"box", {{"x", 35.0}, {"y", 10.0}, {"yaw", 0.0},
-                                         {"length", 1.0}, {"width", 1.0}}}}};
+  scene["static_obstacles"] = {
+      {{"id", "crate"},
+       {"type", "generic"},
+       {"box", {{"x", 35.0}, {"y", 10.0}, {"yaw", 0.0}, {"length", 1.0}, {"width", 1.0}}}}};
   ASSERT_EQ(http(port, "PUT", "/api/v1/scenarios/" + sid, scene.dump()).status, 200);
   auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
   ASSERT_EQ(run.status, 201) << run.body;
