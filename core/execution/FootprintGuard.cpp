@@ -38,4 +38,19 @@ std::optional<PredictedContact> FootprintGuard::check(const TruckAxleState& meas
   return std::nullopt;
 }
 
+std::optional<PredictedContact> FootprintGuard::check_path(const TruckAxleState& measured,
+                                                           const std::vector<TruckAxleState>& poses,
+                                                           double step) const {
+  if (!checker_.is_valid(measured)) return PredictedContact{0.0, 0.0, measured};
+  TruckAxleState prev = measured;
+  double travel = 0.0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    travel += std::hypot(poses[i].x - prev.x, poses[i].y - prev.y);
+    if (!checker_.is_motion_valid(prev, 0.0, poses[i], 0.0))
+      return PredictedContact{step * static_cast<double>(i + 1), travel, poses[i]};
+    prev = poses[i];
+  }
+  return std::nullopt;
+}
+
 }  // namespace dockpilot

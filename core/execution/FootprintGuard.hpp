@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "collision/StateValidityChecker.hpp"
 #include "model/TruckTrailerState.hpp"
@@ -40,6 +41,12 @@ class FootprintGuard {
   /// the maneuver. Also reports the current pose when it is already not valid.
   std::optional<PredictedContact> check(const TruckAxleState& measured, double steering,
                                         double speed, double max_travel) const;
+
+  /// The first of `poses` (a closed-loop prediction, PlanFollower::predict, `step` [s] apart,
+  /// starting one step after `measured`) whose motion from the previous one is not valid.
+  std::optional<PredictedContact> check_path(const TruckAxleState& measured,
+                                             const std::vector<TruckAxleState>& poses,
+                                             double step) const;
 
   const FootprintGuardParams& params() const { return params_; }
 

@@ -46,8 +46,9 @@ ExecutionResult PlanExecutor::run(const Plan& plan, const TrailerAxleState& star
     if (follower.finished() && !contact_stop) break;
     if (guard && !contact_stop && step % guard_every == 0 &&
         c.phase != DrivePhase::SteeringAtStandstill) {
-      const double left = follower.remaining_distance();  // the truck stops at the end
-      if (auto hit = guard->check(plant.measured(), plant.steering(), plant.speed(), left)) {
+      const FollowerFeedback fb{plant.measured(), plant.steering(), plant.speed()};
+      const auto poses = follower.predict(fb, kGuardHorizon, kGuardStep);
+      if (auto hit = guard->check_path(fb.measured, poses, kGuardStep)) {
         contact_stop = true;
         stop_gear = plant.speed() > 0.0 ? 1 : -1;
         stop_steering = plant.steering();

@@ -34,13 +34,16 @@ class PlanExecutor {
  public:
   PlanExecutor(const VehicleParams& vehicle, ExecutionParams params = {});
   /// Runs `plan` from the true initial configuration `start` (trailer-axle form). With `guard`
-  /// (the scene's checker), a FootprintGuard predicts the measured footprint every
-  /// guard_period and brakes the truck to a standstill at the emergency deceleration before a
-  /// predicted contact: the run ends StoppedForContact.
+  /// (the scene's checker), every kGuardPeriod the footprint is predicted kGuardHorizon ahead
+  /// from the measured state (PlanFollower::predict: the closed loop on model (3.1)) and checked
+  /// (FootprintGuard); a predicted contact brakes the truck to a standstill at kContactDecel:
+  /// the run ends StoppedForContact.
   ExecutionResult run(const Plan& plan, const TrailerAxleState& start,
                       const StateValidityChecker* guard = nullptr) const;
 
   static constexpr double kGuardPeriod = 0.05;  ///< [s] between footprint predictions
+  static constexpr double kGuardHorizon = 1.5;  ///< [s] closed-loop prediction horizon
+  static constexpr double kGuardStep = 0.05;    ///< [s] prediction step
   static constexpr double kContactDecel = 4.0;  ///< [m/s^2] braking on a predicted contact
   const ExecutionParams& params() const { return params_; }
 

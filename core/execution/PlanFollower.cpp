@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "model/KinematicModel.hpp"
+
 namespace dockpilot {
 
 const char* to_string(ExecutionStatus s) {
@@ -133,6 +135,34 @@ bool PlanFollower::begin_maneuver(const FollowerFeedback&) {
   return false;
 }
 
+std::vector<TruckAxleState> PlanFollower::predict(const FollowerFeedback& fb, double horizon,
+                                                  double dt) const {
+  std::vector<TruckAxleState> out;
+  if (finished_ || !active_ || phase_ == DrivePhase::SteeringAtStandstill) return out;
+  const double v = std::abs(fb.speed) < 1e-3 ? 0.0 : fb.speed;
+  if (v == 0.0) return out;
+  // Fresh controllers of the same parameters on the active path: the prediction never disturbs
+  // the follower's own state.
+  ForwardPurePursuit fwd(vehicle_, params_.forward);
+  ReversePurePursuitLq rev(vehicle_, params_.reverse);
+  PathFollowingController& ctrl = active_->forward ? static_cast<PathFollowingController&>(fwd)
+                                                   : static_cast<PathFollowingController&>(rev);
+  ctrl.reset(active_->path, fb.steering, std::max(0.0, last_s_));
+  const KinematicModel model(vehicle_);
+  TruckAxleState x = fb.measured;
+  double steer = fb.steering, travelled = 0.0;
+  for (double t = 0.0; t < horizon - 1e-9 && travelled < remaining_; t += dt) {
+    const ControlOutput c = ctrl.update({x, steer, v, dt});
+    steer = c.steering;
+    const TruckAxleState next = model.step(x, v, steer, dt);
+    travelled += std::hypot(next.x - x.x, next.y - x.y);
+    x = next;
+    out.push_back(x);
+    if (c.past_end) break;
+  }
+  return out;
+}
+
 double PlanFollower::maneuver_time_limit(int k) const {
   if (k < 0 || k >= static_cast<int>(plan_.maneuvers.size())) return params_.maneuver_time_margin;
   const Maneuver& m = plan_.maneuvers[static_cast<std::size_t>(k)];
@@ -208,6 +238,7 @@ FollowerCommand PlanFollower::step(const FollowerFeedback& fb, double dt) {
     double s_rem = a.profile.length - out.s;
     if (out.past_end) s_rem = std::min(s_rem, 0.0);
     remaining_ = std::max(0.0, s_rem);
+    last_s_ = out.s;
     double v_ref = 0.0, a_ref = 0.0;
     a.profile.at(out.s, v_ref, a_ref);
     const auto lo = lc_.update(v_ref, a_ref, std::abs(fb.speed), s_rem, a.profile.s_decel, dt);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "control/ForwardPurePursuit.hpp"
 #include "control/LongitudinalController.hpp"
@@ -146,6 +147,11 @@ class PlanFollower {
   /// [m] guidance-point arc left in the active maneuver as of the last driving command (its
   /// length before it starts): how far the truck still drives before it stops.
   double remaining_distance() const { return remaining_; }
+  /// The closed-loop prediction from the measured state: the active maneuver's controller
+  /// (fresh instances, same parameters) on model (3.1) at the measured speed for `horizon` [s]
+  /// in steps of dt [s], up to the maneuver's end. Empty at standstill or before driving. What
+  /// the truck will do if the plant follows the model; FootprintGuard checks it.
+  std::vector<TruckAxleState> predict(const FollowerFeedback& fb, double horizon, double dt) const;
   /// [s] driving time limit of maneuver k (ExecutionParams::maneuver_time_factor / _margin).
   double maneuver_time_limit(int k) const;
   int maneuver_count() const { return static_cast<int>(plan_.maneuvers.size()); }
@@ -174,6 +180,7 @@ class PlanFollower {
   bool drove_ = false;     // the last command was a driving one (gamma checked after it)
   double last_e_ = 0.0;
   double remaining_ = 0.0;
+  double last_s_ = 0.0;
   double last_steering_ = 0.0;
   double iae_ = 0.0, drive_time_ = 0.0, mo_ = 0.0;
   // MO_lat_k of the maneuver being driven (see ExecutionMetrics::mo_lat_m).

@@ -13,6 +13,7 @@
 #include "daemon/Store.hpp"
 #include "daemon/Utf8.hpp"
 #include "execution/FootprintGuard.hpp"
+#include "execution/PlanExecutor.hpp"
 
 namespace dockpilot::server {
 
@@ -715,8 +716,10 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
   if (run_ && !run_->stopping && run_->guard && run_->fc.phase == DrivePhase::Driving &&
       run_->seq % kGuardEvery == 0) {
     auto& r = *run_;
-    const double left = r.follower->remaining_distance();  // the truck stops at the end
-    if (auto hit = r.guard->check(st.pose, st.steering, st.speed, left)) {
+    const FollowerFeedback fb{st.pose, st.steering, st.speed};
+    const auto poses =
+        r.follower->predict(fb, PlanExecutor::kGuardHorizon, PlanExecutor::kGuardStep);
+    if (auto hit = r.guard->check_path(st.pose, poses, PlanExecutor::kGuardStep)) {
       const double v = std::abs(st.speed);
       const bool smooth = v * v / (2.0 * params_.safety_decel) + 0.2 < hit->distance;
       char buf[200];
