@@ -1,5 +1,6 @@
 #include "io/PlanningPipeline.hpp"
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -13,6 +14,9 @@ ClRrtParams drivable_clrrt_params(double max_reverse_driven_hitch) {
   ClRrtParams p;
   p.root_straight = 20.0;
   p.max_reverse_driven_hitch = max_reverse_driven_hitch;
+  // A bounded tree that finds nothing in two trees rarely does in five: the search moves on to
+  // the next configuration instead (the unbounded one keeps the thesis's five).
+  if (std::isfinite(max_reverse_driven_hitch)) p.max_trees = 2;
   return p;
 }
 
