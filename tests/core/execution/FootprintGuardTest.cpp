@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../planning/PlanningTestScenes.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "scene/Scenario.hpp"
 
@@ -10,16 +11,7 @@ namespace {
 
 // An empty yard 100 m x 40 m; the truck drives towards its east edge.
 Scenario yard() {
-  Scenario s;
-  s.name = "yard";
-  s.workspace = {0.0, 0.0, 100.0, 40.0};
-  ParkingSlot slot;
-  slot.id = "a";
-  slot.pose = {30.0, 20.0, 0.0};
-  s.slots.push_back(slot);
-  s.target_slot = "a";
-  s.initial = {0.0, 0.0, 50.0, 20.0};
-  return s;
+  return testing_scenes::open_yard(30.0, {0.0, 0.0, 50.0, 20.0});
 }
 
 TEST(FootprintGuard, PredictsTheWorkspaceEdgeAheadAndWhenItIsReached) {

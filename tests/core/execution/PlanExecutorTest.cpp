@@ -100,14 +100,7 @@ namespace {
 // the scene's checker the executor's footprint guard brakes the truck before the trailer enters
 // the crate's zone; without it the truck drives into it.
 TEST(PlanExecutor, TheFootprintGuardStopsBeforeAPredictedContact) {
-  Scenario sc;
-  sc.workspace = {0.0, 0.0, 100.0, 40.0};
-  ParkingSlot slot;
-  slot.id = "a";
-  slot.pose = {20.0, 20.0, 0.0};
-  sc.slots.push_back(slot);
-  sc.target_slot = "a";
-  sc.initial = {0.0, 0.0, 50.0, 20.0};
+  Scenario sc = testing_scenes::open_yard(20.0, {0.0, 0.0, 50.0, 20.0});
   Plan plan;
   plan.status = PlanStatus::Solved;
   plan.vehicle = sc.vehicle;

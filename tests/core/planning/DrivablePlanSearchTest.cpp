@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "PlanningTestScenes.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "trajectory/SpeedProfile.hpp"
 
@@ -13,16 +14,7 @@ namespace {
 
 // An empty yard; the slot's trailer axle at (30, 20) facing +x (the truck reverses in -x).
 Scenario yard() {
-  Scenario s;
-  s.name = "yard";
-  s.workspace = {0.0, 0.0, 100.0, 40.0};
-  ParkingSlot slot;
-  slot.id = "a";
-  slot.pose = {30.0, 20.0, 0.0};
-  s.slots.push_back(slot);
-  s.target_slot = "a";
-  s.initial = {0.0, 0.0, 60.0, 20.0};
-  return s;
+  return testing_scenes::open_yard(30.0, {0.0, 0.0, 60.0, 20.0});
 }
 
 // A straight reverse from (start_x, y) to the slot, as a planner would return it.

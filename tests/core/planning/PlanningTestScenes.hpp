@@ -122,4 +122,19 @@ inline Scenario dock_scene(const TrailerAxleState& start = aligned(20.0, 35.0, 0
   return s;
 }
 
+/// An empty yard, 100 m x 40 m, with one slot "a" whose trailer axle stands at (slot_x, 20)
+/// facing +x, and the rig at `initial` (trailer-axle form).
+inline Scenario open_yard(double slot_x, const TrailerAxleState& initial) {
+  Scenario s;
+  s.name = "yard";
+  s.workspace = {0.0, 0.0, 100.0, 40.0};
+  ParkingSlot slot;
+  slot.id = "a";
+  slot.pose = {slot_x, 20.0, 0.0};
+  s.slots.push_back(slot);
+  s.target_slot = "a";
+  s.initial = initial;
+  return s;
+}
+
 }  // namespace dockpilot::testing_scenes
