@@ -118,7 +118,9 @@ void App::register_run_routes() {
         if (!plan) throw ApiError{404, "not_found", "no plan " + plan_id, "/plan_id"};
         if (plan->status != "succeeded" || plan->result.empty())
           throw ApiError{409, "plan_not_solved",
-                         "plan " + plan_id + " is " + plan->status + ", not succeeded", "/plan_id"};
+                         "plan " + plan_id + " is " + plan->status + ", not succeeded" +
+                             (plan->reason.empty() ? "" : ": " + plan->reason),
+                         "/plan_id"};
         if (control_->active_run())
           throw ApiError{409, "run_active", "run " + *control_->active_run() + " is active", ""};
         bool profiled = false;

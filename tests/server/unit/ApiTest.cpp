@@ -174,6 +174,13 @@ TEST_F(ApiFixture, PlansRunOnThePoolAndReportWhyNot) {
   EXPECT_EQ(out["status"], "failed");
   EXPECT_EQ(out["outcome"], "start_in_collision");
   EXPECT_NE(out["reason"].get<std::string>().find("start"), std::string::npos);
+  // A run is refused on a plan that is not drivable, with the plan's reason.
+  const json refused = call_json("POST", "/api/v1/runs", 409, {{"plan_id", out["id"]}});
+  EXPECT_EQ(refused["error"], "plan_not_solved");
+  EXPECT_NE(refused["message"].get<std::string>().find(out["reason"].get<std::string>()),
+            std::string::npos)
+      << refused.dump();
+  EXPECT_TRUE(call_json("GET", "/api/v1/runs", 200)["runs"].empty());
   EXPECT_TRUE(out["plan"].is_null());
 
   // The direct planner refuses a start it cannot reach in one straight reverse.
