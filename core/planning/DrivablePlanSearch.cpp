@@ -63,6 +63,7 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
         continue;
       }
       any_solved = true;
+      ++out.solved_attempts;
       PostProcessed pp =
           post_processor_.process(raw, with_margin ? *with_margin : req.checker, vehicle_pose);
       if (pp.drivable) {
@@ -89,6 +90,7 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
   }
   if (fallback) {
     fallback->attempts = out.attempts;
+    fallback->solved_attempts = out.solved_attempts;
     fallback->failures = std::move(out.failures);
     return std::move(*fallback);
   }

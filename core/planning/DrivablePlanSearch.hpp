@@ -25,6 +25,7 @@ struct DrivablePlanResult {
   /// own status when the request itself cannot be planned) and processed.why says why.
   PostProcessed processed;
   int attempts = 0;           ///< planner calls made
+  int solved_attempts = 0;    ///< of them, those whose planner returned a solved plan
   int accepted_attempt = -1;  ///< index into the attempts of the accepted one, -1 when none
   std::uint64_t accepted_seed = 0;
   /// The accepted plan keeps the tracking margin (search's `with_margin`; true without one).

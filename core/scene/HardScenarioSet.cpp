@@ -14,6 +14,7 @@
 #include "planning/PortableRandom.hpp"
 #include "scene/ScenarioGenerator.hpp"
 #include "scene/SceneGeometry.hpp"
+#include "scene/SubSeed.hpp"
 
 namespace dockpilot {
 
@@ -21,18 +22,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 /// A stream of its own per hard case, salted apart from the standard set's sub-seeds.
 std::uint64_t hard_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts) {
-  std::uint64_t h = splitmix(seed ^ 0x68617264ULL);  // "hard"
-  for (const std::uint64_t p : parts) h = splitmix(h ^ (p + 0x632BE59BD9B4E019ULL));
-  return h;
+  return sub_seed(seed ^ 0x68617264ULL, parts);  // "hard"
 }
 
 struct Rect {

@@ -10,26 +10,13 @@
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "planning/PortableRandom.hpp"
 #include "scene/SceneGeometry.hpp"
+#include "scene/SubSeed.hpp"
 
 namespace dockpilot {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
-/// Independent stream per (seed, parts...): case k does not depend on how many are generated.
-std::uint64_t sub_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> parts) {
-  std::uint64_t h = splitmix(seed);
-  for (const std::uint64_t p : parts) h = splitmix(h ^ (p + 0x632BE59BD9B4E019ULL));
-  return h;
-}
 
 struct Rect {
   double x0, y0, x1, y1;

@@ -337,10 +337,7 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
   const DrivableTimedPlan dp = plan_drivable(o, sc, chk, sc.initial);
   const auto t2 = clock::now();
   PostProcessed pp = dp.result.processed;
-  bool any_solved = pp.drivable;
-  for (const auto& f : dp.result.failures)
-    any_solved = any_solved || f.find(": solved, not drivable") != std::string::npos;
-  const bool planned = any_solved;
+  const bool planned = dp.result.solved_attempts > 0;
   pp.plan.vehicle = sc.vehicle;
   const double e2e = std::chrono::duration<double, std::milli>(t2 - t0).count();
   row["plan_status"] = to_string(pp.plan.status);

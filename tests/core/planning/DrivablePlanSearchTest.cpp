@@ -62,6 +62,7 @@ TEST(DrivablePlanSearch, APlanThatCannotBeDrivenFromTheTruckIsNeverTheResult) {
   ASSERT_TRUE(r.found());
   EXPECT_EQ(r.accepted_attempt, 1);
   EXPECT_EQ(r.attempts, 2);
+  EXPECT_EQ(r.solved_attempts, 2);
   ASSERT_EQ(r.failures.size(), 1u);
   EXPECT_NE(r.failures[0].find("not drivable"), std::string::npos) << r.failures[0];
   EXPECT_TRUE(r.processed.plan.solved());

@@ -53,6 +53,18 @@ struct ApiFixture : ::testing::Test {
   }
 };
 
+// A pushed pedestrian at (1, 2) walking 1 m/s along +x for a second.
+json walking_pedestrian(const std::string& id) {
+  return {{"id", id},
+          {"type", "pedestrian"},
+          {"length", 0.5},
+          {"width", 0.5},
+          {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}},
+          {"prediction",
+           {{{"t", 0.0}, {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}}},
+            {{"t", 1.0}, {"pose", {{"x", 2}, {"y", 2}, {"yaw", 0}}}}}}};
+}
+
 }  // namespace
 
 TEST_F(ApiFixture, ServedRoutesEqualTheSpecRoutes) {
@@ -372,15 +384,7 @@ TEST_F(ApiFixture, VehicleAndDynamicObjects) {
     logged = logged || (e["kind"] == "vehicle_changed" && e["message"] == "by op");
   EXPECT_TRUE(logged) << events.dump();
 
-  json objs = {{"objects",
-                {{{"id", "ped1"},
-                  {"type", "pedestrian"},
-                  {"length", 0.5},
-                  {"width", 0.5},
-                  {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}},
-                  {"prediction",
-                   {{{"t", 0.0}, {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}}},
-                    {{"t", 1.0}, {"pose", {{"x", 2}, {"y", 2}, {"yaw", 0}}}}}}}}}};
+  json objs = {{"objects", {walking_pedestrian("ped1")}}};
   EXPECT_EQ(call_json("POST", "/api/v1/dynamic-objects", 202, objs)["accepted"], 1);
   EXPECT_EQ(call_json("GET", "/api/v1/dynamic-objects", 200)["objects"].size(), 1u);
   objs["objects"][0]["prediction"][1]["t"] = 0.0;
@@ -441,9 +445,9 @@ TEST_F(ApiFixture, InvalidUtf8AnywhereIsRefusedAndNothingIsStored) {
   EXPECT_TRUE(call_json("GET", "/api/v1/dynamic-objects", 200)["objects"].empty());
 
   // In the URL: path segments, ids, query values, with and without a token.
-  for (const std::string& target : std::vector<std::string>
-       {"/api/%FF", "/api/v1/runs/%ff%fe", "/api/v1/scenarios/%C3", "/api/v1/plans/%ED%A0%80",
-        "/api/v1/runs?x=%FF", "/api/v1/runs/r1/telemetry?%FE=1", "/%C0%AF"}) {
+  for (const std::string& target : std::vector<std::string>{
+           "/api/%FF", "/api/v1/runs/%ff%fe", "/api/v1/scenarios/%C3", "/api/v1/plans/%ED%A0%80",
+           "/api/v1/runs?x=%FF", "/api/v1/runs/r1/telemetry?%FE=1", "/%C0%AF"}) {
     for (const std::string& token : {std::string(kOperatorToken), std::string()}) {
       for (const char* method : {"GET", "DELETE", "POST"}) {
         Response r = call(method, target, "", token);
@@ -458,17 +462,7 @@ TEST_F(ApiFixture, InvalidUtf8AnywhereIsRefusedAndNothingIsStored) {
 }
 
 TEST_F(ApiFixture, IdsArePercentDecodedPerSegment) {
-  json objs = {{"objects",
-                {{{"id", "a/b"},
-                  {"type", "pedestrian"},
-                  {"length", 0.5},
-                  {"width", 0.5},
-                  {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}},
-                  {"prediction",
-                   {{{"t", 0.0}, {"pose", {{"x", 1}, {"y", 2}, {"yaw", 0}}}},
-                    {{"t", 1.0}, {"pose", {{"x", 2}, {"y", 2}, {"yaw", 0}}}}}}}}}};
-  objs["objects"].push_back(objs["objects"][0]);
-  objs["objects"][1]["id"] = "c d";
+  json objs = {{"objects", {walking_pedestrian("a/b"), walking_pedestrian("c d")}}};
   EXPECT_EQ(call_json("POST", "/api/v1/dynamic-objects", 202, objs)["accepted"], 2);
   EXPECT_LT(call("DELETE", "/api/v1/dynamic-objects/a%2Fb").status, 300);
   EXPECT_LT(call("DELETE", "/api/v1/dynamic-objects/c%20d").status, 300);
