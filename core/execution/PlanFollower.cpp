@@ -83,7 +83,9 @@ struct ProfileTable {
 }  // namespace
 
 struct PlanFollower::Active {
-  ReferencePath path;
+  ReferencePath path;   // what the controller follows (controller_path)
+  ReferencePath track;  // the planned states themselves: lateral error and progress
+  double track_s = 0.0;  // [m] guidance point's last projection on track
   ProfileTable profile;
   bool forward;
   double target;  // [rad] initial steering of the maneuver, within +-alpha_max
@@ -116,16 +118,18 @@ bool PlanFollower::begin_maneuver(const FollowerFeedback&) {
   overshoot_ = {};
   for (++maneuver_; maneuver_ < static_cast<int>(plan_.maneuvers.size()); ++maneuver_) {
     const Maneuver& m = plan_.maneuvers[static_cast<std::size_t>(maneuver_)];
-    ReferencePath path;
+    ReferencePath path, track;
     try {
-      path = reference_path(m);
+      track = reference_path(m);
+      path = controller_path(m);
     } catch (const std::invalid_argument&) {
       continue;  // a degenerate (zero-length) maneuver: nothing to drive
     }
     const double target =
         std::clamp(m.samples.front().steering, -vehicle_.alpha_max, vehicle_.alpha_max);
-    active_ = std::make_unique<Active>(
-        Active{std::move(path), ProfileTable(m), m.direction == Direction::Forward, target});
+    active_ = std::make_unique<Active>(Active{std::move(path), std::move(track), 0.0,
+                                              ProfileTable(m),
+                                              m.direction == Direction::Forward, target});
     phase_ = DrivePhase::SteeringAtStandstill;
     phase_t_ = 0.0;
     remaining_ = m.length();
@@ -235,14 +239,21 @@ FollowerCommand PlanFollower::step(const FollowerFeedback& fb, double dt) {
     in.v = fb.speed;
     in.dt = dt;
     const ControlOutput out = ctrl.update(in);
-    double s_rem = a.profile.length - out.s;
+    // Progress and lateral error are measured on the planned states (the checked footprints),
+    // which is what the controller's own reference was rolled out into.
+    const TrailerAxleState tr = to_trailer_axle(fb.measured, vehicle_);
+    const Point2 g = a.forward ? Point2{fb.measured.x, fb.measured.y} : Point2{tr.x, tr.y};
+    const PathProjection on_track = a.track.project(g.x, g.y, a.track_s, 2.0, 1.0);
+    a.track_s = on_track.s;
+    const double e_lat = on_track.lateral_error;
+    double s_rem = a.profile.length - on_track.s;
     if (out.past_end) s_rem = std::min(s_rem, 0.0);
     remaining_ = std::max(0.0, s_rem);
     last_s_ = out.s;
     double v_ref = 0.0, a_ref = 0.0;
-    a.profile.at(out.s, v_ref, a_ref);
+    a.profile.at(on_track.s, v_ref, a_ref);
     const auto lo = lc_.update(v_ref, a_ref, std::abs(fb.speed), s_rem, a.profile.s_decel, dt);
-    last_e_ = out.lateral_error;
+    last_e_ = e_lat;
     if (lo.stopped) {
       // Precise stop at the maneuver end: the next maneuver, or the run is complete.
       if (!begin_maneuver(fb)) {
@@ -262,14 +273,14 @@ FollowerCommand PlanFollower::step(const FollowerFeedback& fb, double dt) {
     phase_ = lo.braking ? DrivePhase::Braking : DrivePhase::Driving;
     c.phase = phase_;
     c.maneuver = maneuver_;
-    c.e_lat = out.lateral_error;
-    c.s = out.s;
+    c.e_lat = e_lat;
+    c.s = on_track.s;
     last_steering_ = out.steering;
-    iae_ += std::abs(out.lateral_error) * dt;
+    iae_ += std::abs(e_lat) * dt;
     drive_time_ += dt;
-    overshoot_.add(out.lateral_error);
+    overshoot_.add(e_lat);
     phase_t_ += dt;
-    diverged_ = std::abs(out.lateral_error) > params_.max_lateral_error;
+    diverged_ = std::abs(e_lat) > params_.max_lateral_error;
     drove_ = true;
     return c;
   }
@@ -300,7 +311,7 @@ ExecutionMetrics PlanFollower::metrics(const TruckAxleState& st, double duration
     // From the final pose itself (the truth in simulation), not the last controller update.
     const TrailerAxleState tr = to_trailer_axle(st, vehicle_);
     const Point2 g = active_->forward ? Point2{st.x, st.y} : Point2{tr.x, tr.y};
-    const ReferencePath& path = active_->path;
+    const ReferencePath& path = active_->track;
     mt.ef_lat_m = std::abs(path.project(g.x, g.y, path.length(), 1.0, 2.0).lateral_error);
   }
   mt.ef_beta_deg = std::abs(wrap_angle(st.beta - goal.beta)) * deg;

@@ -57,13 +57,24 @@ std::size_t Plan::sample_count() const {
   return n;
 }
 
-ReferencePath reference_path(const Maneuver& m) {
-  const bool fwd = m.direction == Direction::Forward;
+namespace {
+ReferencePath path_through(const std::vector<PlanSample>& samples, Direction direction);
+}  // namespace
+
+ReferencePath reference_path(const Maneuver& m) { return path_through(m.samples, m.direction); }
+
+ReferencePath controller_path(const Maneuver& m) {
+  return path_through(m.reference.empty() ? m.samples : m.reference, m.direction);
+}
+
+namespace {
+ReferencePath path_through(const std::vector<PlanSample>& samples, Direction direction) {
+  const bool fwd = direction == Direction::Forward;
   std::vector<PathSample> out;
-  out.reserve(m.samples.size());
+  out.reserve(samples.size());
   double s = 0.0;
-  for (std::size_t i = 0; i < m.samples.size(); ++i) {
-    const PlanSample& p = m.samples[i];
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const PlanSample& p = samples[i];
     PathSample q;
     q.x = fwd ? p.x_truck : p.x_trailer;
     q.y = fwd ? p.y_truck : p.y_trailer;
@@ -101,5 +112,6 @@ ReferencePath reference_path(const Maneuver& m) {
   }
   return ReferencePath(std::move(out));
 }
+}  // namespace
 
 }  // namespace dockpilot

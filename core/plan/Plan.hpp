@@ -40,7 +40,14 @@ PlanSample make_sample(const TruckAxleState& s, const VehicleParams& p, double a
 /// One maneuver: a single driving direction between two standstills.
 struct Maneuver {
   Direction direction = Direction::Forward;
+  /// What the truck does: the states to drive through, checked collision-free.
   std::vector<PlanSample> samples;
+  /// What the controllers follow, when `samples` is their closed-loop prediction along it
+  /// (ClosedLoopRollout, 4.3): following this reference from the maneuver's start reproduces
+  /// `samples` on model (3.1), whereas following `samples` themselves would cut their curves a
+  /// second time (pure pursuit converges inside a curve it is given). Empty: the samples are
+  /// the reference. The lateral error of (5.1) is always measured to `samples`.
+  std::vector<PlanSample> reference;
 
   double length() const { return samples.empty() ? 0.0 : samples.back().s; }
   double duration() const {
@@ -100,5 +107,9 @@ struct Plan {
 /// reverse (5.1), arc length and heading along the direction of travel. Consecutive duplicate
 /// points are dropped. Throws std::invalid_argument when fewer than two distinct points remain.
 ReferencePath reference_path(const Maneuver& m);
+
+/// The path the controllers follow in maneuver m: reference_path of m.reference when the
+/// maneuver carries one, else of its samples. Same throws.
+ReferencePath controller_path(const Maneuver& m);
 
 }  // namespace dockpilot

@@ -1,5 +1,7 @@
 #include "planning/PlanPostProcessor.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -31,13 +33,33 @@ PostProcessed PlanPostProcessor::process(const Plan& raw, const StateValidityChe
   // The smoothed reference first (the controllers follow a G2 path closer); the planner's own
   // when its rollout fails or ends off the slot.
   RolloutResult r;
+  const Plan* reference = &smoothed.plan;
   if (smoothed.status != SmoothingStatus::Rejected)
     r = rollout.roll_out(smoothed.plan, vehicle_pose, &chk);
   if (!accept(r)) {
     RolloutResult alt = rollout.roll_out(raw, vehicle_pose, &chk);
     if (accept(alt) || r.status != RolloutStatus::Ok || alt.status == RolloutStatus::Ok) {
       r = std::move(alt);
+      reference = &raw;
       out.smoothing = SmoothingStatus::Rejected;
+    }
+  }
+  // Cruise speeds of the schedule the kept rollout was simulated at (none: the first one).
+  std::vector<double> cruise;
+  for (int pass = 0; pass < acceptance_.scheduled_passes && accept(r); ++pass) {
+    Plan schedule = r.plan;
+    if (cruise.empty())
+      apply_speed_profile(schedule, limits_);
+    else
+      apply_speed_profile(schedule, limits_, cruise);
+    RolloutResult again = rollout.roll_out(*reference, vehicle_pose, &chk, &schedule);
+    if (!accept(again)) break;
+    r = std::move(again);
+    cruise.clear();
+    for (const Maneuver& m : schedule.maneuvers) {
+      double vmax = 0.0;
+      for (const PlanSample& p : m.samples) vmax = std::max(vmax, std::abs(p.v));
+      cruise.push_back(vmax);
     }
   }
   Plan rolled = std::move(r.plan);
@@ -81,7 +103,10 @@ PostProcessed PlanPostProcessor::process(const Plan& raw, const StateValidityChe
     return out;
   }
   out.plan = std::move(rolled);
-  apply_speed_profile(out.plan, limits_);
+  if (cruise.empty())
+    apply_speed_profile(out.plan, limits_);
+  else
+    apply_speed_profile(out.plan, limits_, cruise);
   out.drivable = true;
   return out;
 }

@@ -40,6 +40,11 @@ struct PostProcessed {
 struct RolloutAcceptance {
   double end_distance = 0.04;                       ///< [m] guidance point to the planned end
   double end_angle = 1.0 * 3.14159265358979 / 180;  ///< [rad] truck and trailer yaw
+  /// Rollouts repeated at the speeds of the previous one's profile (ClosedLoopRollout's
+  /// schedule), each kept only when it is accepted too: the profile slows the truck where the
+  /// steering changes fast, and at those speeds the controllers follow the reference more
+  /// closely than at cruise speed, so the first rollout is not what the truck drives.
+  int scheduled_passes = 1;
 };
 
 /// The chain of 1.4 for a plan and the vehicle's real pose (trailer-axle form), made so that the

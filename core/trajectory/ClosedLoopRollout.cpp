@@ -40,10 +40,29 @@ Point2 guidance_of(const TruckAxleState& x, const VehicleParams& v, bool fwd) {
 }
 }  // namespace
 
+namespace {
+// |v| of a profiled maneuver at truck arc `arc` (linear between samples, clamped at the ends).
+double scheduled_speed(const Maneuver& m, double arc) {
+  const auto& s = m.samples;
+  if (s.empty()) return 0.0;
+  auto it = std::upper_bound(s.begin(), s.end(), arc,
+                             [](double a, const PlanSample& p) { return a < p.s; });
+  if (it == s.begin()) return std::abs(s.front().v);
+  if (it == s.end()) return std::abs(s.back().v);
+  const PlanSample& b = *it;
+  const PlanSample& a = *(it - 1);
+  const double f = b.s > a.s ? (arc - a.s) / (b.s - a.s) : 0.0;
+  return std::abs(a.v + f * (b.v - a.v));
+}
+}  // namespace
+
 RolloutResult ClosedLoopRollout::roll_out(const Plan& reference, const TrailerAxleState& actual,
-                                          const StateValidityChecker* checker) const {
+                                          const StateValidityChecker* checker,
+                                          const Plan* schedule) const {
   RolloutResult res;
   if (!reference.solved() || reference.maneuvers.empty()) return res;
+  if (schedule && schedule->maneuvers.size() != reference.maneuvers.size())
+    throw std::invalid_argument("ClosedLoopRollout: the schedule has another maneuver count");
   res.plan = reference;
   res.plan.maneuvers.clear();
   ForwardPurePursuit fwd_ctrl(vehicle_, params_.forward);
@@ -62,14 +81,18 @@ RolloutResult ClosedLoopRollout::roll_out(const Plan& reference, const TrailerAx
     const Maneuver& m = reference.maneuvers[k];
     ReferencePath path;
     try {
-      path = reference_path(m);
+      path = controller_path(m);
     } catch (const std::invalid_argument&) {
       return fail(RolloutStatus::InvalidPlan, k);
     }
     const bool fwd = m.direction == Direction::Forward;
     PathFollowingController& ctrl = fwd ? static_cast<PathFollowingController&>(fwd_ctrl)
                                         : static_cast<PathFollowingController&>(rev_ctrl);
-    const double v = fwd ? params_.speed_forward : params_.speed_reverse;
+    const double cruise = fwd ? params_.speed_forward : params_.speed_reverse;
+    const Maneuver* sched = schedule ? &schedule->maneuvers[k] : nullptr;
+    const double sign = fwd ? 1.0 : -1.0;
+    double v = sched ? sign * std::max(params_.min_scheduled_speed, scheduled_speed(*sched, 0.0))
+                     : cruise;
     if (k == 0) {
       const PlanSample& p0 = m.samples.front();
       const Point2 g = guidance_of(x, vehicle_, fwd);
@@ -87,6 +110,7 @@ RolloutResult ClosedLoopRollout::roll_out(const Plan& reference, const TrailerAx
 
     Maneuver out;
     out.direction = m.direction;
+    out.reference = m.samples;
     double arc = 0.0, recorded_at = 0.0;
     auto record = [&](double steering) {
       out.samples.push_back(make_sample(x, vehicle_, arc, std::tan(steering) / vehicle_.L2));
@@ -108,7 +132,14 @@ RolloutResult ClosedLoopRollout::roll_out(const Plan& reference, const TrailerAx
     const double max_travel = params_.max_length_factor * path.length() + 10.0;
     double guidance_speed = std::abs(v);  // [m/s] of the guidance point, from the last step
     for (;;) {
-      const ControlOutput c = ctrl.update({x, steer, v, dt});
+      double step = dt;
+      if (sched) {
+        v = sign * std::max(params_.min_scheduled_speed, scheduled_speed(*sched, arc));
+        // The same travel per step as at cruise speed: the controllers' geometry is sampled
+        // per metre, and a slow maneuver would otherwise cost steps in proportion.
+        step = std::clamp(std::abs(cruise) * dt / std::abs(v), dt, params_.max_scheduled_dt);
+      }
+      const ControlOutput c = ctrl.update({x, steer, v, step});
       res.max_lateral = std::max(res.max_lateral, std::abs(c.lateral_error));
       if (std::abs(c.lateral_error) > params_.max_lateral_error || arc > max_travel)
         return fail(RolloutStatus::Diverged, k);
@@ -117,9 +148,9 @@ RolloutResult ClosedLoopRollout::roll_out(const Plan& reference, const TrailerAx
       steer = c.steering;
       // The last step is shortened so that the maneuver ends where the guidance point's
       // projection reaches the reference's end (the follower stops there too).
-      const double h = remaining < guidance_speed * dt
-                           ? std::max(dt * remaining / (guidance_speed * dt), 1e-4)
-                           : dt;
+      const double h = remaining < guidance_speed * step
+                           ? std::max(step * remaining / (guidance_speed * step), 1e-4)
+                           : step;
       const Point2 g0 = guidance_of(x, vehicle_, fwd);
       const TruckAxleState before = x;
       x = model.step(x, v, steer, h);
@@ -132,7 +163,7 @@ RolloutResult ClosedLoopRollout::roll_out(const Plan& reference, const TrailerAx
         record(steer);
         if (!swept_ok()) return fail(RolloutStatus::Collision, k);
       }
-      if (h < dt) break;
+      if (h < step) break;
     }
     if (arc > recorded_at + 1e-9 || out.samples.size() < 2) {
       record(steer);

@@ -25,6 +25,12 @@ struct ClosedLoopRolloutParams {
   /// A maneuver's rollout may travel at most this factor times its reference length (plus
   /// 10 m) before it counts as not converging (a controller circling, never reaching the end).
   double max_length_factor = 2.0;
+  /// [m/s] lowest |speed| taken from a speed schedule (roll_out's `schedule`): the profiles of
+  /// 4.7 start and end at standstill, where the rollout would not advance.
+  double min_scheduled_speed = 0.2;
+  /// [s] longest step of a scheduled rollout, which steps the cruise-speed travel per step
+  /// (|cruise| dt / |v|) at lower speeds
+  double max_scheduled_dt = 0.08;
   ForwardPurePursuitParams forward;    ///< Table 5.2
   ReversePurePursuitLqParams reverse;  ///< Table 5.2
 };
@@ -73,8 +79,17 @@ class ClosedLoopRollout {
   explicit ClosedLoopRollout(const VehicleParams& vehicle, ClosedLoopRolloutParams params = {});
 
   /// Rolls `reference` out from `actual` (trailer-axle form). `checker` may be null.
+  ///
+  /// `schedule`, when given, is a plan with the same maneuvers whose samples carry the speed
+  /// profile of 4.7 (typically the previous rollout, profiled): each maneuver is simulated at
+  /// the scheduled |v| at the truck's travelled arc instead of the cruise speed. The
+  /// steering-rate limit binds per second, so a rollout at cruise speed predicts a smoother
+  /// path than the truck drives at the slower profiled speeds; at the scheduled speeds the
+  /// prediction is the one the follower reproduces. Throws std::invalid_argument when the
+  /// schedule's maneuver count differs.
   RolloutResult roll_out(const Plan& reference, const TrailerAxleState& actual,
-                         const StateValidityChecker* checker) const;
+                         const StateValidityChecker* checker,
+                         const Plan* schedule = nullptr) const;
 
   const ClosedLoopRolloutParams& params() const { return params_; }
 

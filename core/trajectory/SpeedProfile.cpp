@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace dockpilot {
 
@@ -114,8 +115,9 @@ double SpeedProfile::time_at(double s) const {
   return 0.5 * (lo + hi);
 }
 
-double geometric_speed_cap(const Maneuver& m, const VehicleParams& vehicle,
-                           const SpeedLimits& limits) {
+namespace {
+double speed_cap(const Maneuver& m, const VehicleParams& vehicle, const SpeedLimits& limits,
+                 bool steering_rate) {
   double cap = std::numeric_limits<double>::infinity();
   const auto& s = m.samples;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -127,14 +129,14 @@ double geometric_speed_cap(const Maneuver& m, const VehicleParams& vehicle,
       const double dk = std::abs(s[i + 1].curvature - s[i].curvature) / ds;
       const double da = std::abs(s[i + 1].steering - s[i].steering) / ds;
       if (dk > 1e-12) cap = std::min(cap, std::cbrt(limits.jerk_lat_max / dk));
-      if (da > 1e-12)
+      if (steering_rate && da > 1e-12)
         cap = std::min(cap, limits.steering_rate_fraction * vehicle.alpha_rate_max / da);
     }
   }
   return cap;
 }
 
-void apply_speed_profile(Plan& plan, const SpeedLimits& limits) {
+void profile(Plan& plan, const SpeedLimits& limits, const std::vector<double>* cruise_caps) {
   double t0 = 0.0;
   double prev_steering = std::numeric_limits<double>::quiet_NaN();
   for (auto& m : plan.maneuvers) {
@@ -145,9 +147,12 @@ void apply_speed_profile(Plan& plan, const SpeedLimits& limits) {
     const bool fwd = m.direction == Direction::Forward;
     double kmax = 0.0;
     for (const auto& p : m.samples) kmax = std::max(kmax, std::abs(p.curvature));
+    const std::size_t k = static_cast<std::size_t>(&m - plan.maneuvers.data());
+    const double geometric =
+        cruise_caps ? std::min((*cruise_caps)[k], speed_cap(m, plan.vehicle, limits, false))
+                    : speed_cap(m, plan.vehicle, limits, true);
     const double cap =
-        std::max(limits.v_min, std::min(fwd ? limits.v_forward : limits.v_reverse,
-                                        geometric_speed_cap(m, plan.vehicle, limits)));
+        std::max(limits.v_min, std::min(fwd ? limits.v_forward : limits.v_reverse, geometric));
     const SpeedProfile prof = SpeedProfile::make(m.length(), cap, kmax, limits);
     const double sign = fwd ? 1.0 : -1.0;
     for (auto& p : m.samples) {
@@ -160,6 +165,22 @@ void apply_speed_profile(Plan& plan, const SpeedLimits& limits) {
     t0 += prof.duration();
     prev_steering = m.samples.back().steering;
   }
+}
+
+}  // namespace
+
+double geometric_speed_cap(const Maneuver& m, const VehicleParams& vehicle,
+                           const SpeedLimits& limits) {
+  return speed_cap(m, vehicle, limits, true);
+}
+
+void apply_speed_profile(Plan& plan, const SpeedLimits& limits) { profile(plan, limits, nullptr); }
+
+void apply_speed_profile(Plan& plan, const SpeedLimits& limits,
+                         const std::vector<double>& cruise_caps) {
+  if (cruise_caps.size() != plan.maneuvers.size())
+    throw std::invalid_argument("apply_speed_profile: one cruise cap per maneuver");
+  profile(plan, limits, &cruise_caps);
 }
 
 }  // namespace dockpilot

@@ -66,6 +66,15 @@ class SpeedProfile {
 ///   steering rate v |d alpha / ds| <= steering_rate_fraction * alpha_rate_max.
 void apply_speed_profile(Plan& plan, const SpeedLimits& limits);
 
+/// The same with the cruise speed of maneuver k at most cruise_caps[k] [m/s] and without the
+/// steering-rate cap: for a plan rolled out by the controllers at those speeds
+/// (ClosedLoopRollout's schedule), whose steering already moves within the actuator's rate
+/// limit. Re-deriving the steering-rate cap from such a plan would slow it again, since the
+/// slower rollout follows the reference more tightly and so steers more per metre. Throws
+/// std::invalid_argument unless there is one cap per maneuver.
+void apply_speed_profile(Plan& plan, const SpeedLimits& limits,
+                         const std::vector<double>& cruise_caps);
+
 /// The largest cruise speed a maneuver's geometry allows under `limits` (before the length and
 /// the direction cap are taken into account) [m/s].
 double geometric_speed_cap(const Maneuver& m, const VehicleParams& vehicle,

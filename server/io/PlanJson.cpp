@@ -76,8 +76,14 @@ json plan_to_json(const Plan& plan) {
   for (const auto& m : plan.maneuvers) {
     json samples = json::array();
     for (const auto& s : m.samples) samples.push_back(sample_to_json(s));
-    ms.push_back({{"direction", m.direction == Direction::Forward ? "forward" : "reverse"},
-                  {"samples", std::move(samples)}});
+    json mj = {{"direction", m.direction == Direction::Forward ? "forward" : "reverse"},
+               {"samples", std::move(samples)}};
+    if (!m.reference.empty()) {
+      json ref = json::array();
+      for (const auto& s : m.reference) ref.push_back(sample_to_json(s));
+      mj["reference"] = std::move(ref);
+    }
+    ms.push_back(std::move(mj));
   }
   j["maneuvers"] = std::move(ms);
   return j;
@@ -131,28 +137,35 @@ Plan plan_from_json(const json& j) {
       m.direction = Direction::Reverse;
     else
       fail(mp + "/direction", "must be \"forward\" or \"reverse\"");
-    const json& ss = member(mj, mp, "samples");
-    if (!ss.is_array()) fail(mp + "/samples", "must be an array");
-    if (ss.size() < 2) fail(mp + "/samples", "must hold at least 2 samples");
-    for (std::size_t k = 0; k < ss.size(); ++k) {
-      const std::string sp = mp + "/samples/" + std::to_string(k);
-      const json& sj = ss[k];
-      PlanSample s;
-      s.s = number(sj, sp, "s");
-      s.t = number(sj, sp, "t");
-      s.x_truck = number(sj, sp, "x_truck");
-      s.y_truck = number(sj, sp, "y_truck");
-      s.x_trailer = number(sj, sp, "x_trailer");
-      s.y_trailer = number(sj, sp, "y_trailer");
-      s.beta = number(sj, sp, "beta");
-      s.delta = number(sj, sp, "delta");
-      s.curvature = number(sj, sp, "curvature");
-      s.steering = number(sj, sp, "steering");
-      s.v = number(sj, sp, "v");
-      if (!m.samples.empty() && s.s < m.samples.back().s)
-        fail(sp + "/s", "must not decrease along a maneuver");
-      m.samples.push_back(s);
-    }
+    auto read_samples = [&](const json& ss, const std::string& at) {
+      if (!ss.is_array()) fail(at, "must be an array");
+      if (ss.size() < 2) fail(at, "must hold at least 2 samples");
+      std::vector<PlanSample> out;
+      out.reserve(ss.size());
+      for (std::size_t k = 0; k < ss.size(); ++k) {
+        const std::string sp = at + "/" + std::to_string(k);
+        const json& sj = ss[k];
+        PlanSample s;
+        s.s = number(sj, sp, "s");
+        s.t = number(sj, sp, "t");
+        s.x_truck = number(sj, sp, "x_truck");
+        s.y_truck = number(sj, sp, "y_truck");
+        s.x_trailer = number(sj, sp, "x_trailer");
+        s.y_trailer = number(sj, sp, "y_trailer");
+        s.beta = number(sj, sp, "beta");
+        s.delta = number(sj, sp, "delta");
+        s.curvature = number(sj, sp, "curvature");
+        s.steering = number(sj, sp, "steering");
+        s.v = number(sj, sp, "v");
+        if (!out.empty() && s.s < out.back().s)
+          fail(sp + "/s", "must not decrease along a maneuver");
+        out.push_back(s);
+      }
+      return out;
+    };
+    m.samples = read_samples(member(mj, mp, "samples"), mp + "/samples");
+    if (mj.is_object() && mj.contains("reference"))
+      m.reference = read_samples(mj.at("reference"), mp + "/reference");
     p.maneuvers.push_back(std::move(m));
   }
   return p;

@@ -50,6 +50,30 @@ TEST(PlanJson, RoundTripsWithTheFixedFieldNames) {
   EXPECT_DOUBLE_EQ(q.vehicle.L1, p.vehicle.L1);
 }
 
+TEST(PlanJson, TheControllersReferenceRoundTripsAndIsOptional) {
+  Plan p = sample_plan();
+  EXPECT_FALSE(plan_to_json(p)["maneuvers"][0].contains("reference"));
+  p.maneuvers[0].reference = p.maneuvers[0].samples;
+  p.maneuvers[0].reference[1].y_trailer = 0.25;
+  const auto j = plan_to_json(p);
+  ASSERT_EQ(j["maneuvers"][0]["reference"].size(), 3u);
+  const Plan q = plan_from_json(j);
+  ASSERT_EQ(q.maneuvers[0].reference.size(), 3u);
+  EXPECT_DOUBLE_EQ(q.maneuvers[0].reference[1].y_trailer, 0.25);
+  EXPECT_DOUBLE_EQ(q.maneuvers[0].samples[1].y_trailer, 0.0);
+  auto bad = j;
+  bad["maneuvers"][0]["reference"][2]["s"] = 0.0;
+  try {
+    plan_from_json(bad);
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.pointer(), "/maneuvers/0/reference/2/s");
+  }
+  bad = j;
+  bad["maneuvers"][0]["reference"] = nlohmann::json::array();
+  EXPECT_THROW(plan_from_json(bad), ValidationError);
+}
+
 TEST(PlanJson, BadInputNamesTheField) {
   auto j = plan_to_json(sample_plan());
   j["maneuvers"][0]["direction"] = "sideways";

@@ -137,3 +137,49 @@ TEST(PlanExecutor, TheFootprintGuardStopsBeforeAPredictedContact) {
 
 }  // namespace
 }  // namespace dockpilot
+
+#include "planning/ClRrtPathPlanner.hpp"
+#include "planning/ClRrtPlanner.hpp"
+#include "planning/PlanPostProcessor.hpp"
+
+namespace dockpilot {
+namespace {
+
+// The post-processed plan is the controllers' closed-loop rollout along their reference
+// (Maneuver::reference). Driven on the model the rollout used, following that reference
+// reproduces the planned states; following the planned states themselves makes pure pursuit
+// cut their curves a second time.
+TEST(PlanExecutor, FollowsTheReferenceTheRolloutWasMadeFrom) {
+  const Scenario scene = testing_scenes::dock_scene();
+  const TwoLevelCollisionChecker chk(scene);
+  ClRrtParams p;
+  p.root_straight = 20.0;
+  p.max_reverse_driven_hitch = 0.35;
+  const Plan raw = ClRrtPathPlanner::to_plan(
+      ClRrtPlanner(scene.vehicle, p).solve(make_clrrt_problem(scene), chk, 1), scene.vehicle,
+      "clrrt");
+  ASSERT_TRUE(raw.solved());
+  const PostProcessed pp = PlanPostProcessor().process(raw, chk, scene.initial);
+  ASSERT_TRUE(pp.drivable) << pp.why;
+  for (const Maneuver& m : pp.plan.maneuvers) ASSERT_GE(m.reference.size(), 2u);
+
+  ExecutionParams kinematic;
+  kinematic.plant = PlantOptions{};
+  const ExecutionResult with_ref = PlanExecutor(scene.vehicle, kinematic).run(pp.plan, scene.initial);
+  ASSERT_EQ(with_ref.status, ExecutionStatus::Completed);
+  Plan samples_only = pp.plan;
+  for (Maneuver& m : samples_only.maneuvers) m.reference.clear();
+  const ExecutionResult without =
+      PlanExecutor(scene.vehicle, kinematic).run(samples_only, scene.initial);
+  ASSERT_EQ(without.status, ExecutionStatus::Completed);
+
+  // Only the discretisation (100 Hz plant vs. the rollout's steps) and the profiled speeds
+  // separate the drive from its prediction.
+  EXPECT_LT(with_ref.metrics.mo_lat_m, 0.05);
+  EXPECT_LT(with_ref.metrics.mae_lat_m, 0.01);
+  EXPECT_GT(without.metrics.mo_lat_m, 2.0 * with_ref.metrics.mo_lat_m);
+  EXPECT_TRUE(with_ref.metrics.success);
+}
+
+}  // namespace
+}  // namespace dockpilot

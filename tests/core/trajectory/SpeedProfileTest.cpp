@@ -90,5 +90,31 @@ TEST(SpeedProfile, AppliedToPlanZeroAtEveryDirectionChangeAndCaps) {
   }
 }
 
+TEST(SpeedProfile, GivenCruiseCapsReplaceTheSteeringRateCap) {
+  VehicleParams vp;
+  Plan plan;
+  plan.vehicle = vp;
+  // A fast steering change: the steering-rate cap binds well below the forward limit.
+  plan.maneuvers.push_back(testing::drive({0, 0, 0, 0}, Direction::Forward,
+                                          {{0.0, 10}, {0.1, 10}, {-0.1, 10}, {0.0, 10}}, vp));
+  SpeedLimits lim;
+  auto vmax = [](const Plan& p) {
+    double v = 0.0;
+    for (const auto& s : p.maneuvers[0].samples) v = std::max(v, std::abs(s.v));
+    return v;
+  };
+  Plan geometric = plan;
+  apply_speed_profile(geometric, lim);
+  Plan capped = plan;
+  apply_speed_profile(capped, lim, std::vector<double>{0.6});
+  Plan high = plan;
+  apply_speed_profile(high, lim, std::vector<double>{10.0});
+  EXPECT_NEAR(vmax(capped), 0.6, 0.02);
+  EXPECT_GT(vmax(high), vmax(geometric) + 0.1);  // no steering-rate cap ...
+  for (const auto& s : high.maneuvers[0].samples)  // ... but lateral acceleration still
+    EXPECT_LE(s.v * s.v * std::abs(s.curvature), lim.a_lat_max + 1e-9);
+  EXPECT_THROW(apply_speed_profile(capped, lim, std::vector<double>{}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace dockpilot
