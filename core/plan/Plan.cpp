@@ -46,7 +46,7 @@ const char* to_string(PlanStatus s) {
 
 double Plan::path_cost() const {
   double len = 0.0;
-  for (const auto& m : maneuvers) len += m.length();
+  for (const auto& m : maneuvers) len += m.length() * (m.direction == Direction::Reverse ? 2.0 : 1.0);
   const double changes = maneuvers.empty() ? 0.0 : static_cast<double>(maneuvers.size() - 1);
   return len + 5.0 * changes;
 }

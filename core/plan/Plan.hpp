@@ -98,7 +98,8 @@ struct Plan {
   std::vector<Maneuver> maneuvers;
 
   bool solved() const { return status == PlanStatus::Solved; }
-  /// Total truck arc length [m] + 5 m per direction change (a stop and re-steer costs time).
+  /// Total truck arc length [m], reverse metres counted twice (half the cruise speed, 6.3), + 5 m
+  /// per direction change (a stop and re-steer costs time): ClRrtParams' k_rev = 1, k_c = 5.
   double path_cost() const;
   std::size_t sample_count() const;
 };

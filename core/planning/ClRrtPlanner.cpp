@@ -157,9 +157,11 @@ double ClRrtPlanner::cost(const std::vector<ClRrtManeuver>& maneuvers,
                           const TrailerAxleState& start) const {
   if (maneuvers.empty()) return std::numeric_limits<double>::infinity();
   double len = 0.0;
-  for (const ClRrtManeuver& m : maneuvers)
+  for (const ClRrtManeuver& m : maneuvers) {
+    const double w = m.direction == Direction::Reverse ? 1.0 + params_.k_rev : 1.0;
     for (std::size_t i = 1; i < m.states.size(); ++i)
-      len += std::hypot(m.states[i].x - m.states[i - 1].x, m.states[i].y - m.states[i - 1].y);
+      len += w * std::hypot(m.states[i].x - m.states[i - 1].x, m.states[i].y - m.states[i - 1].y);
+  }
   const TruckAxleState& f = maneuvers.front().states.front();
   return len +
          params_.k_ang * (std::abs(wrap_angle(f.beta - start.beta)) +

@@ -60,6 +60,12 @@ struct ClRrtParams {
   // --- cost (4.12) ---
   double k_ang = 10.0;  ///< [m/rad] weight of the final yaw errors
   double k_c = 5.0;     ///< [m] weight of one direction change
+  /// [-] extra weight of every metre the truck drives in reverse, on top of its length: a
+  /// driver takes a forward approach and a short reverse over a long reverse across the yard.
+  /// 1 = a reverse metre costs two forward ones, the ratio of the cruise speeds of 6.3 (2.78 /
+  /// 1.39 m/s), so the cost is proportional to driving time; reverse is also where the trailer's
+  /// lateral error builds up. 0 = (4.12) of the thesis. Not in the thesis.
+  double k_rev = 1.0;
 
   // --- sampling (Table 4.1, scaled to the workspace) ---
   ClRrtSampling sampling = ClRrtSampling::Standard;

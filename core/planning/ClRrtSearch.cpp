@@ -491,13 +491,14 @@ ClRrtSearch::Solution ClRrtSearch::extract(int node) const {
 }
 
 double ClRrtSearch::cost(const std::vector<Branch>& bs) const {
-  // (4.12): path length + k_ang (|beta_N - beta_f| + |delta_N - delta_f|) + k_c n_c. The path
+  // (4.12) with reverse metres weighted 1 + k_rev: path length + k_ang (|beta_N - beta_f| + |delta_N - delta_f|) + k_c n_c. The path
   // ends (in tree time) at the truck's configuration, so the angular terms are the residual
   // errors left to the steering connection.
   double len = 0.0;
   int changes = 0;
   for (std::size_t i = 0; i < bs.size(); ++i) {
-    len += bs[i].length;
+    // Forward in tree time is reverse driving of the truck (the tree grows from the slot).
+    len += bs[i].length * (bs[i].dir == Direction::Forward ? 1.0 + p_.k_rev : 1.0);
     if (i > 0 && bs[i].dir != bs[i - 1].dir) ++changes;
   }
   if (bs.empty()) return kInf;

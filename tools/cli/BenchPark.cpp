@@ -50,7 +50,8 @@ constexpr double kSlotHeadingTol = 3.0 * kDeg;  // [rad]
 const char* const kDefectKinds[] = {"start_offset", "junction_gap", "limit", "plan_collision"};
 const char* const kErrorFigures[] = {"ef_lat_m",         "ef_beta_deg",        "ef_delta_deg",
                                      "mo_lat_m",         "mae_lat_m",          "slot_lateral_m",
-                                     "slot_heading_deg", "slot_longitudinal_m"};
+                                     "slot_heading_deg", "slot_longitudinal_m", "reverse_m",
+                                     "direction_changes"};
 
 void park_usage() {
   std::fprintf(
@@ -362,6 +363,10 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
     json defects = json::object();
     for (const char* k : kDefectKinds) defects[k] = c.defects.at(k);
     row["maneuvers"] = pp.plan.maneuvers.size();
+    double reverse = 0.0;
+    for (const Maneuver& m : pp.plan.maneuvers)
+      if (m.direction == Direction::Reverse) reverse += m.length();
+    row["reverse_m"] = reverse;
     row["check"] = {{"defects", defects},
                     {"first_defect", c.ok() ? json(nullptr) : json(c.first_defect)},
                     {"detail", c.ok() ? json(nullptr) : json(c.detail)},
@@ -380,6 +385,7 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
     drivable = pp.drivable && c.ok();
   } else {
     row["maneuvers"] = 0;
+    row["reverse_m"] = nullptr;
     row["check"] = nullptr;
   }
   row["drivable"] = drivable;
@@ -495,6 +501,8 @@ json summarize(const json& config, const json& rows) {
         }
       if (r["execution"].is_null()) continue;
       ++executed;
+      figs["reverse_m"].push_back(r["reverse_m"].get<double>());
+      figs["direction_changes"].push_back(std::max(0, r["maneuvers"].get<int>() - 1));
       met += r["execution"]["success"].get<bool>();
       const int hits = r["driven_collision"]["contact_samples"].get<int>();
       collision_runs += hits > 0;
