@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "PlanningTestScenes.hpp"
@@ -137,6 +138,40 @@ TEST(ClRrtPlanner, StraightSlotApproachAndGentleReverseCurves) {
     }
   }
   EXPECT_GE(solved, 4);
+}
+
+// Item 3 of issue 13: the cost counts reverse metres twice (k_rev = 1). Among the same tree's
+// solutions the cheaper one by length + reverse length never reverses more than the cheapest by
+// length, so over seeds the plans reverse less than with the thesis's (4.12) (k_rev = 0).
+TEST(ClRrtPlanner, ReverseMetresCostMoreThanForwardOnes) {
+  auto reverse_length = [](const ClRrtResult& r) {
+    double rev = 0.0;
+    for (const ClRrtManeuver& m : r.maneuvers)
+      if (m.direction == Direction::Reverse)
+        for (std::size_t i = 1; i < m.states.size(); ++i)
+          rev += std::hypot(m.states[i].x - m.states[i - 1].x, m.states[i].y - m.states[i - 1].y);
+    return rev;
+  };
+  ClRrtParams weighted;
+  weighted.root_straight = 20.0;
+  ClRrtParams thesis = weighted;
+  thesis.k_rev = 0.0;
+  ASSERT_EQ(weighted.k_rev, 1.0);
+  const Case c(dock_scene(aligned(70.0, 38.0, std::numbers::pi)));
+  double rev_weighted = 0.0, rev_thesis = 0.0;
+  int both = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const ClRrtResult a = ClRrtPlanner(VehicleParams{}, weighted).solve(c.problem, c.checker, seed);
+    const ClRrtResult b = ClRrtPlanner(VehicleParams{}, thesis).solve(c.problem, c.checker, seed);
+    if (!a.solved() || !b.solved()) continue;
+    ++both;
+    rev_weighted += reverse_length(a);
+    rev_thesis += reverse_length(b);
+  }
+  ASSERT_GE(both, 4);
+  EXPECT_LE(rev_weighted, rev_thesis);
+  std::printf("reverse length over %d seeds: k_rev 1 %.1f m, k_rev 0 %.1f m\n", both,
+              rev_weighted, rev_thesis);
 }
 
 TEST(ClRrtPlanner, SuccessRateOverSeeds) {
