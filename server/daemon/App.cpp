@@ -62,6 +62,7 @@ App::App(const Config& config)
 
   ControlLoop::Params cp;
   cp.period_s = config_.control_period_s;
+  cp.time_scale = config_.sim_time_scale;
   cp.decel = config_.decel;
   cp.safety_decel = config_.safety_decel;
   cp.realtime_priority = config_.realtime_priority;

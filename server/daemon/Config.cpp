@@ -163,8 +163,11 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
 
   if (j.contains("sim")) {
     const json& s = get_object(j, "sim", "");
-    check_keys(s, "/sim", {"plant", "initial"});
+    check_keys(s, "/sim", {"plant", "initial", "time_scale"});
     if (s.contains("plant")) c.plant = plant_options_from_json(s.at("plant"), "/sim/plant");
+    c.sim_time_scale = get_number_or(s, "time_scale", "/sim", c.sim_time_scale);
+    if (!(c.sim_time_scale >= 1.0 && c.sim_time_scale <= 50.0))
+      throw_invalid("/sim/time_scale", "must be a number in [1, 50]");
     if (s.contains("initial"))
       c.sim_initial = trailer_state_from_json(s.at("initial"), "/sim/initial", c.vehicle);
   }
@@ -218,6 +221,9 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
   } else if (c.can.transport != "sim") {
     throw_invalid("/can/transport", "must be \"sim\", \"unix\" or \"socketcan\"");
   }
+  if (c.can.transport != "sim" && c.sim_time_scale != 1.0)
+    throw_invalid("/sim/time_scale",
+                  "must be 1 with a CAN truck (only the simulated truck runs faster than real time)");
   if (c.can.transport != "sim") {
     // The message set's ranges (SteeringCommand.TargetAngle, RateLimit).
     if (c.vehicle.alpha_max > 1.0)

@@ -79,8 +79,14 @@ struct Config {
   int realtime_priority = 20;
 
   VehicleParams vehicle;         ///< "vehicle" (required, every field)
-  PlantOptions plant;            ///< "sim/plant" options of the simulated truck
+  /// "sim/plant" options of the simulated truck; default and keys not given: the lagged plant
+  /// (0.2 s steering lag, 0.1 s dead time, 0.3 s speed lag); zeros give the ideal one.
+  PlantOptions plant = PlantOptions::lagged();
   TrailerAxleState sim_initial;  ///< "sim/initial": where the simulated truck starts
+  /// "sim/time_scale" [-] in [1, 50]: the simulated truck's control loop runs this many periods
+  /// per wall period (each still advances the plant by period_s), for tests and demos of whole
+  /// parking runs. Refused with a CAN truck, whose time is the bus's.
+  double sim_time_scale = 1.0;
   std::vector<ApiToken> tokens;  ///< "tokens" (required, at least one)
   CanConfig can;                 ///< "can" (required)
 };

@@ -259,7 +259,7 @@ void ControlLoop::thread_main() {
   if (auto why = can::set_realtime_priority(params_.realtime_priority); !why.empty())
     spdlog::warn("control loop: normal scheduling ({})", why);
   const auto period = std::chrono::duration_cast<clock_type::duration>(
-      std::chrono::duration<double>(params_.period_s));
+      std::chrono::duration<double>(params_.period_s / params_.time_scale));
   auto next = clock_type::now();
   auto last_start = next;
   bool first = true;

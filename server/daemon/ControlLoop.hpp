@@ -49,6 +49,9 @@ class ControlLoop {
  public:
   struct Params {
     double period_s = 0.01;           ///< [s] 100 Hz
+    /// [-] periods per wall period_s (the simulated truck only, Config::sim_time_scale); every
+    /// period still advances the run by period_s
+    double time_scale = 1.0;
     double decel = 0.5;               ///< [m/s^2] operator's controlled stop
     double safety_decel = 2.0;        ///< [m/s^2] controlled stop on a fault
     double estop_decel = 3.0;         ///< [m/s^2] emergency stop (the truck may brake harder)

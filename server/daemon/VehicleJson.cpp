@@ -39,7 +39,9 @@ json trailer_state_to_json(const TrailerAxleState& s) {
 }
 
 PlantOptions plant_options_from_json(const json& j, const std::string& ptr) {
-  PlantOptions o;
+  // Keys not given keep the lagged plant's values: a simulated truck without steering lag and
+  // dead time would make every run look better than a real truck drives it (issue 13).
+  PlantOptions o = PlantOptions::lagged();
   if (j.is_null()) return o;
   if (!j.is_object()) throw_invalid(ptr, "must be an object");
   auto nonneg = [&](const char* key, double fallback) {
