@@ -11,7 +11,8 @@ info:
 
     Errors use `error.schema.json`: malformed JSON 400; body over the limit 413; schema
     violations and non-finite numbers 422 naming the field as a JSON pointer (`pointer`) and
-    why (`message`); unknown ids 404; a second active run 409.
+    why (`message`); unknown ids 404; a second active run 409; a run while the emergency stop
+    is latched 409 `emergency_stop_latched`.
 
     The telemetry WebSocket (`GET /api/v1/telemetry` with an upgrade) checks the token too, taken
     from the `Authorization` header, or the `token` query parameter (browsers), or a
@@ -69,6 +70,8 @@ components:
       description: schema violation or non-finite number; `pointer` names the field
       content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
   schemas:
+    EmergencyStop:
+      $ref: 'schemas/telemetry_state.schema.json#/definitions/emergency_stop'
     ScenarioEntry:
       type: object
       required: [id, name, created_at, updated_at]
@@ -151,12 +154,20 @@ components:
 paths:
   /api/v1/health:
     get:
-      summary: Liveness and version
+      summary: Liveness and version, the truck's state and the emergency-stop latch
       security: []
       responses:
         '200':
           description: ok
-          content: {application/json: {schema: {type: object}}}
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  status: {type: string}
+                  active_run: {type: string, nullable: true}
+                  truck_state: {type: object}
+                  emergency_stop: {$ref: '#/components/schemas/EmergencyStop'}
   /api/v1/whoami:
     get:
       summary: The name and role of the calling token (the HMI's sign-in check)
@@ -292,6 +303,7 @@ paths:
           content: {application/json: {schema: {type: object, properties: {runs: {type: array, items: {$ref: '#/components/schemas/Run'}}}}}}
     post:
       summary: Start executing a solved plan (operator)
+      description: 409 `emergency_stop_latched` (with the latch in `emergency_stop`) while the emergency stop is latched; nothing is stored then.
       requestBody:
         required: true
         content: {application/json: {schema: {$ref: 'schemas/run_request.schema.json'}}}
@@ -345,9 +357,52 @@ paths:
   /api/v1/emergency-stop:
     post:
       summary: Emergency stop (any valid token); sent onto the bus at once (CAN) and commanded every period until the truck stands still
+      description: |
+        The stop latches (ISO 13850): from then on `POST /api/v1/runs` (also a resume, which is
+        a new plan from where the truck stands and a new run) answers 409
+        `emergency_stop_latched` with the latch (`emergency_stop`: source, reason, when, by
+        whom) until an operator resets it. A fault that stops a run latches the same way
+        (source `fault`: stale feedback, checksum or alive-counter error, bus-off; `bus`: a
+        fault the truck reports; `control_loop`: an internal error of a control period); a
+        driver override, the hitch-angle limit and a predicted contact do not. The latch is
+        stored and survives a restart. Repeated stops keep the first cause.
       responses:
-        '202': {description: stopping}
+        '202':
+          description: stopping; `emergency_stop` is the latch
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  stopping: {type: boolean}
+                  run_id: {type: string, nullable: true}
+                  emergency_stop: {$ref: '#/components/schemas/EmergencyStop'}
         '401': {$ref: '#/components/responses/Unauthorized'}
+  /api/v1/emergency-stop/reset:
+    post:
+      summary: Reset the latched emergency stop (operator); does not start the truck
+      description: |
+        Refused with 409 and a reason while the condition that must be gone is not:
+        `not_latched` (nothing to reset), `run_active` (the stopped run is still braking),
+        `truck_not_ready` (no feedback: the standstill cannot be confirmed), `fault_present`
+        (the fault is still there; latched feedback errors such as a checksum error are
+        forgotten first, as at a run start, so only a present fault refuses), `truck_moving`
+        (|v| above the standstill threshold). The response and every refusal carry the latch.
+        After a reset the next run is started as usual, by the operator.
+      responses:
+        '200':
+          description: reset; `was` is the latch that was reset
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  emergency_stop: {$ref: '#/components/schemas/EmergencyStop'}
+                  was: {$ref: '#/components/schemas/EmergencyStop'}
+                  reset_by: {type: string}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '409': {$ref: '#/components/responses/Conflict'}
   /api/v1/dynamic-objects:
     get:
       summary: The moving objects last pushed

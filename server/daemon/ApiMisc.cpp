@@ -1,12 +1,14 @@
 // Routes: health, whoami, metrics, vehicle, dynamic objects, events, emergency stop, the telemetry
 // WebSocket (listed only; served by HttpSession), static HMI files.
+#include <cmath>
+#include <cstdio>
 #include <memory>
 
-#include "daemon/Utf8.hpp"
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
 #include "daemon/PushedObjects.hpp"
 #include "daemon/StaticFiles.hpp"
+#include "daemon/Utf8.hpp"
 #include "daemon/VehicleJson.hpp"
 #include "io/ScenarioJson.hpp"
 
@@ -87,7 +89,8 @@ void App::register_misc_routes() {
                                    {"uptime_s", up},
                                    {"active_run", run ? json(*run) : json(nullptr)},
                                    {"truck", config_.can.transport},
-                                   {"truck_state", truck_state_json(control_->truck_state())}});
+                                   {"truck_state", truck_state_json(control_->truck_state())},
+                                   {"emergency_stop", estop_json(latch_.state())}});
       });
 
   // Who the token belongs to: the HMI signs in with it and hides operator controls from viewers.
@@ -185,15 +188,67 @@ void App::register_misc_routes() {
                 return json_response(200, {{"events", out}});
               });
 
-  // Any valid token may stop the truck.
+  // Any valid token may stop the truck. The stop latches: runs are refused until an operator
+  // resets it.
   router_.add("POST", "/api/v1/emergency-stop", Role::Viewer,
               [this](const Request&, const PathParams&, const Principal& who) {
                 auto run = control_->active_run();
-                control_->emergency_stop(who.name);
+                control_->emergency_stop(who.name);  // the truck first, the bookkeeping after
+                latch_estop(EstopLatchState{true, "api",
+                                            "emergency stop by " + who.name +
+                                                (run ? " during run " + *run : ""),
+                                            Store::now_iso(), who.name},
+                            true);
                 store_->add_event(run ? *run : "", "emergency_stop", "by " + who.name);
-                return json_response(
-                    202, {{"stopping", true}, {"run_id", run ? json(*run) : json(nullptr)}});
+                return json_response(202, {{"stopping", true},
+                                           {"run_id", run ? json(*run) : json(nullptr)},
+                                           {"emergency_stop", estop_json(latch_.state())}});
               });
+
+  // The deliberate reset of a latched emergency stop: only with the truck standing and the
+  // fault gone. It does not start anything: the operator starts the next run.
+  router_.add(
+      "POST", "/api/v1/emergency-stop/reset", Role::Operator,
+      [this](const Request&, const PathParams&, const Principal& who) {
+        const std::uint64_t generation = latch_.generation();
+        const EstopLatchState was = latch_.state();
+        if (!was.latched)
+          throw ApiError{409, "not_latched", "the emergency stop is not latched", ""};
+        const json details{{"emergency_stop", estop_json(was)}};
+        if (auto run = control_->active_run())
+          throw ApiError{409, "run_active",
+                         "run " + *run + " is still stopping: reset once it has ended", "",
+                         details};
+        const TruckState st =
+            control_->truck_state_after_clearing_faults(std::chrono::milliseconds(500));
+        if (!st.ready)
+          throw ApiError{409, "truck_not_ready",
+                         "no feedback from the truck: its standstill cannot be confirmed", "",
+                         details};
+        if (!st.fault.empty())
+          throw ApiError{409, "fault_present", "the fault is still present: " + st.fault, "",
+                         details};
+        if (std::abs(st.speed) >= control_->standstill_speed()) {
+          char buf[120];
+          std::snprintf(buf, sizeof buf, "the truck is still moving (%.3f m/s)", st.speed);
+          throw ApiError{409, "truck_moving", buf, "", details};
+        }
+        // Stored first: a reset that is not stored would come back latched after a restart.
+        store_->reset_estop_latch(who.name, was);
+        if (!latch_.clear(generation)) {
+          store_->save_estop_latch(latch_.state());  // the newer latch, over the stored reset
+          throw ApiError{
+              409,
+              "latched_again",
+              "the emergency stop latched again while resetting: " + latch_.state().reason,
+              "",
+              {{"emergency_stop", estop_json(latch_.state())}}};
+        }
+        queue_event({{"type", "event"}, {"kind", "emergency_stop_reset"}, {"by", who.name}});
+        return json_response(200, {{"emergency_stop", estop_json(latch_.state())},
+                                   {"reset_by", who.name},
+                                   {"was", estop_json(was)}});
+      });
 
   router_.add_listed("GET", "/api/v1/telemetry", Role::Viewer);
 

@@ -113,6 +113,7 @@ void App::register_run_routes() {
       [this](const Request& req, const PathParams&, const Principal& who) {
         json body = parse_json_body(req.body);
         validate("run_request", body);
+        refuse_if_latched();
         const std::string plan_id = body.at("plan_id").get<std::string>();
         auto plan = store_->get_plan(plan_id);
         if (!plan) throw ApiError{404, "not_found", "no plan " + plan_id, "/plan_id"};

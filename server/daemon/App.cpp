@@ -4,12 +4,13 @@
 #include <fstream>
 #include <sstream>
 
+#include <SQLiteCpp/SQLiteCpp.h>
 #include <spdlog/spdlog.h>
 
 #include "daemon/CorePlannerAdapter.hpp"
 #include "daemon/Foxglove.hpp"
-#include "daemon/VehicleJson.hpp"
 #include "daemon/Utf8.hpp"
+#include "daemon/VehicleJson.hpp"
 #include "io/SelectorJson.hpp"
 
 namespace dockpilot::server {
@@ -23,6 +24,20 @@ static std::string read_text(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+json estop_json(const EstopLatchState& l) {
+  if (!l.latched)
+    return {{"latched", false},
+            {"source", nullptr},
+            {"reason", nullptr},
+            {"at", nullptr},
+            {"by", nullptr}};
+  return {{"latched", true},
+          {"source", l.source},
+          {"reason", l.reason},
+          {"at", l.at},
+          {"by", l.by.empty() ? json(nullptr) : json(l.by)}};
 }
 
 App::App(const Config& config)
@@ -40,6 +55,14 @@ App::App(const Config& config)
   recovered_runs_ = store_->abort_active_runs("the daemon stopped while the run was active");
   for (const auto& id : recovered_runs_)
     spdlog::warn("run {} was active when the daemon died: marked aborted", id);
+
+  if (EstopLatchState l = store_->estop_latch(); l.latched) {
+    latch_.restore(l);
+    spdlog::warn(
+        "the emergency stop is latched since {} ({}: {}): runs are refused until an "
+        "operator resets it (POST /api/v1/emergency-stop/reset)",
+        l.at, l.source, log_safe(l.reason));
+  }
 
   writer_ = std::make_unique<TelemetryWriter>(config_.db_path, config_.store_flush_interval_s);
   metrics_.extra.push_back([this](std::string& out) {
@@ -76,6 +99,9 @@ App::App(const Config& config)
   if (config_.can.transport == "sim") cp.execution.plant.dead_time = config_.plant.dead_time;
   control_ = std::make_unique<ControlLoop>(cp, initial_vehicle(), make_truck(config_), metrics_,
                                            *writer_, [this](json e) { queue_event(std::move(e)); });
+  control_->set_latch_sink([this](const std::string& source, const std::string& reason) {
+    latch_estop(EstopLatchState{true, source, reason, Store::now_iso(), ""}, false);
+  });
 
   std::map<std::string, std::shared_ptr<Planner>> planners;
   planners["direct"] = std::make_shared<DirectPlanner>();
@@ -141,6 +167,38 @@ void App::validate(const std::string& schema, const json& doc) const {
   schemas_->validate(schema, doc);
 }
 
+void App::latch_estop(const EstopLatchState& cause, bool persist_now) {
+  if (!latch_.latch(cause)) return;  // already latched: the first cause stays
+  queue_event({{"type", "event"},
+               {"kind", "emergency_stop_latched"},
+               {"source", cause.source},
+               {"message", cause.reason}});
+  if (persist_now) {
+    try {
+      store_->save_estop_latch(cause);
+    } catch (const std::exception& e) {
+      // Latched in memory all the same: refusing runs does not need the disk.
+      spdlog::error("the emergency stop latch could not be stored: {}", log_safe(e.what()));
+    }
+  } else {
+    writer_->push_action([cause](SQLite::Database& db) {
+      write_estop_latch(db, cause);
+      spdlog::warn("emergency stop latched ({}): {}", cause.source, log_safe(cause.reason));
+    });
+  }
+}
+
+void App::refuse_if_latched() const {
+  const EstopLatchState l = latch_.state();
+  if (!l.latched) return;
+  throw ApiError{409,
+                 "emergency_stop_latched",
+                 "the emergency stop is latched (" + l.source + ", " + l.at + ": " + l.reason +
+                     "); an operator resets it with POST /api/v1/emergency-stop/reset",
+                 "",
+                 {{"emergency_stop", estop_json(l)}}};
+}
+
 void App::queue_event(json event) {
   std::lock_guard lock(events_mutex_);
   if (events_.size() < 1000) events_.push_back(std::move(event));
@@ -167,7 +225,8 @@ std::vector<TelemetryItem> App::telemetry_items() {
          {"run_id", view ? json(view->run_id) : json(nullptr)},
          {"run_status", view ? "active" : "idle"},
          {"maneuvers", view ? view->maneuvers : 0},
-         {"state", s}};
+         {"state", s},
+         {"emergency_stop", estop_json(latch_.state())}};
   auto text = std::make_shared<const std::string>(dump_json(j));
   out.push_back(TelemetryItem{Channel::State, stamp, text, text});
   return out;

@@ -13,6 +13,7 @@
 #include "daemon/Auth.hpp"
 #include "daemon/Config.hpp"
 #include "daemon/ControlLoop.hpp"
+#include "daemon/EstopLatch.hpp"
 #include "daemon/Metrics.hpp"
 #include "daemon/PlannerPool.hpp"
 #include "daemon/Router.hpp"
@@ -22,6 +23,9 @@
 #include "daemon/TelemetryWriter.hpp"
 
 namespace dockpilot::server {
+
+/// The latch as the API and the telemetry show it: {latched, source, reason, at, by}.
+nlohmann::json estop_json(const EstopLatchState& l);
 
 /// Everything of dockpilotd except the network: store, planner pool, control loop, the API
 /// routes. Tests drive it through router().handle() without a socket; the network layer
@@ -48,6 +52,7 @@ class App {
   ControlLoop& control() { return *control_; }
   const Config& config() const { return config_; }
   const std::vector<std::string>& recovered_runs() const { return recovered_runs_; }
+  EstopLatchState estop_latch() const { return latch_.state(); }
 
   /// The state message plus queued events, built once for all WebSocket clients.
   std::vector<TelemetryItem> telemetry_items();
@@ -65,6 +70,12 @@ class App {
   std::string new_id(const std::string& prefix);
   void validate(const std::string& schema, const nlohmann::json& doc) const;
   void on_plan_done(const PlanJob& job);
+  /// Latches the emergency stop (first cause kept), stores it and tells the WebSocket clients.
+  /// `persist_now`: stored before returning (API threads); else through the telemetry writer
+  /// (the control thread never touches the disk).
+  void latch_estop(const EstopLatchState& cause, bool persist_now);
+  /// Throws ApiError 409 emergency_stop_latched while the emergency stop is latched.
+  void refuse_if_latched() const;
   void queue_event(nlohmann::json event);
   nlohmann::json plan_view(const std::string& id, bool with_tree);
 
@@ -79,6 +90,7 @@ class App {
   std::unique_ptr<ControlLoop> control_;
   std::unique_ptr<PlannerPool> planners_;
   std::vector<std::string> recovered_runs_;
+  EstopLatch latch_;
   std::string foxglove_advertise_;
   std::chrono::steady_clock::time_point started_;
 

@@ -188,6 +188,7 @@ TruckState CanTruck::read(SteadyTime now) {
     add(vehicle_.fault_command_invalid, "invalid command");
     add(vehicle_.fault_emergency_stop, "emergency stop active");
     s.fault = "the truck reports a fault: " + why;
+    s.fault_from_truck = true;
     s.fault_at = *truck_fault_since_;
   }
   return s;

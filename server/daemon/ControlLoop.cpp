@@ -220,6 +220,14 @@ void ControlLoop::emergency_stop(const std::string& who) {
   truck_->emergency_now();
 }
 
+TruckState ControlLoop::truck_state_after_clearing_faults(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  if (!thread_.joinable() || quit_.load()) return truck_state_;
+  const std::uint64_t want = ++clear_requested_;
+  state_published_.wait_for(lock, timeout, [&] { return clear_served_ >= want; });
+  return truck_state_;
+}
+
 std::optional<std::string> ControlLoop::active_run() const {
   std::lock_guard lock(mutex_);
   if (!run_active_ || !view_) return std::nullopt;
@@ -335,6 +343,7 @@ void ControlLoop::tick_failed(const std::string& what, SteadyTime now) {
   const std::string reason = "internal error in the control loop: " + log_safe(what);
   try {
     spdlog::error("{}", reason);
+    if (on_latch_) on_latch_("control_loop", reason);
     if (run_) {
       begin_stop(StopKind::Emergency, "aborted", reason, truck_state_, now);
     } else {
@@ -638,8 +647,13 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
   const double dt = params_.period_s;
   // 1. Requests from the API.
   VehicleParams vehicle;
+  std::uint64_t clear_served = 0;
   {
     std::lock_guard lock(mutex_);
+    if (clear_requested_ != clear_served_ && !run_ && !pending_) {
+      truck_->clear_faults();
+      clear_served = clear_requested_;
+    }
     if (pending_vehicle_ && !run_) {
       truck_->set_vehicle(*pending_vehicle_);
       limiter_ = SteeringLimiter(pending_vehicle_->alpha_max, pending_vehicle_->alpha_rate_max);
@@ -696,12 +710,18 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
   }
   if (run_ && !(run_->stopping && run_->kind != StopKind::Operator)) {
     const double gamma = hitch_angle(st.pose.beta, st.pose.delta);
+    // A fault of the truck or of its feedback latches the emergency stop; a driver override, the
+    // hitch angle and a predicted contact do not: they are no defect of the equipment, and the
+    // operator may plan again from where the truck stands.
     if (!st.fault.empty()) {
       begin_stop(StopKind::Safety, "safety_stopped", "safety: " + st.fault, st, st.fault_at);
+      if (on_latch_)
+        on_latch_(st.fault_from_truck ? "bus" : "fault", "run " + *run_->id + ": " + st.fault);
     } else if (st.driver_override) {
       begin_stop(StopKind::Safety, "safety_stopped", "safety: driver override", st, st.fault_at);
     } else if (!st.ready) {
       begin_stop(StopKind::Safety, "safety_stopped", "safety: feedback missing", st, now);
+      if (on_latch_) on_latch_("fault", "run " + *run_->id + ": feedback missing");
     } else if (std::abs(gamma) > vehicle.gamma_max) {
       char buf[120];
       std::snprintf(buf, sizeof buf, "safety: hitch angle %.1f deg beyond gamma_max %.1f deg",
@@ -854,10 +874,15 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
   } else {
     s.seq = idle_seq_++;
   }
+  bool notify = false;
   {
     std::lock_guard lock(mutex_);
     latest_ = s;
     truck_state_ = st;
+    if (clear_served > clear_served_) {
+      clear_served_ = clear_served;
+      notify = true;
+    }
     if (run_ && view_) {
       view_->maneuver = s.maneuver;
       view_->phase = s.phase;
@@ -865,6 +890,7 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
       view_->samples = s.seq + 1;
     }
   }
+  if (notify) state_published_.notify_all();
 
   // 5. End of the run.
   if (!run_) return;

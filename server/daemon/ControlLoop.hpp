@@ -1,6 +1,8 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -64,11 +66,17 @@ class ControlLoop {
   /// Called on the control thread for run events (started, maneuver switch, stop, end); must
   /// be quick (queue the event).
   using EventSink = std::function<void(nlohmann::json)>;
+  /// Called on the control thread when a fault must latch the emergency stop: `source` "fault"
+  /// (the feedback failed during a run), "bus" (the truck reported a fault during a run) or
+  /// "control_loop" (a period threw). Must be quick (no I/O).
+  using LatchSink = std::function<void(const std::string& source, const std::string& reason)>;
 
   ControlLoop(Params params, const VehicleParams& vehicle, std::unique_ptr<Truck> truck,
               Metrics& metrics, TelemetryWriter& writer, EventSink on_event);
   ~ControlLoop();
 
+  /// Before start(): where latching faults go (none by default).
+  void set_latch_sink(LatchSink sink) { on_latch_ = std::move(sink); }
   void start();
   /// Stops the truck (controlled stop, bounded time), ends an active run as "aborted" with
   /// `reason`, and joins the thread.
@@ -100,6 +108,14 @@ class ControlLoop {
   std::string transport() const { return transport_; }
   /// The truck's state at the last period (for /health and the run-start checks).
   TruckState truck_state() const;
+
+  /// [m/s] |v| below this (fresh feedback) is a standstill.
+  double standstill_speed() const { return params_.standstill_speed; }
+  /// For the reset of a latched emergency stop: forgets the truck's latched feedback errors
+  /// (checksum, counter; as at a run start) on the control thread and returns the truck's state
+  /// of the first period after that, so a fault still present shows and a past one does not.
+  /// Without the control thread running (or after `timeout`): the last state known.
+  TruckState truck_state_after_clearing_faults(std::chrono::milliseconds timeout);
 
   /// Live state of the active run for GET /runs/{id}.
   struct RunView {
@@ -133,6 +149,7 @@ class ControlLoop {
   Metrics& metrics_;
   TelemetryWriter& writer_;
   EventSink on_event_;
+  LatchSink on_latch_;
   std::unique_ptr<Truck> truck_;
   std::string transport_;
   std::unique_ptr<OnlineReplanner> replanner_;
@@ -147,6 +164,10 @@ class ControlLoop {
   TruckState truck_state_;
   std::optional<RunView> view_;
   bool run_active_ = false;  // guarded by mutex_: true from start_run until finish
+  // truck_state_after_clearing_faults(): requests (API) and the request the last published
+  // truck_state_ was read after (control thread), both guarded by mutex_.
+  std::uint64_t clear_requested_ = 0, clear_served_ = 0;
+  std::condition_variable_any state_published_;
 
   // Control-thread state.
   std::unique_ptr<ActiveRun> run_;

@@ -77,6 +77,19 @@ Response error_response(int status, const std::string& code, const std::string& 
   return json_response(status, j);
 }
 
+Response api_error_response(const ApiError& e) {
+  if (!e.details.is_object() && e.headers.empty())
+    return error_response(e.status, e.code, e.message, e.pointer);
+  nlohmann::json j{{"status", e.status}, {"error", e.code}, {"message", e.message}};
+  if (!e.pointer.empty()) j["pointer"] = e.pointer;
+  if (e.details.is_object())
+    for (const auto& [k, v] : e.details.items())
+      if (!j.contains(k)) j[k] = v;  // the standard members are never overwritten
+  Response r = json_response(e.status, j);
+  r.headers.insert(r.headers.end(), e.headers.begin(), e.headers.end());
+  return r;
+}
+
 const char* reason_phrase(int status) {
   switch (status) {
     case 200:

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 namespace dockpilot::server {
 
@@ -58,7 +58,14 @@ struct ApiError {
   std::string code;
   std::string message;
   std::string pointer;
+  /// Object whose members are added to the error body (e.g. the latch of a refused run).
+  nlohmann::json details = nullptr;
+  /// Extra response headers (e.g. Retry-After of a 503).
+  std::vector<std::pair<std::string, std::string>> headers = {};
 };
+
+/// error_response() of the error plus its details and headers.
+Response api_error_response(const ApiError& e);
 
 /// Reason phrase for the status codes the daemon uses.
 const char* reason_phrase(int status);

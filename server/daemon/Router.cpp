@@ -101,7 +101,7 @@ Response Router::handle(const Request& req) const {
     try {
       return r.handler(req, params, who);
     } catch (const ApiError& e) {
-      return error_response(e.status, e.code, e.message, e.pointer);
+      return api_error_response(e);
     } catch (const std::exception& e) {
       spdlog::error("handler {} {} failed: {}", log_safe(req.method), log_safe(req.path),
                     log_safe(e.what()));

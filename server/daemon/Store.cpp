@@ -337,6 +337,68 @@ void Store::save_vehicle(const std::string& body, const std::string& by) {
   tx.commit();
 }
 
+void write_estop_latch(SQLite::Database& db, const EstopLatchState& s) {
+  SQLite::Statement q(
+      db,
+      "INSERT INTO estop_latch(id, latched, source, reason, latched_at, latched_by, "
+      "reset_at, reset_by) VALUES(1, 1, ?, ?, ?, ?, NULL, NULL) "
+      "ON CONFLICT(id) DO UPDATE SET latched = 1, source = excluded.source, "
+      "reason = excluded.reason, latched_at = excluded.latched_at, "
+      "latched_by = excluded.latched_by, reset_at = NULL, reset_by = NULL");
+  q.bind(1, s.source);
+  q.bind(2, s.reason);
+  q.bind(3, s.at);
+  if (s.by.empty())
+    q.bind(4);
+  else
+    q.bind(4, s.by);
+  q.exec();
+  SQLite::Statement e(db, "INSERT INTO events(at, run_id, kind, message) VALUES(?, NULL, ?, ?)");
+  e.bind(1, s.at);
+  e.bind(2, "emergency_stop_latched");
+  e.bind(3, s.source + ": " + s.reason);
+  e.exec();
+}
+
+EstopLatchState Store::estop_latch() {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_,
+                      "SELECT latched, source, reason, latched_at, latched_by FROM estop_latch "
+                      "WHERE id = 1");
+  EstopLatchState s;
+  if (!q.executeStep() || q.getColumn(0).getInt() == 0) return s;
+  s.latched = true;
+  s.source = col_text(q, 1);
+  s.reason = col_text(q, 2);
+  s.at = col_text(q, 3);
+  s.by = col_text(q, 4);
+  return s;
+}
+
+void Store::save_estop_latch(const EstopLatchState& s) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  write_estop_latch(*db_, s);
+  tx.commit();
+}
+
+void Store::reset_estop_latch(const std::string& by, const EstopLatchState& was) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  const std::string at = now_iso();
+  SQLite::Statement q(
+      *db_, "UPDATE estop_latch SET latched = 0, reset_at = ?, reset_by = ? WHERE id = 1");
+  q.bind(1, at);
+  q.bind(2, by);
+  q.exec();
+  SQLite::Statement e(*db_, "INSERT INTO events(at, run_id, kind, message) VALUES(?, NULL, ?, ?)");
+  e.bind(1, at);
+  e.bind(2, "emergency_stop_reset");
+  e.bind(3, "by " + by + " (latched by " + was.source + " at " + was.at + ": " + was.reason + ")");
+  e.exec();
+  tx.commit();
+}
+
 void Store::add_event(const std::string& run_id, const std::string& kind,
                       const std::string& message) {
   std::lock_guard lock(mutex_);

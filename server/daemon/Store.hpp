@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/EstopLatch.hpp"
 #include "daemon/Migrations.hpp"
 #include "daemon/TelemetrySample.hpp"
 
@@ -37,6 +38,11 @@ struct EventRow {
 /// Opens a connection the way every daemon connection is opened: WAL, busy timeout, foreign
 /// keys on.
 std::unique_ptr<SQLite::Database> open_database(const std::string& path);
+
+/// Writes the latched emergency stop (table estop_latch) and its event on `db`, in the caller's
+/// transaction if any: shared by the Store (API threads) and the telemetry writer's actions
+/// (latches of the control thread, which never touches the disk itself).
+void write_estop_latch(SQLite::Database& db, const EstopLatchState& s);
 
 /// The daemon's SQLite store for API requests (one connection, serialised by a mutex). The
 /// control loop never calls it: telemetry goes through TelemetryWriter on its own connection.
@@ -78,6 +84,13 @@ class Store {
   std::optional<std::string> stored_vehicle();
   /// Stores (replaces) the vehicle JSON together with an event, in one transaction.
   void save_vehicle(const std::string& body, const std::string& by);
+
+  /// The latch as last stored (latched = false when never latched or reset).
+  EstopLatchState estop_latch();
+  /// Stores a latch (and its event) in one transaction.
+  void save_estop_latch(const EstopLatchState& s);
+  /// Stores the reset of the latch by `by` (and its event) in one transaction.
+  void reset_estop_latch(const std::string& by, const EstopLatchState& was);
 
   void add_event(const std::string& run_id, const std::string& kind, const std::string& message);
   std::vector<EventRow> list_events(int limit);

@@ -30,6 +30,9 @@ struct TruckState {
   /// Non-empty: the feedback cannot be trusted (stale, checksum or alive-counter error, a fault
   /// the truck reports, bus-off). Names the frame and why.
   std::string fault;
+  /// `fault` is one the truck itself reports over the bus (its fault bits, bus-off), not a
+  /// defect of its feedback seen by the daemon (stale, checksum, counter).
+  bool fault_from_truck = false;
   /// When the evidence of `fault` (or of the override) appeared: arrival of the bad frame, or the
   /// moment the feedback became too old.
   SteadyTime fault_at{};

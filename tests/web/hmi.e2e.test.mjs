@@ -270,8 +270,22 @@ describe('depot HMI', { concurrency: false }, () => {
     assert.match(await page.textContent('#estop-msg'), /Emergency stop/);
     const run = await api(daemon, 'GET', `/api/v1/runs/${s.runId}`);
     assert.equal(run.json.status, 'emergency_stopped');
-    assert.ok(await page.isEnabled('#run-resume'), 'resume offered after the stop');
+    // The stop latches: no resume, no new run, until an operator resets it (after a confirm).
+    s = await waitState(page, (x) => x.estopLatched, 'e-stop latched', 5000);
+    assert.ok(await page.isVisible('#estop-latch'));
+    assert.ok(await page.isDisabled('#run-resume'), 'resume refused while latched');
+    assert.ok(await page.isDisabled('#run-start'), 'start refused while latched');
+    const refused = await api(daemon, 'POST', '/api/v1/runs', { plan_id: s.planId });
+    assert.equal(refused.status, 409);
+    assert.equal(refused.json.error, 'emergency_stop_latched');
     await screenshot(page, '08-emergency-stop');
+    const dialog = new Promise((resolve) => page.once('dialog', (d) => { resolve(d.message()); void d.accept(); }));
+    await page.click('#estop-reset');
+    assert.match(await dialog, /Reset the emergency stop/);
+    s = await waitState(page, (x) => !x.estopLatched, 'e-stop reset', 10000);
+    assert.equal((await api(daemon, 'GET', '/api/v1/health')).json.emergency_stop.latched, false);
+    assert.equal(s.runActive, false, 'the reset does not start the truck');
+    assert.ok(await page.isEnabled('#run-resume'), 'resume offered after the reset');
 
     // Resume: a new plan from where the truck stands, driven to the slot.
     const stoppedRun = s.runId;

@@ -10,6 +10,7 @@ import { Telemetry, type LinkState } from './telemetry';
 import { OBSTACLE_TYPES } from './types';
 import type {
   DynamicObstacle,
+  EmergencyStopLatch,
   ObstacleType,
   PlanView,
   Run,
@@ -76,6 +77,7 @@ function newScene(): Scenario {
 class App {
   api: Api | null = null;
   role: Role | null = null;
+  estop: EmergencyStopLatch | null = null;
   name = '';
   yard = new Yard($('yard') as HTMLCanvasElement);
   plots = new Plots($('plots'));
@@ -236,6 +238,7 @@ class App {
   onState(m: TelemetryState) {
     this.telemetryCount++;
     this.lastState = m;
+    if (m.emergency_stop && m.emergency_stop.latched !== this.estop?.latched) this.setLatch(m.emergency_stop);
     const s = m.state;
     $('truck-state').textContent = `truck ${s.state} ${s.v.toFixed(2)} m/s`;
     if (this.replay?.playing) return;
@@ -745,15 +748,42 @@ class App {
     }
   }
 
+  /** The latch as the daemon reports it (telemetry, or the reset's answer). */
+  setLatch(l: EmergencyStopLatch) {
+    this.estop = l;
+    const badge = $('estop-latch');
+    badge.hidden = !l.latched;
+    badge.textContent = l.latched ? `E-STOP LATCHED (${l.source}): runs refused until reset` : '';
+    badge.title = l.latched ? `${l.at}: ${l.reason}` : '';
+    $('estop-reset').hidden = !l.latched;
+    this.updateButtons();
+  }
+
+  async resetEstop() {
+    const l = this.estop;
+    // A deliberate act: the operator confirms that the cause is gone and the yard is clear.
+    if (!window.confirm(`Reset the emergency stop?\n\nLatched ${l?.at ?? ''} (${l?.source ?? '?'}): ${l?.reason ?? ''}\n\n` +
+                        'The truck does not start by itself; start the next run afterwards.')) return;
+    try {
+      const r = await this.api!.post<{ emergency_stop: EmergencyStopLatch }>('/api/v1/emergency-stop/reset');
+      $('estop-msg').textContent = 'Emergency stop reset';
+      this.setLatch(r.emergency_stop);
+    } catch (e) {
+      $('estop-msg').textContent = `Reset refused: ${e instanceof ApiError ? e.describe() : String(e)}`;
+    }
+  }
+
   updateButtons() {
     const dis = (id: string, d: boolean) => (($(id) as HTMLButtonElement).disabled = d);
     const solved = this.plan?.status === 'succeeded';
+    const latched = !!this.estop?.latched;
     dis('plan-btn', this.planning || !this.scene);
     dis('plan-cancel', !this.planning);
-    dis('run-start', !solved || this.runActive || this.planning);
+    dis('run-start', !solved || this.runActive || this.planning || latched);
     dis('run-stop', !this.runActive);
     const resumable = !this.runActive && !!this.run && ['stopped', 'emergency_stopped', 'safety_stopped', 'contact_stopped', 'failed', 'aborted'].includes(this.run.status);
-    dis('run-resume', !resumable || this.planning);
+    dis('run-resume', !resumable || this.planning || latched);
+    dis('estop-reset', !latched || this.runActive);
   }
 
   // ---- history ---------------------------------------------------------------------------
@@ -874,6 +904,7 @@ class App {
     });
     $('signout').onclick = () => this.signOut();
     $('estop').onclick = () => void this.emergencyStop();
+    $('estop-reset').onclick = () => void this.resetEstop();
     for (const b of document.querySelectorAll<HTMLButtonElement>('nav.tabs button'))
       b.onclick = () => {
         for (const x of document.querySelectorAll('nav.tabs button, .tab')) x.classList.remove('active');
@@ -996,6 +1027,7 @@ const app = new App();
       runId: app.run?.id ?? null,
       runStatus: app.run?.status ?? null,
       runActive: app.runActive,
+      estopLatched: !!app.estop?.latched,
       replanAction: app.replan?.action ?? null,
       telemetryCount: app.telemetryCount,
       runTelemetry: app.runTelemetry,

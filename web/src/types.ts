@@ -166,12 +166,22 @@ export interface Sample {
   state: string;
   e_lat: number;
 }
+/** The latching emergency stop: while latched the daemon refuses runs until an operator resets it. */
+export interface EmergencyStopLatch {
+  latched: boolean;
+  /** api, fault, bus or control_loop */
+  source: string | null;
+  reason: string | null;
+  at: string | null;
+  by: string | null;
+}
 export interface TelemetryState {
   type: 'telemetry';
   run_id: string | null;
   run_status: 'idle' | 'active';
   maneuvers: number;
   state: Sample;
+  emergency_stop?: EmergencyStopLatch;
 }
 export interface TelemetryEvent {
   type: 'event';

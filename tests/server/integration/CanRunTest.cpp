@@ -455,3 +455,54 @@ TEST(CanRun, EmergencyStopReachesTheBusAtOnce) {
             << static_cast<double>(after_us - before_us) / 1e3 << " ms)\n";
   EXPECT_LT(seen - before_us, 200000);  // sanity bound; one period is the target
 }
+
+// A fault that stops a run latches the emergency stop (issue 14 item 5): no run until an
+// operator resets it, and the reset is refused while the fault is still there.
+TEST(CanRun, AFaultLatchesTheEmergencyStopUntilItIsGoneAndReset) {
+  TempDir d;
+  auto truck_process = start_truck(d.path, kLineStart);
+  TruckSimProcess& truck = *truck_process;
+  Daemon dm(d.path, can_config(d.path));
+  const auto port = dm.port();
+  const std::string pid = plan_scenario(port, line_scenario(), "direct");
+  ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump() << truck.log();
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  ASSERT_EQ(run.status, 201) << run.body;
+  const std::string rid = run.json()["id"];
+  ASSERT_TRUE(wait_reversing(port));
+  ASSERT_EQ(truck.control("drop-feedback on"), "ok");
+  EXPECT_EQ(wait_run_end(port, rid, 20s)["status"], "safety_stopped");
+  const json h = health(port);
+  ASSERT_EQ(h["emergency_stop"]["latched"], true) << h.dump();
+  EXPECT_EQ(h["emergency_stop"]["source"], "fault");
+  EXPECT_NE(h["emergency_stop"]["reason"].get<std::string>().find("feedback older than"),
+            std::string::npos)
+      << h.dump();
+
+  auto present = http(port, "POST", "/api/v1/emergency-stop/reset");
+  EXPECT_EQ(present.status, 409) << present.body;
+  EXPECT_EQ(present.json()["error"], "fault_present") << present.body;
+  EXPECT_EQ(health(port)["emergency_stop"]["latched"], true);
+
+  ASSERT_EQ(truck.control("drop-feedback off"), "ok");
+  // Feedback back (fresh again; the frames lost meanwhile stay latched as an alive-counter error
+  // until a run start or the reset forgets them): the next run is still refused, the reset is
+  // accepted and the truck is ready.
+  json hb;
+  for (int i = 0; i < 500; ++i) {
+    hb = health(port);
+    const json& f = hb["truck_state"]["fault"];
+    if (f.is_null() || f.get<std::string>().find("feedback older than") == std::string::npos) break;
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_EQ(hb["truck_state"]["fault"].dump().find("feedback older than"), std::string::npos)
+      << hb.dump();
+  auto refused = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  EXPECT_EQ(refused.status, 409);
+  EXPECT_EQ(refused.json()["error"], "emergency_stop_latched");
+  auto reset = http(port, "POST", "/api/v1/emergency-stop/reset");
+  EXPECT_EQ(reset.status, 200) << reset.body;
+  EXPECT_EQ(health(port)["emergency_stop"]["latched"], false);
+  EXPECT_TRUE(wait_truck_ready(port, 2s)) << health(port).dump();
+  EXPECT_EQ(health(port)["active_run"], nullptr);  // the reset started nothing
+}
