@@ -12,7 +12,9 @@ info:
     Errors use `error.schema.json`: malformed JSON 400; body over the limit 413; schema
     violations and non-finite numbers 422 naming the field as a JSON pointer (`pointer`) and
     why (`message`); unknown ids 404; a second active run 409; a run while the emergency stop
-    is latched 409 `emergency_stop_latched`.
+    is latched 409 `emergency_stop_latched`. A known path with a method it does not serve: 405
+    `method_not_allowed` with an `Allow` header listing the methods it serves (HEAD is served
+    wherever GET is, without a body; OPTIONS answers 204 with `Allow`); an unknown path 404.
 
     The telemetry WebSocket (`GET /api/v1/telemetry` with an upgrade) checks the token too, taken
     from the `Authorization` header, or the `token` query parameter (browsers), or a
@@ -61,7 +63,7 @@ components:
       description: unknown id
       content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
     Conflict:
-      description: conflicts with the current state (a run is active, the plan is not solved, ...)
+      description: conflicts with the current state (a run is active, the plan is not solved, the emergency stop is latched, the scenario is in use, ...)
       content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
     TooLarge:
       description: request body over the configured limit
@@ -230,11 +232,17 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '422': {$ref: '#/components/responses/Invalid'}
     delete:
-      summary: Delete a scenario (operator)
+      summary: Delete a scenario (operator) that no plan refers to
+      description: |
+        A scenario that plans refer to is not deleted: 409 `scenario_in_use` with `plans` and
+        `runs` (how many plans name it and how many runs those plans had). Runs are guarded and
+        replanned online in the stored scenario as it is when they drive (an obstacle added
+        after planning stops the run), so plans keep no copy of their own and need it.
       responses:
         '204': {description: deleted}
         '403': {$ref: '#/components/responses/Forbidden'}
         '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
   /api/v1/vehicle:
     get:
       summary: The vehicle parameters in use

@@ -4,10 +4,10 @@
 
 #include <spdlog/spdlog.h>
 
-#include "daemon/Utf8.hpp"
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
 #include "daemon/ScenarioView.hpp"
+#include "daemon/Utf8.hpp"
 
 namespace dockpilot::server {
 
@@ -57,22 +57,37 @@ void App::register_scenario_routes() {
                 return json_response(200, scenario_json(*row, true));
               });
 
-  router_.add(
-      "PUT", "/api/v1/scenarios/{id}", Role::Operator,
-      [this, check](const Request& req, const PathParams& p, const Principal&) {
-        if (!store_->get_scenario(p.at("id")))
-          throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
-        json body = parse_json_body(req.body);
-        check(body);
-        if (!store_->replace_scenario(p.at("id"), body.at("name").get<std::string>(), dump_json(body)))
-          throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
-        return json_response(200, scenario_json(*store_->get_scenario(p.at("id")), true));
-      });
+  router_.add("PUT", "/api/v1/scenarios/{id}", Role::Operator,
+              [this, check](const Request& req, const PathParams& p, const Principal&) {
+                if (!store_->get_scenario(p.at("id")))
+                  throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
+                json body = parse_json_body(req.body);
+                check(body);
+                if (!store_->replace_scenario(p.at("id"), body.at("name").get<std::string>(),
+                                              dump_json(body)))
+                  throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
+                return json_response(200, scenario_json(*store_->get_scenario(p.at("id")), true));
+              });
 
+  // A scenario that plans name stays: their runs are guarded and replanned online in the stored
+  // scenario as it is at the run (a crate added after planning stops the run), so a plan cannot
+  // do without it. Plans do not keep a copy for the same reason.
   router_.add("DELETE", "/api/v1/scenarios/{id}", Role::Operator,
               [this](const Request&, const PathParams& p, const Principal&) {
-                if (!store_->delete_scenario(p.at("id")))
-                  throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
+                const auto d = store_->delete_scenario(p.at("id"));
+                if (!d.found) throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
+                if (!d.deleted) {
+                  auto count = [](std::int64_t n, const char* what) {
+                    return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+                  };
+                  throw ApiError{409,
+                                 "scenario_in_use",
+                                 "scenario " + p.at("id") + " is what " + count(d.plans, "plan") +
+                                     " and " + count(d.runs, "run") +
+                                     " refer to (runs are replanned in it): not deleted",
+                                 "",
+                                 {{"plans", d.plans}, {"runs", d.runs}}};
+                }
                 Response r;
                 r.status = 204;
                 r.content_type = "application/json";

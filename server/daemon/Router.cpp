@@ -1,5 +1,6 @@
 #include "daemon/Router.hpp"
 
+#include <algorithm>
 #include <optional>
 
 #include <spdlog/spdlog.h>
@@ -67,12 +68,19 @@ Response Router::handle(const Request& req) const {
   // target (tests) route on the decoded path.
   const std::string raw_path =
       req.target.empty() ? req.path : req.target.substr(0, req.target.find('?'));
-  std::string allowed;
+  // The methods served at this path, for a 405's (and OPTIONS') Allow header.
+  std::vector<std::string> allowed;
+  auto allow = [&allowed](const std::string& m) {
+    if (std::find(allowed.begin(), allowed.end(), m) == allowed.end()) allowed.push_back(m);
+  };
   for (const auto& r : routes_) {
     PathParams params;
     if (!match(r.pattern, raw_path, params)) continue;
-    if (r.method != req.method) {
-      allowed += (allowed.empty() ? "" : ", ") + r.method;
+    // HEAD is GET without the body (the session drops it), as RFC 9110 asks of every GET.
+    const bool head_of_get = req.method == "HEAD" && r.method == "GET";
+    if (r.method != req.method && !head_of_get) {
+      allow(r.method);
+      if (r.method == "GET") allow("HEAD");
       continue;
     }
     Principal who;
@@ -112,9 +120,32 @@ Response Router::handle(const Request& req) const {
       return error_response(500, "internal", "internal error");
     }
   }
+  if (allowed.empty() && fallback_ && req.method != "GET" && req.method != "HEAD") {
+    // A file of the HMI exists at this path: known, but only for GET and HEAD.
+    Request get = req;
+    get.method = "GET";
+    get.if_none_match.clear();
+    if (auto r = fallback_(get); r && r->status < 400) allowed = {"GET", "HEAD"};
+  }
   if (!allowed.empty()) {
-    auto res = error_response(405, "method_not_allowed", "allowed: " + allowed);
-    res.headers.emplace_back("Allow", allowed);
+    // One fixed order, whatever the order the routes were added in.
+    static const std::vector<std::string> kOrder{"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE"};
+    auto rank = [](const std::string& m) {
+      return std::find(kOrder.begin(), kOrder.end(), m) - kOrder.begin();
+    };
+    std::stable_sort(allowed.begin(), allowed.end(),
+                     [&](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
+    std::string list;
+    for (const auto& m : allowed) list += (list.empty() ? "" : ", ") + m;
+    if (req.method == "OPTIONS") {
+      Response res;
+      res.status = 204;
+      res.headers.emplace_back("Allow", list + ", OPTIONS");
+      return res;
+    }
+    auto res = error_response(405, "method_not_allowed",
+                              req.method + " is not served at " + req.path + "; allowed: " + list);
+    res.headers.emplace_back("Allow", list);
     return res;
   }
   if (fallback_ && (req.method == "GET" || req.method == "HEAD")) {

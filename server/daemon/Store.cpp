@@ -108,14 +108,29 @@ bool Store::replace_scenario(const std::string& id, const std::string& name,
   return n > 0;
 }
 
-bool Store::delete_scenario(const std::string& id) {
+Store::ScenarioDelete Store::delete_scenario(const std::string& id) {
   std::lock_guard lock(mutex_);
   SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  ScenarioDelete out;
+  SQLite::Statement f(*db_, "SELECT COUNT(*) FROM scenarios WHERE id = ?");
+  f.bind(1, id);
+  f.executeStep();
+  out.found = f.getColumn(0).getInt64() > 0;
+  if (!out.found) return out;
+  SQLite::Statement c(*db_,
+                      "SELECT (SELECT COUNT(*) FROM plans WHERE scenario_id = ?1), "
+                      "(SELECT COUNT(*) FROM runs WHERE plan_id IN "
+                      "(SELECT id FROM plans WHERE scenario_id = ?1))");
+  c.bind(1, id);
+  c.executeStep();
+  out.plans = c.getColumn(0).getInt64();
+  out.runs = c.getColumn(1).getInt64();
+  if (out.plans > 0) return out;  // rolled back: nothing changed
   SQLite::Statement q(*db_, "DELETE FROM scenarios WHERE id = ?");
   q.bind(1, id);
-  int n = q.exec();
+  out.deleted = q.exec() > 0;
   tx.commit();
-  return n > 0;
+  return out;
 }
 
 static ScenarioRow read_scenario(SQLite::Statement& q) {

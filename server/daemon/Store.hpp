@@ -62,7 +62,14 @@ class Store {
 
   void insert_scenario(const ScenarioRow& row);
   bool replace_scenario(const std::string& id, const std::string& name, const std::string& body);
-  bool delete_scenario(const std::string& id);
+  /// What delete_scenario found: the scenario, and the plans naming it and their runs.
+  struct ScenarioDelete {
+    bool found = false;
+    bool deleted = false;
+    std::int64_t plans = 0, runs = 0;
+  };
+  /// Deletes the scenario unless a plan names it (counted in the same transaction).
+  ScenarioDelete delete_scenario(const std::string& id);
   std::optional<ScenarioRow> get_scenario(const std::string& id);
   std::vector<ScenarioRow> list_scenarios();
 

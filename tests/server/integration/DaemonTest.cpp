@@ -342,3 +342,68 @@ TEST(Daemon, VehicleSetThroughTheApiSurvivesARestart) {
   json p = http(port, "GET", "/api/v1/plans/" + pid).json();
   EXPECT_EQ(p["plan"]["vehicle"]["L1"], 10.5);
 }
+
+// Issue 14 item 7 over the socket: a known path with a method it does not serve is 405 with
+// Allow (HEAD and OPTIONS: RouterTest).
+TEST(Daemon, MethodsAPathDoesNotServeAre405WithAllow) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  struct Case {
+    const char* method;
+    const char* target;
+    const char* allow;
+  };
+  for (const Case& c :
+       {Case{"DELETE", "/api/v1/runs", "GET, HEAD, POST"},
+        Case{"PUT", "/api/v1/health", "GET, HEAD"}, Case{"GET", "/api/v1/emergency-stop", "POST"},
+        Case{"GET", "/api/v1/emergency-stop/reset", "POST"},
+        Case{"POST", "/api/v1/scenarios/sc-x", "GET, HEAD, PUT, DELETE"},
+        Case{"PATCH", "/api/v1/vehicle", "GET, HEAD, PUT"}}) {
+    auto r = http(port, c.method, c.target, "", kOperator);
+    EXPECT_EQ(r.status, 405) << c.method << " " << c.target << ": " << r.body;
+    EXPECT_EQ(r.headers["Allow"], c.allow) << c.method << " " << c.target;
+    EXPECT_EQ(r.json()["error"], "method_not_allowed");
+  }
+  EXPECT_EQ(http(port, "DELETE", "/api/v1/nothing-here").status, 404);
+  // Nothing was done by any of them: no run, the daemon serves on.
+  EXPECT_EQ(http(port, "GET", "/api/v1/runs").json()["runs"].size(), 0u);
+}
+
+// A scenario that plans refer to is not deleted: runs of those plans are guarded and replanned in
+// the stored scenario as it is now (a crate added after planning stops the run, see
+// APredictedContactStopsTheTruckBeforeTheZone), so the plans cannot do without it.
+TEST(Daemon, AScenarioThatPlansReferToIsNotDeleted) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  const std::string pid = direct_plan(port, 30.0);
+  const std::string sid = http(port, "GET", "/api/v1/plans/" + pid).json()["scenario_id"];
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  ASSERT_EQ(run.status, 201) << run.body;
+  wait_run_end(port, run.json()["id"], 30s);
+  auto pl =
+      http(port, "POST", "/api/v1/plans", json{{"scenario_id", sid}, {"planner", "direct"}}.dump());
+  ASSERT_EQ(pl.status, 202) << pl.body;
+  wait_plan(port, pl.json()["id"]);
+
+  auto del = http(port, "DELETE", "/api/v1/scenarios/" + sid);
+  EXPECT_EQ(del.status, 409) << del.body;
+  const json e = del.json();
+  EXPECT_EQ(e["error"], "scenario_in_use");
+  EXPECT_EQ(e["plans"], 2);
+  EXPECT_EQ(e["runs"], 1);
+  EXPECT_NE(e["message"].get<std::string>().find("2 plans and 1 run"), std::string::npos)
+      << e.dump();
+  // Still there and still runnable.
+  EXPECT_EQ(http(port, "GET", "/api/v1/scenarios/" + sid).status, 200);
+  auto again = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  EXPECT_EQ(again.status, 201) << again.body;
+  wait_run_end(port, again.json()["id"], 30s);
+  // A scenario no plan names is deleted as before.
+  auto free = http(port, "POST", "/api/v1/scenarios", dock_scenario(40.0).dump());
+  ASSERT_EQ(free.status, 201);
+  EXPECT_EQ(
+      http(port, "DELETE", "/api/v1/scenarios/" + free.json()["id"].get<std::string>()).status,
+      204);
+}

@@ -43,5 +43,9 @@ TEST(StaticFilesDaemon, ServesTheWebRootBesideTheApi) {
   EXPECT_EQ(api.status, 404);
   EXPECT_EQ(api.headers["Content-Type"], "application/json");
   EXPECT_EQ(http(d.port(), "GET", "/api/v1/runs", "", "").status, 401);
-  EXPECT_EQ(http(d.port(), "POST", "/index.html", "{}", kOperator).status, 404);
+  // A file of the HMI is a known path: other methods than GET and HEAD get 405 with Allow.
+  auto post = http(d.port(), "POST", "/index.html", "{}", kOperator);
+  EXPECT_EQ(post.status, 405);
+  EXPECT_EQ(post.headers["Allow"], "GET, HEAD");
+  EXPECT_EQ(http(d.port(), "POST", "/missing.css", "{}", kOperator).status, 404);
 }

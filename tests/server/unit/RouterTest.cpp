@@ -92,3 +92,52 @@ TEST(HttpTypes, ParseTarget) {
   EXPECT_FALSE(parse_target("/a%zz", path, q));
   EXPECT_FALSE(parse_target("/a%2", path, q));
 }
+
+TEST_F(RouterFixture, KnownPathsAnswer405WithAllowHeadServesGetOptionsLists) {
+  router.add("PUT", "/things/{id}", Role::Operator,
+             [](const Request&, const PathParams&, const Principal&) {
+               return json_response(200, json::object());
+             });
+  auto allow_of = [](const Response& r) {
+    for (const auto& [k, v] : r.headers)
+      if (k == "Allow") return v;
+    return std::string("<none>");
+  };
+  // Methods of every pattern that matches, once each, HEAD beside GET; no token needed to learn
+  // them, and nothing is called.
+  auto r = call("DELETE", "/things/7");
+  EXPECT_EQ(r.status, 405);
+  EXPECT_EQ(allow_of(r), "GET, HEAD, PUT");
+  const json e = json::parse(r.body);
+  EXPECT_EQ(e["error"], "method_not_allowed");
+  EXPECT_NE(e["message"].get<std::string>().find("DELETE"), std::string::npos);
+  EXPECT_EQ(allow_of(call("PATCH", "/things")), "POST");
+  EXPECT_EQ(call("PATCH", "/things").status, 405);
+  EXPECT_EQ(allow_of(call("POST", "/open")), "GET, HEAD");
+  // HEAD is GET (the session drops the body), with GET's authentication.
+  EXPECT_EQ(call("HEAD", "/open").status, 200);
+  EXPECT_EQ(call("HEAD", "/things/1").status, 401);
+  EXPECT_EQ(call("HEAD", "/things/1", "viewer-secret-0000001").status, 200);
+  auto o = call("OPTIONS", "/things/1");
+  EXPECT_EQ(o.status, 204);
+  EXPECT_EQ(allow_of(o), "GET, HEAD, PUT, OPTIONS");
+  // Unknown paths stay 404 whatever the method.
+  EXPECT_EQ(call("DELETE", "/nothing").status, 404);
+  EXPECT_EQ(call("OPTIONS", "/nothing").status, 404);
+}
+
+TEST_F(RouterFixture, StaticFilesAreKnownPathsForGetAndHeadOnly) {
+  router.set_fallback([](const Request& req) -> std::optional<Response> {
+    if (req.path != "/index.html") return std::nullopt;
+    Response r;
+    r.content_type = "text/html";
+    r.body = req.method;
+    return r;
+  });
+  EXPECT_EQ(call("GET", "/index.html").status, 200);
+  auto post = call("POST", "/index.html");
+  EXPECT_EQ(post.status, 405);
+  ASSERT_EQ(post.headers.size(), 1u);
+  EXPECT_EQ(post.headers[0].second, "GET, HEAD");
+  EXPECT_EQ(call("POST", "/other.html").status, 404);
+}
