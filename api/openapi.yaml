@@ -15,6 +15,10 @@ info:
     is latched 409 `emergency_stop_latched`. A known path with a method it does not serve: 405
     `method_not_allowed` with an `Allow` header listing the methods it serves (HEAD is served
     wherever GET is, without a body; OPTIONS answers 204 with `Allow`); an unknown path 404.
+    Configured bounds: a full planning queue 503 `queue_full` with `Retry-After`; more moving
+    objects than allowed 409 `too_many_objects`; more telemetry clients than allowed 503
+    `too_many_clients`; more open connections than allowed 503 `too_many_connections` (the
+    connection is closed). Nothing is stored for a refused request.
 
     The telemetry WebSocket (`GET /api/v1/telemetry` with an upgrade) checks the token too, taken
     from the `Authorization` header, or the `token` query parameter (browsers), or a
@@ -281,6 +285,11 @@ paths:
           content: {application/json: {schema: {type: object, required: [id, status], properties: {id: {type: string}, status: {type: string}, planner: {type: string}}}}}
         '400': {$ref: '#/components/responses/BadRequest'}
         '403': {$ref: '#/components/responses/Forbidden'}
+        '503':
+          description: the planning queue is full (`planner.max_queued` plans wait); nothing stored; retry after `Retry-After` seconds
+          headers:
+            Retry-After: {schema: {type: integer, minimum: 1, maximum: 60}}
+          content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
         '404': {$ref: '#/components/responses/NotFound'}
         '413': {$ref: '#/components/responses/TooLarge'}
         '422': {$ref: '#/components/responses/Invalid'}
@@ -425,6 +434,7 @@ paths:
         '202': {description: accepted, content: {application/json: {schema: {type: object}}}}
         '400': {$ref: '#/components/responses/BadRequest'}
         '403': {$ref: '#/components/responses/Forbidden'}
+        '409': {description: "too_many_objects: more than dynamic_objects.max_objects; the objects pushed before stay", content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}}
         '422': {$ref: '#/components/responses/Invalid'}
   /api/v1/dynamic-objects/{id}:
     delete:

@@ -144,6 +144,16 @@ void App::register_misc_routes() {
         json body = parse_json_body(req.body);
         validate("dynamic_objects", body);
         const json& objs = body.at("objects");
+        // Every object is checked against the run's trajectory each replanner cycle: the count is
+        // bounded so that a push cannot starve the replanner (or the memory); nothing is replaced.
+        if (objs.size() > config_.max_dynamic_objects) {
+          metrics_.refused_objects.fetch_add(1);
+          throw ApiError{409, "too_many_objects",
+                         std::to_string(objs.size()) + " objects pushed; at most " +
+                             std::to_string(config_.max_dynamic_objects) +
+                             " (dynamic_objects/max_objects): nothing was replaced",
+                         "/objects"};
+        }
         std::vector<PushedObject> pushed = pushed_objects(objs);
         std::lock_guard lock(dyn_mutex_);
         dynamic_objects_ = objs;

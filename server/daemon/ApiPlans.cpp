@@ -1,8 +1,8 @@
 // Routes: /api/v1/plans (submit -> 202, list, get with status/plan/stats/tree, cancel).
-#include "daemon/Utf8.hpp"
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
 #include "daemon/ScenarioView.hpp"
+#include "daemon/Utf8.hpp"
 #include "daemon/VehicleJson.hpp"
 
 namespace dockpilot::server {
@@ -44,6 +44,8 @@ json App::plan_view(const std::string& id, bool with_tree) {
          {"created_at", row->created_at},
          {"planner", row->planner.empty() ? json(nullptr) : json(row->planner)}};
   auto job = planners_->find(id);
+  // The job leaves memory right after its row is updated: read past a finish in between.
+  if (!job && row->finished_at.empty()) row = store_->get_plan(id);
   if (job && row->finished_at.empty()) {
     // A finished job is reported once its result is stored (the store is what runs read).
     const auto snap = job->snapshot();
@@ -114,6 +116,22 @@ void App::register_plan_routes() {
         pr.forward_speed = config_.forward_speed;
         pr.reverse_speed = config_.reverse_speed;
         if (!planners_->knows(pr.planner)) throw_invalid("/planner", "unknown planner");
+        // A place in the queue before anything is stored: a full queue leaves no trace.
+        PlannerPool::Reservation place = planners_->reserve();
+        if (!place) {
+          metrics_.refused_plans.fetch_add(1);
+          const int after = planners_->retry_after_s();
+          throw ApiError{503,
+                         "queue_full",
+                         "the planning queue is full (" +
+                             std::to_string(config_.planner_max_queued) +
+                             " plans waiting, planner/max_queued): nothing was stored; try again "
+                             "in " +
+                             std::to_string(after) + " s",
+                         "",
+                         nullptr,
+                         {{"Retry-After", std::to_string(after)}}};
+        }
 
         auto job = std::make_shared<PlanJob>();
         job->id = new_id("pl-");
@@ -126,7 +144,7 @@ void App::register_plan_routes() {
         row.planner = job->request.planner;
         row.created_at = Store::now_iso();
         store_->insert_plan(row);
-        planners_->submit(job);
+        planners_->submit(job, std::move(place));
         Response r =
             json_response(202, {{"id", job->id}, {"status", "queued"}, {"planner", row.planner}});
         r.headers.emplace_back("Location", "/api/v1/plans/" + job->id);

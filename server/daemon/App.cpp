@@ -114,8 +114,9 @@ App::App(const Config& config)
   }
   for (const char* name : {"iam", "cascade", "clrrt"})
     planners[name] = std::make_shared<CorePlannerAdapter>(name, core_options);
-  planners_ = std::make_unique<PlannerPool>(config_.planner_threads, std::move(planners), metrics_,
-                                            [this](const PlanJob& j) { on_plan_done(j); });
+  planners_ = std::make_unique<PlannerPool>(
+      config_.planner_threads, std::move(planners), metrics_,
+      [this](const PlanJob& j) { on_plan_done(j); }, config_.planner_max_queued);
 
   register_misc_routes();
   register_scenario_routes();

@@ -50,6 +50,7 @@ class App {
   Store& store() { return *store_; }
   TelemetryWriter& writer() { return *writer_; }
   ControlLoop& control() { return *control_; }
+  const PlannerPool& planners() const { return *planners_; }
   const Config& config() const { return config_; }
   const std::vector<std::string>& recovered_runs() const { return recovered_runs_; }
   EstopLatchState estop_latch() const { return latch_.state(); }

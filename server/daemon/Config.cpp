@@ -23,7 +23,12 @@ std::string usage() {
          "  --listen HOST:PORT address to serve on (default 127.0.0.1:8080; port 0 = any)\n"
          "  --db PATH          SQLite database (overrides \"db\" in the file)\n"
          "  --log-level LEVEL  trace|debug|info|warn|error (default info)\n"
-         "  --port-file PATH   write the bound TCP port to PATH once listening\n";
+         "  --port-file PATH   write the bound TCP port to PATH once listening\n"
+         "Bounds (in the file; config/dockpilotd.example.json lists every setting):\n"
+         "  http/max_connections          open connections (default 128; more: 503)\n"
+         "  telemetry/max_clients         WebSocket clients (default 32; more: 503)\n"
+         "  planner/max_queued            plans waiting (default 64; more: 503 + Retry-After)\n"
+         "  dynamic_objects/max_objects   objects per push (default 256; more: 409)\n";
 }
 
 static void parse_listen(const std::string& s, const std::string& what, Config& c) {
@@ -56,7 +61,7 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
   if (!j.is_object()) throw_invalid("", "the configuration must be a JSON object");
   check_keys(j, "",
              {"listen", "db", "log_level", "paths", "http", "telemetry", "planner", "control",
-              "vehicle", "sim", "tokens", "can", "seed_scenarios"});
+              "vehicle", "sim", "tokens", "can", "seed_scenarios", "dynamic_objects"});
   if (j.contains("listen")) {
     try {
       parse_listen(get_string(j, "listen", ""), "/listen", c);
@@ -113,16 +118,19 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
 
   if (j.contains("http")) {
     const json& h = get_object(j, "http", "");
-    check_keys(h, "/http", {"body_limit_bytes", "timeout_s", "io_threads"});
+    check_keys(h, "/http", {"body_limit_bytes", "timeout_s", "io_threads", "max_connections"});
     c.body_limit =
         static_cast<std::size_t>(count(h, "/http", "body_limit_bytes", double(c.body_limit), 1));
     c.http_timeout_s = positive(h, "/http", "timeout_s", c.http_timeout_s);
     c.io_threads = static_cast<int>(count(h, "/http", "io_threads", c.io_threads, 1));
+    c.max_connections = static_cast<std::size_t>(
+        count(h, "/http", "max_connections", double(c.max_connections), 1));
   }
   if (j.contains("telemetry")) {
     const json& t = get_object(j, "telemetry", "");
     check_keys(t, "/telemetry",
-               {"rate_hz", "ws_queue_limit", "ws_send_buffer_bytes", "store_flush_interval_s"});
+               {"rate_hz", "ws_queue_limit", "ws_send_buffer_bytes", "store_flush_interval_s",
+                "max_clients"});
     c.telemetry_rate_hz = positive(t, "/telemetry", "rate_hz", c.telemetry_rate_hz);
     if (c.telemetry_rate_hz > 100) throw_invalid("/telemetry/rate_hz", "must be <= 100");
     c.ws_queue_limit = static_cast<std::size_t>(
@@ -131,14 +139,24 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
         count(t, "/telemetry", "ws_send_buffer_bytes", double(c.ws_send_buffer), 4096));
     c.store_flush_interval_s =
         positive(t, "/telemetry", "store_flush_interval_s", c.store_flush_interval_s);
+    c.ws_max_clients = static_cast<std::size_t>(
+        count(t, "/telemetry", "max_clients", double(c.ws_max_clients), 1));
   }
   if (j.contains("planner")) {
     const json& p = get_object(j, "planner", "");
-    check_keys(p, "/planner", {"threads", "default_budget_s", "max_budget_s"});
+    check_keys(p, "/planner", {"threads", "default_budget_s", "max_budget_s", "max_queued"});
     c.planner_threads = static_cast<int>(count(p, "/planner", "threads", c.planner_threads, 0));
     c.planner_default_budget_s =
         positive(p, "/planner", "default_budget_s", c.planner_default_budget_s);
     c.planner_max_budget_s = positive(p, "/planner", "max_budget_s", c.planner_max_budget_s);
+    c.planner_max_queued = static_cast<std::size_t>(
+        count(p, "/planner", "max_queued", double(c.planner_max_queued), 1));
+  }
+  if (j.contains("dynamic_objects")) {
+    const json& d = get_object(j, "dynamic_objects", "");
+    check_keys(d, "/dynamic_objects", {"max_objects"});
+    c.max_dynamic_objects = static_cast<std::size_t>(
+        count(d, "/dynamic_objects", "max_objects", double(c.max_dynamic_objects), 1));
   }
   if (j.contains("control")) {
     const json& k = get_object(j, "control", "");

@@ -53,10 +53,15 @@ struct Config {
   std::size_t body_limit = 1 << 20;  ///< [bytes] larger request bodies get 413
   double http_timeout_s = 30.0;      ///< [s] read/write timeout of an HTTP exchange
   int io_threads = 2;                ///< threads running the network io_context
+  /// Open TCP connections (HTTP and WebSocket) served at once; one more is answered 503 with
+  /// Retry-After and closed ("http/max_connections").
+  std::size_t max_connections = 128;
 
   // Telemetry ("telemetry").
   double telemetry_rate_hz = 20.0;  ///< WebSocket state rate
   std::size_t ws_queue_limit = 64;  ///< messages queued per client before the oldest drop
+  /// Telemetry WebSocket clients at once; one more handshake gets 503 ("telemetry/max_clients").
+  std::size_t ws_max_clients = 32;
   /// [bytes] kernel send buffer of a telemetry socket (SO_SNDBUF). Bounded so a stalled client's
   /// backlog sits in the daemon's drop-oldest queue, not megabytes of stale kernel buffer.
   std::size_t ws_send_buffer = 64 * 1024;
@@ -66,6 +71,13 @@ struct Config {
   int planner_threads = 0;                ///< 0: the core count
   double planner_default_budget_s = 5.0;  ///< [s] budget when a request names none
   double planner_max_budget_s = 60.0;     ///< [s] largest accepted budget
+  /// Plans waiting for a planner thread; beyond it POST /api/v1/plans answers 503 with
+  /// Retry-After and stores nothing ("planner/max_queued").
+  std::size_t planner_max_queued = 64;
+
+  /// Moving objects one POST /api/v1/dynamic-objects may push; more: 409, nothing replaced
+  /// ("dynamic_objects/max_objects").
+  std::size_t max_dynamic_objects = 256;
 
   // Control loop ("control").
   double control_period_s = 0.01;  ///< [s] 100 Hz

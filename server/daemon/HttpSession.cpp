@@ -18,6 +18,53 @@ HttpSession::HttpSession(tcp::socket&& socket, ServerContext& ctx)
   if (!ec) remote_ = ep.address().to_string() + ":" + std::to_string(ep.port());
 }
 
+HttpSession::~HttpSession() {
+  ctx_.open_connections.fetch_sub(1);
+}
+
+namespace {
+
+/// A connection beyond http/max_connections: answered 503 at once and closed, without parsing
+/// anything. What the client sent is read and dropped until it closes (or 2 s pass), so that the
+/// close does not reset the connection before the client has read the answer.
+class RefusedConnection : public std::enable_shared_from_this<RefusedConnection> {
+ public:
+  RefusedConnection(tcp::socket&& socket, std::size_t max) : stream_(std::move(socket)) {
+    const std::string body = dump_json(
+        {{"status", 503},
+         {"error", "too_many_connections"},
+         {"message", "the daemon serves at most " + std::to_string(max) +
+                         " connections at once (http/max_connections); try again shortly"}});
+    response_ =
+        "HTTP/1.1 503 Service Unavailable\r\nServer: dockpilotd\r\nContent-Type: "
+        "application/json\r\nRetry-After: 1\r\nConnection: close\r\nContent-Length: " +
+        std::to_string(body.size()) + "\r\n\r\n" + body;
+  }
+  void run() {
+    stream_.expires_after(std::chrono::seconds(2));
+    net::async_write(stream_, net::buffer(response_),
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                       if (ec) return;
+                       beast::error_code e;
+                       self->stream_.socket().shutdown(tcp::socket::shutdown_send, e);
+                       self->drain();
+                     });
+  }
+
+ private:
+  void drain() {
+    stream_.async_read_some(net::buffer(buf_),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                              if (!ec) self->drain();
+                            });
+  }
+  beast::tcp_stream stream_;
+  std::string response_;
+  char buf_[1024];
+};
+
+}  // namespace
+
 void HttpSession::run() {
   net::dispatch(stream_.get_executor(),
                 beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
@@ -145,6 +192,17 @@ void HttpSession::upgrade(http::request<http::string_body>&& req) {
     log("WS", r.target, 401, res.body.size());
     return send(to_beast(res, req.version(), false), true);
   }
+  // A place among the telemetry clients, handed to the WebSocketSession (which gives it back).
+  if (ctx_.ws_sessions.fetch_add(1) >= ctx_.max_ws_clients) {
+    ctx_.ws_sessions.fetch_sub(1);
+    ctx_.metrics->refused_ws_clients.fetch_add(1);
+    auto res = error_response(503, "too_many_clients",
+                              "at most " + std::to_string(ctx_.max_ws_clients) +
+                                  " telemetry clients at once (telemetry/max_clients)");
+    res.headers.emplace_back("Retry-After", "5");
+    log("WS", r.target, 503, res.body.size());
+    return send(to_beast(res, req.version(), false), true);
+  }
   std::string selected;
   if (offers_subprotocol(protocols, foxglove::kSubprotocol))
     selected = foxglove::kSubprotocol;
@@ -214,8 +272,12 @@ void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
   if (ec == net::error::operation_aborted) return;
   if (ec) {
     spdlog::warn("accept: {}", ec.message());
+  } else if (ctx_.open_connections.fetch_add(1) >= ctx_.max_connections) {
+    ctx_.open_connections.fetch_sub(1);
+    ctx_.metrics->refused_connections.fetch_add(1);
+    std::make_shared<RefusedConnection>(std::move(socket), ctx_.max_connections)->run();
   } else {
-    std::make_shared<HttpSession>(std::move(socket), ctx_)->run();
+    std::make_shared<HttpSession>(std::move(socket), ctx_)->run();  // takes over the place
   }
   if (acceptor_.is_open()) do_accept();
 }

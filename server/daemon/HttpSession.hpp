@@ -20,7 +20,9 @@ http::response<http::string_body> to_beast(const Response& r, unsigned version, 
 /// WebSocket upgrade of /api/v1/telemetry to a WebSocketSession after checking the token.
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
+  /// Takes over the place in ctx.open_connections the Listener reserved (given back here).
   HttpSession(tcp::socket&& socket, ServerContext& ctx);
+  ~HttpSession();
   void run();
 
  private:

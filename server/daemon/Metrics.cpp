@@ -102,6 +102,17 @@ std::string Metrics::render() const {
   counter(out, "dockpilot_telemetry_dropped_total",
           "telemetry WebSocket messages dropped because a client's queue was full",
           ws_messages_dropped.load());
+  out +=
+      "# HELP dockpilot_refused_total requests refused at a configured bound\n"
+      "# TYPE dockpilot_refused_total counter\n";
+  const std::pair<const char*, std::uint64_t> refused[] = {
+      {"connection", refused_connections.load()},
+      {"ws_client", refused_ws_clients.load()},
+      {"plan", refused_plans.load()},
+      {"dynamic_objects", refused_objects.load()}};
+  for (const auto& [what, n] : refused)
+    out +=
+        std::string("dockpilot_refused_total{what=\"") + what + "\"} " + std::to_string(n) + "\n";
   for (const auto& f : extra) f(out);
   return out;
 }

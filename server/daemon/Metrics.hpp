@@ -53,6 +53,10 @@ struct Metrics {
 
   // Telemetry
   std::atomic<int> ws_clients{0};
+  /// Requests refused at a configured bound (issue 14 item 4): connections, WebSocket clients,
+  /// plans (queue full), dynamic-object pushes over the maximum.
+  std::atomic<std::uint64_t> refused_connections{0}, refused_ws_clients{0}, refused_plans{0},
+      refused_objects{0};
   std::atomic<std::uint64_t> ws_messages_sent{0}, ws_messages_dropped{0};
 
   /// Extra gauges rendered by whoever owns the value (e.g. store writer counters).

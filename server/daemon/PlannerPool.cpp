@@ -1,5 +1,8 @@
 #include "daemon/PlannerPool.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <spdlog/spdlog.h>
 
 #include "daemon/Utf8.hpp"
@@ -7,8 +10,11 @@
 namespace dockpilot::server {
 
 PlannerPool::PlannerPool(int threads, std::map<std::string, std::shared_ptr<Planner>> planners,
-                         Metrics& metrics, Done on_done)
-    : planners_(std::move(planners)), metrics_(metrics), on_done_(std::move(on_done)) {
+                         Metrics& metrics, Done on_done, std::size_t max_queued)
+    : planners_(std::move(planners)),
+      metrics_(metrics),
+      on_done_(std::move(on_done)),
+      max_queued_(max_queued) {
   for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { worker(); });
 }
 
@@ -16,9 +22,38 @@ PlannerPool::~PlannerPool() {
   shutdown();
 }
 
-void PlannerPool::submit(std::shared_ptr<PlanJob> job) {
+PlannerPool::Reservation::~Reservation() {
+  if (!pool_) return;
+  std::lock_guard lock(pool_->mutex_);
+  --pool_->reserved_;
+}
+
+PlannerPool::Reservation PlannerPool::reserve() {
+  std::lock_guard lock(mutex_);
+  if (stopping_ || (max_queued_ > 0 && queue_.size() + reserved_ >= max_queued_)) return {};
+  ++reserved_;
+  return Reservation(this);
+}
+
+int PlannerPool::retry_after_s() const {
+  std::lock_guard lock(mutex_);
+  const double threads = std::max<double>(1.0, static_cast<double>(threads_.size()));
+  const double s = static_cast<double>(queue_.size() + 1) * mean_plan_s_ / threads;
+  return static_cast<int>(std::clamp(std::ceil(s), 1.0, 60.0));
+}
+
+std::size_t PlannerPool::jobs_in_memory() const {
+  std::lock_guard lock(mutex_);
+  return jobs_.size();
+}
+
+void PlannerPool::submit(std::shared_ptr<PlanJob> job, Reservation slot) {
   {
     std::lock_guard lock(mutex_);
+    if (slot.pool_ == this) {
+      --reserved_;
+      slot.pool_ = nullptr;
+    }
     jobs_[job->id] = job;
     queue_.push_back(std::move(job));
   }
@@ -69,6 +104,9 @@ void PlannerPool::worker() {
     // Last resort: run() guards the planner and the store; anything else fails this job only.
     try {
       run(*job);
+      // Stored by on_done: the result (plan, tree) lives in SQLite from now on, not here.
+      std::lock_guard lock(mutex_);
+      jobs_.erase(job->id);
     } catch (...) {
       metrics_.thread_internal_errors.fetch_add(1);
       try {
@@ -124,6 +162,10 @@ void PlannerPool::run(PlanJob& job) {
   }
   const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
   metrics_.plan_seconds.observe(ms / 1000.0);
+  {
+    std::lock_guard lock(mutex_);
+    mean_plan_s_ = 0.8 * mean_plan_s_ + 0.2 * (ms / 1000.0);
+  }
   if (status == "succeeded")
     metrics_.plans_succeeded.fetch_add(1);
   else if (status == "cancelled")

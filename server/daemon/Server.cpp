@@ -40,6 +40,8 @@ int run_daemon(const Config& config) {
   ctx.ws_queue_limit = config.ws_queue_limit;
   ctx.ws_send_buffer = config.ws_send_buffer;
   ctx.foxglove_advertise = app.foxglove_advertise();
+  ctx.max_connections = config.max_connections;
+  ctx.max_ws_clients = config.ws_max_clients;
   net::io_context ioc{config.io_threads};
 
   boost::system::error_code ec;

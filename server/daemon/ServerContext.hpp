@@ -23,6 +23,12 @@ struct ServerContext {
   std::size_t ws_send_buffer = 0;    ///< [bytes] SO_SNDBUF of telemetry sockets, 0 = OS default
   std::string foxglove_advertise;    ///< prebuilt advertise message
   std::atomic<std::uint64_t> next_session{1};
+  /// Bounds (issue 14 item 4): connections open at once (HTTP and WebSocket) and telemetry
+  /// WebSocket clients; one more is answered 503 with Retry-After and closed.
+  std::size_t max_connections = 128;
+  std::size_t max_ws_clients = 32;
+  std::atomic<std::size_t> open_connections{0};  ///< HttpSession + WebSocketSession objects
+  std::atomic<std::size_t> ws_sessions{0};       ///< WebSocketSession objects
 };
 
 /// The request target with the value of a `token` query parameter replaced by "***", for logs.

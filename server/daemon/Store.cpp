@@ -220,7 +220,12 @@ std::optional<PlanRow> Store::get_plan(const std::string& id) {
 
 std::vector<PlanRow> Store::list_plans(int limit) {
   std::lock_guard lock(mutex_);
-  SQLite::Statement q(*db_, std::string(kPlanCols) + " ORDER BY created_at DESC, id LIMIT ?");
+  // Without result and tree: a list of 200 plans with their trees would be tens of megabytes
+  // held for one answer that shows neither.
+  SQLite::Statement q(
+      *db_,
+      "SELECT id, scenario_id, request, status, planner, NULL, stats, reason, NULL, "
+      "created_at, finished_at FROM plans ORDER BY created_at DESC, id LIMIT ?");
   q.bind(1, limit);
   std::vector<PlanRow> out;
   while (q.executeStep()) out.push_back(read_plan(q));

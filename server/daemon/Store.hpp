@@ -76,6 +76,7 @@ class Store {
   void insert_plan(const PlanRow& row);
   void update_plan(const PlanRow& row);  ///< status, planner, result, stats, reason, tree
   std::optional<PlanRow> get_plan(const std::string& id);
+  /// Newest first, without `result` and `tree` (empty).
   std::vector<PlanRow> list_plans(int limit);
 
   void insert_run(const RunRow& row);

@@ -12,9 +12,12 @@ WebSocketSession::WebSocketSession(tcp::socket&& socket, ServerContext& ctx,
     : ws_(std::move(socket)), ctx_(ctx), subprotocol_(std::move(subprotocol)) {
   foxglove_ = subprotocol_ == foxglove::kSubprotocol;
   id_ = ctx_.next_session.fetch_add(1);
+  ctx_.open_connections.fetch_add(1);  // the HttpSession handing the socket over gives its own up
 }
 
 WebSocketSession::~WebSocketSession() {
+  ctx_.open_connections.fetch_sub(1);
+  ctx_.ws_sessions.fetch_sub(1);  // reserved by HttpSession::upgrade
   if (joined_) {
     ctx_.hub->leave(this);
     ctx_.metrics->ws_clients.fetch_sub(1);

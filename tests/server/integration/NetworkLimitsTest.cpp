@@ -298,3 +298,70 @@ TEST(NetworkLimits, BytesThatAreNotUtf8NeverEndTheDaemon) {
   EXPECT_TRUE(http(port, "GET", "/api/v1/scenarios").json()["scenarios"].empty());
   EXPECT_EQ(dm.wait(1ms), -1) << "the daemon exited";
 }
+
+// Issue 14 item 4: beyond http/max_connections a connection gets 503 with Retry-After and is
+// closed; the ones open are served on, and a place freed is taken again.
+TEST(NetworkLimits, ConnectionsBeyondTheMaximumAreRefusedCleanly) {
+  TempDir d;
+  json cfg = test_config(d.path);
+  cfg["http"]["max_connections"] = 3;
+  Daemon dm(d.path, cfg);
+  const auto port = dm.port();
+  std::vector<std::unique_ptr<RawConn>> held;
+  for (int i = 0; i < 3; ++i) {
+    held.push_back(std::make_unique<RawConn>(port));
+    ASSERT_GE(held.back()->fd, 0);
+  }
+  // The daemon counts a connection once it has accepted it: the fourth is refused once the
+  // three are in (awaited by the refusal itself, retried until it comes).
+  std::string got;
+  for (int attempt = 0; attempt < 50 && got.find(" 503 ") == std::string::npos; ++attempt) {
+    RawConn extra(port);
+    ASSERT_GE(extra.fd, 0);
+    extra.send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n");
+    got.clear();
+    EXPECT_TRUE(extra.read_until_closed(5s, got)) << "the refused connection stays open";
+  }
+  EXPECT_NE(got.find("HTTP/1.1 503"), std::string::npos) << got;
+  EXPECT_NE(got.find("Retry-After: 1"), std::string::npos) << got;
+  EXPECT_NE(got.find("too_many_connections"), std::string::npos) << got;
+  // A held connection is still served.
+  ASSERT_TRUE(held[0]->send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
+  std::string ok;
+  EXPECT_TRUE(held[0]->read_until_closed(5s, ok));
+  EXPECT_NE(ok.find("HTTP/1.1 200"), std::string::npos) << ok;
+  held.clear();
+  // Places freed: served again (the daemon notices the closes asynchronously).
+  int status = 0;
+  for (int attempt = 0; attempt < 100 && status != 200; ++attempt) {
+    try {
+      status = http(port, "GET", "/api/v1/health", "", "").status;
+    } catch (const std::exception&) {
+      status = 0;
+    }
+    if (status != 200) std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(status, 200);
+  EXPECT_GE(metric(port, "dockpilot_refused_total{what=\"connection\"}"), 1.0);
+}
+
+TEST(NetworkLimits, WebSocketClientsBeyondTheMaximumAreRefused503) {
+  TempDir d;
+  json cfg = test_config(d.path);
+  cfg["telemetry"]["max_clients"] = 2;
+  Daemon dm(d.path, cfg);
+  const auto port = dm.port();
+  const std::string auth = std::string("Bearer ") + kViewer;
+  auto a = std::make_unique<WsClient>(port, "/api/v1/telemetry", auth);
+  WsClient b(port, "/api/v1/telemetry", auth);
+  EXPECT_EQ(ws_handshake_status(port, "/api/v1/telemetry", auth), 503);
+  EXPECT_TRUE(b.read(2s));  // the two admitted are served
+  a.reset();
+  int status = 0;
+  for (int attempt = 0; attempt < 100 && status != 101; ++attempt) {
+    status = ws_handshake_status(port, "/api/v1/telemetry", auth);
+    if (status != 101) std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(status, 101) << "the place of the closed client was not given back";
+  EXPECT_GE(metric(port, "dockpilot_refused_total{what=\"ws_client\"}"), 1.0);
+}

@@ -470,3 +470,72 @@ TEST_F(ApiFixture, IdsArePercentDecodedPerSegment) {
   // An encoded slash does not reach another route.
   EXPECT_EQ(call("GET", "/api/v1%2Fruns").status, 404);
 }
+
+// Issue 14 item 4: a full planning queue refuses with 503 and Retry-After and stores nothing;
+// finished plans leave memory (they are in the store).
+TEST_F(ApiFixture, FullPlanningQueueIsRefusedAndFinishedPlansLeaveMemory) {
+  app.reset();
+  json cfg = config_json(dir.path);
+  cfg["planner"] = {{"threads", 1}, {"max_queued", 2}};
+  app = std::make_unique<App>(load(dir.path, cfg));
+  const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(45.0))["id"];
+  // Cascade plans of tens of milliseconds each, requested back to back (a request takes about a
+  // millisecond): one runs, two wait, the rest find the queue full.
+  const json request{{"scenario_id", sid},
+                     {"planner", "cascade"},
+                     {"start", {{"beta", 0.1}, {"delta", 0.1}, {"x", 45.0}, {"y", 12.0}}}};
+  std::vector<std::string> accepted;
+  int refused = 0;
+  for (int i = 0; i < 12; ++i) {
+    Response r = call("POST", "/api/v1/plans", request.dump());
+    if (r.status == 202) {
+      accepted.push_back(json::parse(r.body)["id"]);
+      continue;
+    }
+    ASSERT_EQ(r.status, 503) << r.body;
+    ++refused;
+    const json e = json::parse(r.body);
+    EXPECT_EQ(e["error"], "queue_full");
+    EXPECT_NE(e["message"].get<std::string>().find("planner/max_queued"), std::string::npos);
+    std::string retry;
+    for (const auto& [k, v] : r.headers)
+      if (k == "Retry-After") retry = v;
+    ASSERT_FALSE(retry.empty()) << "no Retry-After";
+    EXPECT_GE(std::stoi(retry), 1);
+    EXPECT_LE(std::stoi(retry), 60);
+  }
+  EXPECT_GE(refused, 1);
+  EXPECT_GE(accepted.size(), 3u);
+  // Nothing stored for a refused request.
+  EXPECT_EQ(call_json("GET", "/api/v1/plans", 200)["plans"].size(), accepted.size());
+  for (const auto& id : accepted) {
+    json p = wait_plan(id);
+    ASSERT_FALSE(p.is_null()) << id;
+    EXPECT_EQ(p["status"], "succeeded") << p.dump().substr(0, 500);
+    EXPECT_TRUE(p["plan"].is_object());  // read back from the store
+  }
+  EXPECT_EQ(app->planners().jobs_in_memory(), 0u);
+  // With room again, plans are accepted.
+  EXPECT_EQ(call("POST", "/api/v1/plans", request.dump()).status, 202);
+}
+
+TEST_F(ApiFixture, MoreDynamicObjectsThanTheMaximumAreRefusedAndNothingIsReplaced) {
+  app.reset();
+  json cfg = config_json(dir.path);
+  cfg["dynamic_objects"] = {{"max_objects", 2}};
+  app = std::make_unique<App>(load(dir.path, cfg));
+  json two = {{"objects", {walking_pedestrian("a"), walking_pedestrian("b")}}};
+  call_json("POST", "/api/v1/dynamic-objects", 202, two);
+  json three = {
+      {"objects", {walking_pedestrian("c"), walking_pedestrian("d"), walking_pedestrian("e")}}};
+  json e = call_json("POST", "/api/v1/dynamic-objects", 409, three);
+  EXPECT_EQ(e["error"], "too_many_objects");
+  EXPECT_EQ(e["pointer"], "/objects");
+  EXPECT_NE(e["message"].get<std::string>().find("at most 2"), std::string::npos);
+  json now = call_json("GET", "/api/v1/dynamic-objects", 200);
+  ASSERT_EQ(now["objects"].size(), 2u);
+  EXPECT_EQ(now["objects"][0]["id"], "a");
+  EXPECT_NE(call("GET", "/metrics", "", kViewerToken)
+                .body.find("dockpilot_refused_total{what=\"dynamic_objects\"} 1"),
+            std::string::npos);
+}

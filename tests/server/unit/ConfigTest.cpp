@@ -62,7 +62,8 @@ TEST(Config, MissingOrInvalidSettingsAreNamed) {
 
   auto no_l2 = j;
   no_l2["vehicle"].erase("L2");
-  EXPECT_NE(error_of(d.path, no_l2).find("/vehicle/L2: required field is missing"), std::string::npos);
+  EXPECT_NE(error_of(d.path, no_l2).find("/vehicle/L2: required field is missing"),
+            std::string::npos);
 
   auto bad_can = j;
   bad_can["can"]["transport"] = "carrier-pigeon";
@@ -133,4 +134,36 @@ TEST(Config, ShippedExampleConfigurationsLoad) {
     EXPECT_NO_THROW(c = load_config({"--config", path})) << name;
     EXPECT_FALSE(c.can.transport.empty()) << name;
   }
+}
+
+TEST(Config, BoundsHaveDefaultsAndBadValuesNameTheSetting) {
+  TempDir d;
+  const Config defaults = load(d.path, config_json(d.path));
+  EXPECT_EQ(defaults.max_connections, 128u);
+  EXPECT_EQ(defaults.ws_max_clients, 32u);
+  EXPECT_EQ(defaults.planner_max_queued, 64u);
+  EXPECT_EQ(defaults.max_dynamic_objects, 256u);
+  auto j = config_json(d.path);
+  j["http"] = {{"max_connections", 5}};
+  j["telemetry"] = {{"max_clients", 2}};
+  j["planner"] = {{"max_queued", 3}};
+  j["dynamic_objects"] = {{"max_objects", 4}};
+  const Config c = load(d.path, j);
+  EXPECT_EQ(c.max_connections, 5u);
+  EXPECT_EQ(c.ws_max_clients, 2u);
+  EXPECT_EQ(c.planner_max_queued, 3u);
+  EXPECT_EQ(c.max_dynamic_objects, 4u);
+  for (const char* ptr : {"/http/max_connections", "/telemetry/max_clients", "/planner/max_queued",
+                          "/dynamic_objects/max_objects"}) {
+    auto bad = j;
+    bad[nlohmann::json::json_pointer(ptr)] = 0;
+    EXPECT_NE(error_of(d.path, bad).find(std::string(ptr) + ": must be an integer >= 1"),
+              std::string::npos)
+        << ptr << ": " << error_of(d.path, bad);
+  }
+  auto unknown = j;
+  unknown["dynamic_objects"]["max"] = 1;
+  EXPECT_NE(error_of(d.path, unknown).find("/dynamic_objects/max: unknown setting"),
+            std::string::npos);
+  EXPECT_NE(usage().find("planner/max_queued"), std::string::npos);
 }
