@@ -1,5 +1,7 @@
 // dockpilotd: the DockPilot service daemon (REST + WebSocket API, planner pool, control loop,
 // SQLite store). See api/openapi.yaml and config/dockpilotd.example.json.
+#include <malloc.h>
+
 #include <iostream>
 #include <string>
 #include <vector>
@@ -28,6 +30,14 @@ int main(int argc, char** argv) {
   }
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
   spdlog::set_level(spdlog::level::from_str(config.log_level));
+  // Blocks of 128 KiB and more (search trees, plan JSON, store rows) are mapped for themselves
+  // and unmapped when freed. glibc's default raises this threshold after each such free (up to
+  // 32 MiB), after which they come from the per-thread arenas, whose freed pages the locked
+  // memory below never gives back (madvise cannot drop locked pages): RSS then grew with every
+  // flood of plans (75 -> 159 MiB over 1000 plans and 5 floods of 50; 69 MiB flat with the fixed
+  // threshold; docs/daemon.md "Memory"). Setting it also fixes it (no dynamic adjustment).
+  if (mallopt(M_MMAP_THRESHOLD, 128 * 1024) != 1)
+    spdlog::warn("mallopt(M_MMAP_THRESHOLD) failed: memory may grow under planning load");
   if (config.realtime_priority > 0) {
     // Before any thread exists: the 100 Hz threads' stacks and everything the daemon maps later
     // are resident, so a period never includes a page fault, which can wait for the memory-map
