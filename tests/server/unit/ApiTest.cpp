@@ -479,8 +479,8 @@ TEST_F(ApiFixture, FullPlanningQueueIsRefusedAndFinishedPlansLeaveMemory) {
   cfg["planner"] = {{"threads", 1}, {"max_queued", 2}};
   app = std::make_unique<App>(load(dir.path, cfg));
   const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(45.0))["id"];
-  // Cascade plans of tens of milliseconds each, requested back to back (a request takes about a
-  // millisecond): one runs, two wait, the rest find the queue full.
+  // Cascade plans of about 100 ms each, requested back to back (a request takes about a
+  // millisecond): two wait (one of them may be running already), the rest find the queue full.
   const json request{{"scenario_id", sid},
                      {"planner", "cascade"},
                      {"start", {{"beta", 0.1}, {"delta", 0.1}, {"x", 45.0}, {"y", 12.0}}}};
@@ -505,7 +505,8 @@ TEST_F(ApiFixture, FullPlanningQueueIsRefusedAndFinishedPlansLeaveMemory) {
     EXPECT_LE(std::stoi(retry), 60);
   }
   EXPECT_GE(refused, 1);
-  EXPECT_GE(accepted.size(), 3u);
+  // At least the two places of the queue (a third when the thread took the first job at once).
+  EXPECT_GE(accepted.size(), 2u);
   // Nothing stored for a refused request.
   EXPECT_EQ(call_json("GET", "/api/v1/plans", 200)["plans"].size(), accepted.size());
   for (const auto& id : accepted) {
