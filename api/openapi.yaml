@@ -11,7 +11,14 @@ info:
 
     Errors use `error.schema.json`: malformed JSON 400; body over the limit 413; schema
     violations and non-finite numbers 422 naming the field as a JSON pointer (`pointer`) and
-    why (`message`); unknown ids 404; a second active run 409.
+    why (`message`); unknown ids 404; a second active run 409; a run while the emergency stop
+    is latched 409 `emergency_stop_latched`. A known path with a method it does not serve: 405
+    `method_not_allowed` with an `Allow` header listing the methods it serves (HEAD is served
+    wherever GET is, without a body; OPTIONS answers 204 with `Allow`); an unknown path 404.
+    Configured bounds: a full planning queue 503 `queue_full` with `Retry-After`; more moving
+    objects than allowed 409 `too_many_objects`; more telemetry clients than allowed 503
+    `too_many_clients`; more open connections than allowed 503 `too_many_connections` (the
+    connection is closed). Nothing is stored for a refused request.
 
     The telemetry WebSocket (`GET /api/v1/telemetry` with an upgrade) checks the token too, taken
     from the `Authorization` header, or the `token` query parameter (browsers), or a
@@ -60,7 +67,7 @@ components:
       description: unknown id
       content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
     Conflict:
-      description: conflicts with the current state (a run is active, the plan is not solved, ...)
+      description: conflicts with the current state (a run is active, the plan is not solved, the emergency stop is latched, the scenario is in use, ...)
       content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
     TooLarge:
       description: request body over the configured limit
@@ -69,6 +76,8 @@ components:
       description: schema violation or non-finite number; `pointer` names the field
       content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
   schemas:
+    EmergencyStop:
+      $ref: 'schemas/telemetry_state.schema.json#/definitions/emergency_stop'
     ScenarioEntry:
       type: object
       required: [id, name, created_at, updated_at]
@@ -151,12 +160,20 @@ components:
 paths:
   /api/v1/health:
     get:
-      summary: Liveness and version
+      summary: Liveness and version, the truck's state and the emergency-stop latch
       security: []
       responses:
         '200':
           description: ok
-          content: {application/json: {schema: {type: object}}}
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  status: {type: string}
+                  active_run: {type: string, nullable: true}
+                  truck_state: {type: object}
+                  emergency_stop: {$ref: '#/components/schemas/EmergencyStop'}
   /api/v1/whoami:
     get:
       summary: The name and role of the calling token (the HMI's sign-in check)
@@ -219,11 +236,17 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '422': {$ref: '#/components/responses/Invalid'}
     delete:
-      summary: Delete a scenario (operator)
+      summary: Delete a scenario (operator) that no plan refers to
+      description: |
+        A scenario that plans refer to is not deleted: 409 `scenario_in_use` with `plans` and
+        `runs` (how many plans name it and how many runs those plans had). Runs are guarded and
+        replanned online in the stored scenario as it is when they drive (an obstacle added
+        after planning stops the run), so plans keep no copy of their own and need it.
       responses:
         '204': {description: deleted}
         '403': {$ref: '#/components/responses/Forbidden'}
         '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
   /api/v1/vehicle:
     get:
       summary: The vehicle parameters in use
@@ -262,6 +285,11 @@ paths:
           content: {application/json: {schema: {type: object, required: [id, status], properties: {id: {type: string}, status: {type: string}, planner: {type: string}}}}}
         '400': {$ref: '#/components/responses/BadRequest'}
         '403': {$ref: '#/components/responses/Forbidden'}
+        '503':
+          description: the planning queue is full (`planner.max_queued` plans wait); nothing stored; retry after `Retry-After` seconds
+          headers:
+            Retry-After: {schema: {type: integer, minimum: 1, maximum: 60}}
+          content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
         '404': {$ref: '#/components/responses/NotFound'}
         '413': {$ref: '#/components/responses/TooLarge'}
         '422': {$ref: '#/components/responses/Invalid'}
@@ -292,6 +320,7 @@ paths:
           content: {application/json: {schema: {type: object, properties: {runs: {type: array, items: {$ref: '#/components/schemas/Run'}}}}}}
     post:
       summary: Start executing a solved plan (operator)
+      description: 409 `emergency_stop_latched` (with the latch in `emergency_stop`) while the emergency stop is latched; nothing is stored then.
       requestBody:
         required: true
         content: {application/json: {schema: {$ref: 'schemas/run_request.schema.json'}}}
@@ -345,9 +374,52 @@ paths:
   /api/v1/emergency-stop:
     post:
       summary: Emergency stop (any valid token); sent onto the bus at once (CAN) and commanded every period until the truck stands still
+      description: |
+        The stop latches (ISO 13850): from then on `POST /api/v1/runs` (also a resume, which is
+        a new plan from where the truck stands and a new run) answers 409
+        `emergency_stop_latched` with the latch (`emergency_stop`: source, reason, when, by
+        whom) until an operator resets it. A fault that stops a run latches the same way
+        (source `fault`: stale feedback, checksum or alive-counter error, bus-off; `bus`: a
+        fault the truck reports; `control_loop`: an internal error of a control period); a
+        driver override, the hitch-angle limit and a predicted contact do not. The latch is
+        stored and survives a restart. Repeated stops keep the first cause.
       responses:
-        '202': {description: stopping}
+        '202':
+          description: stopping; `emergency_stop` is the latch
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  stopping: {type: boolean}
+                  run_id: {type: string, nullable: true}
+                  emergency_stop: {$ref: '#/components/schemas/EmergencyStop'}
         '401': {$ref: '#/components/responses/Unauthorized'}
+  /api/v1/emergency-stop/reset:
+    post:
+      summary: Reset the latched emergency stop (operator); does not start the truck
+      description: |
+        Refused with 409 and a reason while the condition that must be gone is not:
+        `not_latched` (nothing to reset), `run_active` (the stopped run is still braking),
+        `truck_not_ready` (no feedback: the standstill cannot be confirmed), `fault_present`
+        (the fault is still there; latched feedback errors such as a checksum error are
+        forgotten first, as at a run start, so only a present fault refuses), `truck_moving`
+        (|v| above the standstill threshold). The response and every refusal carry the latch.
+        After a reset the next run is started as usual, by the operator.
+      responses:
+        '200':
+          description: reset; `was` is the latch that was reset
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  emergency_stop: {$ref: '#/components/schemas/EmergencyStop'}
+                  was: {$ref: '#/components/schemas/EmergencyStop'}
+                  reset_by: {type: string}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '409': {$ref: '#/components/responses/Conflict'}
   /api/v1/dynamic-objects:
     get:
       summary: The moving objects last pushed
@@ -362,6 +434,7 @@ paths:
         '202': {description: accepted, content: {application/json: {schema: {type: object}}}}
         '400': {$ref: '#/components/responses/BadRequest'}
         '403': {$ref: '#/components/responses/Forbidden'}
+        '409': {description: "too_many_objects: more than dynamic_objects.max_objects; the objects pushed before stay", content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}}
         '422': {$ref: '#/components/responses/Invalid'}
   /api/v1/dynamic-objects/{id}:
     delete:

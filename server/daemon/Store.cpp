@@ -108,14 +108,29 @@ bool Store::replace_scenario(const std::string& id, const std::string& name,
   return n > 0;
 }
 
-bool Store::delete_scenario(const std::string& id) {
+Store::ScenarioDelete Store::delete_scenario(const std::string& id) {
   std::lock_guard lock(mutex_);
   SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  ScenarioDelete out;
+  SQLite::Statement f(*db_, "SELECT COUNT(*) FROM scenarios WHERE id = ?");
+  f.bind(1, id);
+  f.executeStep();
+  out.found = f.getColumn(0).getInt64() > 0;
+  if (!out.found) return out;
+  SQLite::Statement c(*db_,
+                      "SELECT (SELECT COUNT(*) FROM plans WHERE scenario_id = ?1), "
+                      "(SELECT COUNT(*) FROM runs WHERE plan_id IN "
+                      "(SELECT id FROM plans WHERE scenario_id = ?1))");
+  c.bind(1, id);
+  c.executeStep();
+  out.plans = c.getColumn(0).getInt64();
+  out.runs = c.getColumn(1).getInt64();
+  if (out.plans > 0) return out;  // rolled back: nothing changed
   SQLite::Statement q(*db_, "DELETE FROM scenarios WHERE id = ?");
   q.bind(1, id);
-  int n = q.exec();
+  out.deleted = q.exec() > 0;
   tx.commit();
-  return n > 0;
+  return out;
 }
 
 static ScenarioRow read_scenario(SQLite::Statement& q) {
@@ -205,7 +220,12 @@ std::optional<PlanRow> Store::get_plan(const std::string& id) {
 
 std::vector<PlanRow> Store::list_plans(int limit) {
   std::lock_guard lock(mutex_);
-  SQLite::Statement q(*db_, std::string(kPlanCols) + " ORDER BY created_at DESC, id LIMIT ?");
+  // Without result and tree: a list of 200 plans with their trees would be tens of megabytes
+  // held for one answer that shows neither.
+  SQLite::Statement q(
+      *db_,
+      "SELECT id, scenario_id, request, status, planner, NULL, stats, reason, NULL, "
+      "created_at, finished_at FROM plans ORDER BY created_at DESC, id LIMIT ?");
   q.bind(1, limit);
   std::vector<PlanRow> out;
   while (q.executeStep()) out.push_back(read_plan(q));
@@ -333,6 +353,68 @@ void Store::save_vehicle(const std::string& body, const std::string& by) {
   e.bind(1, at);
   e.bind(2, "vehicle_changed");
   e.bind(3, "by " + by);
+  e.exec();
+  tx.commit();
+}
+
+void write_estop_latch(SQLite::Database& db, const EstopLatchState& s) {
+  SQLite::Statement q(
+      db,
+      "INSERT INTO estop_latch(id, latched, source, reason, latched_at, latched_by, "
+      "reset_at, reset_by) VALUES(1, 1, ?, ?, ?, ?, NULL, NULL) "
+      "ON CONFLICT(id) DO UPDATE SET latched = 1, source = excluded.source, "
+      "reason = excluded.reason, latched_at = excluded.latched_at, "
+      "latched_by = excluded.latched_by, reset_at = NULL, reset_by = NULL");
+  q.bind(1, s.source);
+  q.bind(2, s.reason);
+  q.bind(3, s.at);
+  if (s.by.empty())
+    q.bind(4);
+  else
+    q.bind(4, s.by);
+  q.exec();
+  SQLite::Statement e(db, "INSERT INTO events(at, run_id, kind, message) VALUES(?, NULL, ?, ?)");
+  e.bind(1, s.at);
+  e.bind(2, "emergency_stop_latched");
+  e.bind(3, s.source + ": " + s.reason);
+  e.exec();
+}
+
+EstopLatchState Store::estop_latch() {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_,
+                      "SELECT latched, source, reason, latched_at, latched_by FROM estop_latch "
+                      "WHERE id = 1");
+  EstopLatchState s;
+  if (!q.executeStep() || q.getColumn(0).getInt() == 0) return s;
+  s.latched = true;
+  s.source = col_text(q, 1);
+  s.reason = col_text(q, 2);
+  s.at = col_text(q, 3);
+  s.by = col_text(q, 4);
+  return s;
+}
+
+void Store::save_estop_latch(const EstopLatchState& s) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  write_estop_latch(*db_, s);
+  tx.commit();
+}
+
+void Store::reset_estop_latch(const std::string& by, const EstopLatchState& was) {
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  const std::string at = now_iso();
+  SQLite::Statement q(
+      *db_, "UPDATE estop_latch SET latched = 0, reset_at = ?, reset_by = ? WHERE id = 1");
+  q.bind(1, at);
+  q.bind(2, by);
+  q.exec();
+  SQLite::Statement e(*db_, "INSERT INTO events(at, run_id, kind, message) VALUES(?, NULL, ?, ?)");
+  e.bind(1, at);
+  e.bind(2, "emergency_stop_reset");
+  e.bind(3, "by " + by + " (latched by " + was.source + " at " + was.at + ": " + was.reason + ")");
   e.exec();
   tx.commit();
 }

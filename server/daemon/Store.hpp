@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/EstopLatch.hpp"
 #include "daemon/Migrations.hpp"
 #include "daemon/TelemetrySample.hpp"
 
@@ -38,6 +39,11 @@ struct EventRow {
 /// keys on.
 std::unique_ptr<SQLite::Database> open_database(const std::string& path);
 
+/// Writes the latched emergency stop (table estop_latch) and its event on `db`, in the caller's
+/// transaction if any: shared by the Store (API threads) and the telemetry writer's actions
+/// (latches of the control thread, which never touches the disk itself).
+void write_estop_latch(SQLite::Database& db, const EstopLatchState& s);
+
 /// The daemon's SQLite store for API requests (one connection, serialised by a mutex). The
 /// control loop never calls it: telemetry goes through TelemetryWriter on its own connection.
 /// Every write runs in BEGIN IMMEDIATE so it takes the write lock up front instead of failing
@@ -56,13 +62,21 @@ class Store {
 
   void insert_scenario(const ScenarioRow& row);
   bool replace_scenario(const std::string& id, const std::string& name, const std::string& body);
-  bool delete_scenario(const std::string& id);
+  /// What delete_scenario found: the scenario, and the plans naming it and their runs.
+  struct ScenarioDelete {
+    bool found = false;
+    bool deleted = false;
+    std::int64_t plans = 0, runs = 0;
+  };
+  /// Deletes the scenario unless a plan names it (counted in the same transaction).
+  ScenarioDelete delete_scenario(const std::string& id);
   std::optional<ScenarioRow> get_scenario(const std::string& id);
   std::vector<ScenarioRow> list_scenarios();
 
   void insert_plan(const PlanRow& row);
   void update_plan(const PlanRow& row);  ///< status, planner, result, stats, reason, tree
   std::optional<PlanRow> get_plan(const std::string& id);
+  /// Newest first, without `result` and `tree` (empty).
   std::vector<PlanRow> list_plans(int limit);
 
   void insert_run(const RunRow& row);
@@ -78,6 +92,13 @@ class Store {
   std::optional<std::string> stored_vehicle();
   /// Stores (replaces) the vehicle JSON together with an event, in one transaction.
   void save_vehicle(const std::string& body, const std::string& by);
+
+  /// The latch as last stored (latched = false when never latched or reset).
+  EstopLatchState estop_latch();
+  /// Stores a latch (and its event) in one transaction.
+  void save_estop_latch(const EstopLatchState& s);
+  /// Stores the reset of the latch by `by` (and its event) in one transaction.
+  void reset_estop_latch(const std::string& by, const EstopLatchState& was);
 
   void add_event(const std::string& run_id, const std::string& kind, const std::string& message);
   std::vector<EventRow> list_events(int limit);
