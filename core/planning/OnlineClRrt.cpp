@@ -255,7 +255,7 @@ std::optional<Plan> OnlineClRrt::make_plan(const Plan& raw, const TruckAxleState
     return plan;
   }
   // The offline chain (1.4), the same steps as a plan from `dockpilot plan` / the daemon.
-  PostProcessed pp = PlanPostProcessor(params_.speed, {}, {}, ConnectionMode::Merging)
+  PostProcessed pp = PlanPostProcessor(params_.speed, {}, {}, params_.connection)
                          .process(raw, static_checker_, to_trailer_axle(start, vehicle_));
   if (!pp.drivable || pp.plan.maneuvers.empty()) return std::nullopt;
   return std::move(pp.plan);
@@ -484,6 +484,27 @@ std::optional<OnlineClRrt::Rest> OnlineClRrt::rest_of_current() const {
       m.samples.erase(m.samples.begin(), m.samples.begin() + static_cast<long>(from));
       const double s0 = m.samples.front().s;
       for (PlanSample& p : m.samples) p.s -= s0;
+      if (!m.reference.empty()) {
+        // The controllers' reference from the point nearest the truck's guidance point on.
+        const bool fwd = m.direction == Direction::Forward;
+        const PlanSample& g = m.samples.front();
+        const double gx = fwd ? g.x_truck : g.x_trailer, gy = fwd ? g.y_truck : g.y_trailer;
+        std::size_t best = 0;
+        double bd = kInf;
+        for (std::size_t i = 0; i < m.reference.size(); ++i) {
+          const PlanSample& r = m.reference[i];
+          const double d = std::hypot((fwd ? r.x_truck : r.x_trailer) - gx,
+                                      (fwd ? r.y_truck : r.y_trailer) - gy);
+          if (d < bd) {
+            bd = d;
+            best = i;
+          }
+        }
+        if (best + 2 >= m.reference.size()) best = m.reference.size() - 2;
+        m.reference.erase(m.reference.begin(), m.reference.begin() + static_cast<long>(best));
+        const double r0 = m.reference.front().s;
+        for (PlanSample& p : m.reference) p.s -= r0;
+      }
     }
     if (rest.first_maneuver < 0) rest.first_maneuver = k;
     rest.plan.maneuvers.push_back(std::move(m));

@@ -96,6 +96,13 @@ struct OnlineClRrtParams {
   /// [PlanPostProcessor::default_limits(): the cruise speed demands at most 40 % of the
   /// steering rate, the controllers keep the rest for the lagged plant].
   SpeedLimits speed = PlanPostProcessor::default_limits();
+  /// How the post-processing joins a new trajectory to the truck's pose [Merging: the merging
+  /// connection of 4.5]. With Rollout (the offline chain: the controllers follow the tree's
+  /// trajectory as their reference and the plan is their rollout) the rollout cuts the tree's
+  /// curves, so a detour the tree found around a standing car no longer clears it: 2 of the 11
+  /// OnlineClRrt tests found no conflict-free candidate. Rolling out the tree's own branch
+  /// guides instead of its trajectory would keep it; not done yet.
+  ConnectionMode connection = ConnectionMode::Merging;
 };
 
 /// What the control loop does until the next update.
