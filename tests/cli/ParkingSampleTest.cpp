@@ -64,8 +64,9 @@ TEST(ParkingSample, StandardCasesParkWithinTheCriteriaWithoutTouching) {
   EXPECT_EQ(s["planned"], 36);
   EXPECT_EQ(s["drivable"], 36);
   EXPECT_EQ(s["driven_collision_runs"], 0);
-  // 127 of 141 (90 %) parked on the whole set; the floor leaves room for the budget.
-  EXPECT_GE(s["parked"].get<int>(), 31) << s.dump();
+  // 140 of 141 parked on the whole set with seed 1 (docs/bench_park.md); the floor leaves room
+  // for wall-clock budget misses on a loaded CI machine.
+  EXPECT_GE(s["parked"].get<int>(), 34) << s.dump();
 }
 
 TEST(ParkingSample, HardCasesNeverTouchAndInfeasibleOnesSayNoSolution) {
