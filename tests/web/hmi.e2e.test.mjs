@@ -57,13 +57,25 @@ describe('depot HMI', { concurrency: false }, () => {
 
   test('the daemon serves the HMI; an invalid token is refused with a readable error', async () => {
     await signIn(page, daemon.url, 'not-a-valid-token-at-all');
-    await page.waitForFunction(() => document.querySelector('#login-error').textContent.length > 0);
+    // Shown, not only in the DOM (issue 15 item 4: the text was there but its element hidden).
+    await page.waitForSelector('#login-error', { state: 'visible', timeout: 10000 });
+    assert.ok(await page.isVisible('#login-error'), 'the refusal is visible');
     const msg = await page.textContent('#login-error');
     assert.match(msg, /refused/);
     assert.match(msg, /401/);
     assert.equal((await state(page)).role, null);
     assert.ok(await page.isVisible('#login'), 'the sign-in form stays');
     await screenshot(page, '00-invalid-token');
+
+    // A stale token kept in sessionStorage (revoked since): the silent sign-in on load is refused
+    // and says so, visibly.
+    await page.evaluate(() => sessionStorage.setItem('dockpilot.token', 'revoked-token-of-yesterday'));
+    await page.reload();
+    await page.waitForSelector('#login-error', { state: 'visible', timeout: 10000 });
+    assert.match(await page.textContent('#login-error'), /Signed out: .*refused.*401/);
+    assert.ok(await page.isVisible('#login'));
+    assert.equal(await page.evaluate(() => sessionStorage.getItem('dockpilot.token')), null, 'the stale token is dropped');
+    await screenshot(page, '00b-stale-token');
   });
 
   test('operator: load the scene, plan, drive it to parked, see it in the history', async () => {

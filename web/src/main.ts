@@ -119,6 +119,13 @@ class App {
     el.textContent = e instanceof ApiError ? e.describe() : e ? String((e as Error).message ?? e) : '';
     el.hidden = !el.textContent;
   }
+  /** The sign-in form's message: text AND visibility (clearError hides the element; setting only
+   *  its text left a refused token's message in the DOM but hidden). */
+  setLoginError(message: string) {
+    const el = $('login-error');
+    el.textContent = message;
+    el.hidden = !message;
+  }
   clearError(id: string) {
     this.showError(id, null);
   }
@@ -158,7 +165,7 @@ class App {
       sessionStorage.removeItem(TOKEN_KEY);
       const msg = e instanceof ApiError && e.status === 401 ? `The daemon refused this token (${e.describe()}).` : e instanceof ApiError ? e.describe() : String(e);
       // A stale token from sessionStorage is dropped the same way, and said why.
-      $('login-error').textContent = silent ? `Signed out: ${msg}` : msg;
+      this.setLoginError(silent ? `Signed out: ${msg}` : msg);
       document.body.className = 'signed-out';
       return;
     }
@@ -209,7 +216,7 @@ class App {
     this.api = null;
     this.role = null;
     document.body.className = 'signed-out';
-    $('login-error').textContent = message;
+    this.setLoginError(message);
     ($('token') as HTMLInputElement).value = '';
     this.setLink({ kind: 'idle' });
   }
