@@ -77,6 +77,8 @@ export async function startDaemon(overrides = {}) {
     url,
     port,
     dir,
+    /** The daemon's pid (the stale-telemetry test freezes it with SIGSTOP / SIGCONT). */
+    pid: child.pid,
     log: () => log,
     async stop() {
       if (exited === null) {

@@ -27,6 +27,9 @@ import { Yard, type Selection } from './yard';
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
 const TOKEN_KEY = 'dockpilot.token';
+/** Telemetry older than this [ms] is stale: during a run, and when no run is active. */
+const STALE_RUN_MS = 300;
+const STALE_IDLE_MS = 1500;
 
 /** Default sizes [m] of a new obstacle of each type (length along its heading x width). */
 const OBSTACLE_SIZE: Record<ObstacleType, [number, number]> = {
@@ -99,6 +102,12 @@ class App {
   /** The online replanner's latest decision for the followed run (telemetry `replanning` events). */
   replan: { action: string; message: string } | null = null;
   telemetryCount = 0;
+  /** performance.now() of the last telemetry message (state or event), or of the socket's open. */
+  lastMessageAt = 0;
+  /** No message for longer than the stale limit while the socket is open (or the socket is down
+   *  with values on screen): the badge says "stale" in red and the live values are greyed. */
+  stale = false;
+  telemetryAgeMs = 0;
   runTelemetry = 0;
   events: TelemetryEvent[] = [];
   history: Run[] = [];
@@ -111,6 +120,7 @@ class App {
     if (saved) void this.signIn(saved, true);
     else $('token').focus();
     setInterval(() => ($('fps').textContent = `${this.yard.fps.toFixed(0)} fps`), 1000);
+    setInterval(() => this.checkStale(), 100);
   }
 
   // ---- helpers ---------------------------------------------------------------------------
@@ -226,6 +236,7 @@ class App {
     this.link = s;
     const el = $('link');
     el.dataset.state = s.kind;
+    el.title = '';
     el.textContent =
       s.kind === 'open'
         ? 'telemetry: live'
@@ -237,12 +248,37 @@ class App {
             ? `telemetry lost: ${s.reason}; reconnecting in ${s.retryInS.toFixed(1)} s`
             : 'telemetry: not connected';
   }
+  /** The telemetry age check, every 100 ms. The stream sends 20 Hz (50 ms) also when idle; the
+   *  limit is STALE_RUN_MS during a run (the truck moves: 6 missed messages) and STALE_IDLE_MS
+   *  when idle (nothing moves; a busy daemon or network must not flash the alarm). */
+  checkStale() {
+    const now = performance.now();
+    const open = this.link.kind === 'open';
+    this.telemetryAgeMs = this.lastMessageAt ? now - this.lastMessageAt : 0;
+    const limit = this.runActive ? STALE_RUN_MS : STALE_IDLE_MS;
+    const down = this.link.kind === 'connecting' || this.link.kind === 'lost';
+    const stale = (open && this.lastMessageAt > 0 && this.telemetryAgeMs > limit) || (down && this.lastState !== null);
+    // Every tick: a sign-in or sign-out rewrites the body's classes.
+    document.body.classList.toggle('telemetry-stale', stale);
+    if (stale !== this.stale) {
+      this.stale = stale;
+      if (!stale) this.setLink(this.link);
+    }
+    if (stale && open) {
+      const el = $('link');
+      el.dataset.state = 'stale';
+      el.textContent = `telemetry: stale (${(this.telemetryAgeMs / 1000).toFixed(1)} s)`;
+      el.title = `no telemetry message for ${(this.telemetryAgeMs / 1000).toFixed(1)} s (limit ${limit} ms${this.runActive ? ', run active' : ', idle'}): the values shown are old`;
+    }
+  }
   onLink(s: LinkState) {
+    if (s.kind === 'open') this.lastMessageAt = performance.now();
     this.setLink(s);
     // The page may have missed a run's end while the socket was down.
     if (s.kind === 'open' && this.run) void this.refreshRun();
   }
   onState(m: TelemetryState) {
+    this.lastMessageAt = performance.now();
     this.telemetryCount++;
     this.lastState = m;
     if (m.emergency_stop && m.emergency_stop.latched !== this.estop?.latched) this.setLatch(m.emergency_stop);
@@ -271,6 +307,7 @@ class App {
     }
   }
   onEvent(e: TelemetryEvent) {
+    this.lastMessageAt = performance.now();
     this.events.push(e);
     if (this.events.length > 200) this.events.shift();
     if (e.kind === 'run_ended' && e.run_id && e.run_id === this.run?.id) {
@@ -1035,6 +1072,8 @@ const app = new App();
       runStatus: app.run?.status ?? null,
       runActive: app.runActive,
       estopLatched: !!app.estop?.latched,
+      stale: app.stale,
+      telemetryAgeMs: app.telemetryAgeMs,
       replanAction: app.replan?.action ?? null,
       telemetryCount: app.telemetryCount,
       runTelemetry: app.runTelemetry,
