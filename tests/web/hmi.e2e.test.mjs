@@ -3,8 +3,10 @@
 // (window.__hmi.state), never on pixels; screenshots of the main screens are saved as artefacts
 // (build/test-artifacts/hmi/*.png, or $DOCKPILOT_ARTIFACTS).
 import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
-import { api, ARTIFACTS, launchBrowser, OPERATOR, screenshot, signIn, startDaemon, state, VIEWER, waitState } from './harness.mjs';
+import { api, ARTIFACTS, ROOT, launchBrowser, OPERATOR, screenshot, signIn, startDaemon, state, VIEWER, waitState } from './harness.mjs';
 
 // CL-RRT: available in every daemon build (the cascade falls back to it on this scene anyway).
 const PLANNER = process.env.HMI_E2E_PLANNER ?? 'clrrt';
@@ -389,5 +391,108 @@ describe('depot HMI', { concurrency: false }, () => {
       assert.ok(p.x >= -1 && p.x <= yb.width + 1 && p.y >= -1 && p.y <= yb.height + 1, `workspace corner (${x}, ${y}) in view: ${JSON.stringify(p)} of ${JSON.stringify(yb)}`);
     }
     await screenshot(page, '10-tablet-viewer');
+  });
+});
+
+// Issue 15: live state that cannot lie. A daemon of its own: these tests freeze it (SIGSTOP) and
+// leave a run behind, which must not touch the tests above.
+describe('depot HMI: live state after a reload and a stalled stream', { concurrency: false }, () => {
+  let daemon, browser, page, sceneId, planId, runId;
+  const errors = [];
+
+  before(async () => {
+    daemon = await startDaemon();
+    browser = await launchBrowser();
+    const ctx = await browser.newContext({ viewport: { width: 1366, height: 768 } });
+    page = await ctx.newPage();
+    page.on('pageerror', (e) => { errors.push(e.message); console.error('[page error]', e.message); });
+  });
+  after(async () => {
+    if (daemon) { try { process.kill(daemon.pid, 'SIGCONT'); } catch { /* gone */ } }
+    await browser?.close();
+    if (daemon && process.exitCode) console.error(daemon.log().slice(-4000));
+    await daemon?.stop();
+  });
+
+  test('a page opened or reloaded during a run shows the run\'s scene and plan', async () => {
+    // A stored scene that is NOT the first of the list (the page used to show the first one): the
+    // default scene under a name sorting last, planned and driven through the API.
+    const doc = JSON.parse(readFileSync(path.join(ROOT, 'data/scenes/docking_station.json'), 'utf8'));
+    doc.name = 'zz e2e run scene (reload)';
+    const created = await api(daemon, 'POST', '/api/v1/scenarios', doc);
+    assert.equal(created.status, 201, JSON.stringify(created.json));
+    sceneId = created.json.id;
+    const job = await api(daemon, 'POST', '/api/v1/plans', { planner: PLANNER, scenario_id: sceneId, slot: doc.target_slot, budget_s: 20 });
+    assert.equal(job.status, 202, JSON.stringify(job.json));
+    planId = job.json.id;
+    let plan;
+    for (const t0 = Date.now(); Date.now() - t0 < 60000;) {
+      plan = await api(daemon, 'GET', `/api/v1/plans/${planId}`);
+      if (!['queued', 'running'].includes(plan.json.status)) break;
+      await new Promise((r) => setTimeout(r, 200));
+    }
+    assert.equal(plan.json.status, 'succeeded', JSON.stringify(plan.json));
+    const run = await api(daemon, 'POST', '/api/v1/runs', { plan_id: planId });
+    assert.equal(run.status, 201, JSON.stringify(run.json));
+    runId = run.json.id;
+
+    // A late sign-in (viewer), then reloads: each time the run's scene and its plan, drawn.
+    await signIn(page, daemon.url, VIEWER);
+    for (let i = 0; i < 3; ++i) {
+      if (i) await page.reload();
+      const s = await waitState(page, (x) => x.role === 'viewer' && x.runId === runId && x.sceneId === sceneId && x.planId === planId && x.maneuversDrawn > 0 && x.runTelemetry > 3,
+                                `the run's scene and plan (page load ${i + 1})`, 20000);
+      assert.equal(s.runActive, true);
+      assert.equal(s.maneuversDrawn, plan.json.plan.maneuvers.length, 'every maneuver of the run\'s plan drawn');
+      // What the user sees: the scene's name in the form and the stored scene selected.
+      await page.click('nav.tabs button[data-tab="scene"]');
+      assert.ok(await page.isVisible('#scene-name'));
+      assert.equal(await page.inputValue('#scene-name'), doc.name);
+      assert.equal(await page.inputValue('#scene-list'), sceneId);
+      // Still the run's plan a moment later (the first scene's late load used to clear it).
+      const later = await waitState(page, (x) => x.runTelemetry > s.runTelemetry + 10, 'more telemetry of the run', 10000);
+      assert.equal(later.planId, planId);
+      assert.equal(later.sceneId, sceneId);
+      assert.equal(later.maneuversDrawn, plan.json.plan.maneuvers.length);
+      await page.click('nav.tabs button[data-tab="run"]');
+      assert.match(await page.textContent('#run-status'), /maneuver \d+ of \d+/);
+    }
+    await screenshot(page, '11-reload-mid-run');
+  });
+
+  test('a frozen daemon turns the live badge red "stale" and greys the live values; live again after', async () => {
+    let s = await state(page);
+    assert.equal(s.runActive, true, 'still during the run');
+    assert.match(await page.textContent('#link'), /telemetry: live/);
+    assert.equal(await page.getAttribute('#link', 'data-state'), 'open');
+    const grey = () => page.evaluate(() => getComputedStyle(document.querySelector('#truck-state')).color);
+    const liveColour = await grey();
+    process.kill(daemon.pid, 'SIGSTOP');
+    try {
+      await page.waitForFunction(() => document.querySelector('#link').dataset.state === 'stale', null, { timeout: 5000 });
+      assert.ok(await page.isVisible('#link'), 'the badge is shown');
+      // The age counts up while frozen.
+      await page.waitForFunction(() => /stale \((\d+\.\d) s\)/.test(document.querySelector('#link').textContent) &&
+                                       parseFloat(/stale \((\d+\.\d) s\)/.exec(document.querySelector('#link').textContent)[1]) >= 1.0,
+                                 null, { timeout: 5000 });
+      assert.match(await page.textContent('#link'), /^telemetry: stale \(\d+\.\d s\)$/);
+      const badge = await page.evaluate(() => getComputedStyle(document.querySelector('#link')).backgroundColor);
+      assert.equal(badge, 'rgb(224, 49, 49)', 'red');
+      assert.ok(await page.isVisible('#truck-state'), 'the last values stay shown');
+      assert.notEqual(await grey(), liveColour, 'greyed');
+      assert.equal(await grey(), 'rgb(173, 181, 189)');
+      s = await state(page);
+      assert.equal(s.stale, true);
+      await screenshot(page, '12-stale-telemetry');
+    } finally {
+      process.kill(daemon.pid, 'SIGCONT');
+    }
+    await page.waitForFunction(() => document.querySelector('#link').dataset.state === 'open', null, { timeout: 10000 });
+    assert.match(await page.textContent('#link'), /telemetry: live/);
+    await page.waitForFunction((c) => getComputedStyle(document.querySelector('#truck-state')).color === c, liveColour, { timeout: 5000 });
+    const before = (await state(page)).telemetryCount;
+    s = await waitState(page, (x) => !x.stale && x.telemetryCount > before + 5, 'telemetry flowing again', 10000);
+    assert.ok(s.telemetryAgeMs < 300, `age ${s.telemetryAgeMs} ms`);
+    assert.deepEqual(errors, [], 'no page errors');
   });
 });

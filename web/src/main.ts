@@ -98,6 +98,8 @@ class App {
   run: Run | null = null;
   runActive = false;
   private refreshing = false;
+  /** The run being followed (followRun), while its run, plan and scene are fetched. */
+  private following: { id: string; done: Promise<void> } | null = null;
   lastState: TelemetryState | null = null;
   /** The online replanner's latest decision for the followed run (telemetry `replanning` events). */
   replan: { action: string; message: string } | null = null;
@@ -196,6 +198,17 @@ class App {
       this.yard.baseVehicle = this.vehicle;
       this.yard.invalidate();
     });
+    // A run active at sign-in (a reload or a late sign-in): its scene and plan, not the first
+    // stored scene (refreshScenes autoloads only when no scene is shown yet).
+    try {
+      const health = await this.api!.get<{ active_run?: string | null }>('/api/v1/health');
+      if (health.active_run) {
+        await this.refreshScenes(false);
+        await this.followRun(health.active_run);
+      }
+    } catch {
+      /* the telemetry's run_id follows it too */
+    }
     await this.refreshScenes(true);
     await this.refreshHistory();
     await this.refreshPlans();
@@ -328,18 +341,25 @@ class App {
       sel.innerHTML = '';
       for (const s of this.scenes) sel.add(new Option(`${s.name}`, s.id, false, s.id === this.sceneId));
       if (!this.scenes.length) sel.add(new Option('(no stored scenes)', ''));
-      if (autoload && !this.scene) {
-        if (this.scenes.length) await this.loadScene(this.scenes[0].id);
+      // Not while a run is being followed: its scene comes with it (and loading another one here
+      // would clear the plan the follower has just drawn).
+      if (autoload && !this.scene && !this.following) {
+        if (this.scenes.length) await this.loadScene(this.scenes[0].id, { autoload: true });
         else this.setScene(newScene(), null);
       }
     });
   }
 
-  async loadScene(id: string) {
+  /** autoload: the first stored scene at sign-in. It gives way to a run's scene: when a follower
+   *  started meanwhile or a scene is shown by the time the answer comes, it is dropped; and it
+   *  keeps the active run's plan (a plan on an inline scene has no stored scene to show). */
+  async loadScene(id: string, opts: { autoload?: boolean } = {}) {
     await this.guarded('scene-list-error', async () => {
       const e = await this.api!.get<ScenarioEntry>(`/api/v1/scenarios/${encodeURIComponent(id)}`);
+      if (opts.autoload && (this.scene || this.following)) return;
       this.setScene(e.scenario!, e.id);
-      this.setPlan(null);
+      const runsPlan = this.runActive && !!this.plan && this.plan.id === this.run?.plan_id;
+      if (!(opts.autoload && runsPlan)) this.setPlan(null);
     });
   }
 
@@ -731,19 +751,36 @@ class App {
     this.updateButtons();
   }
 
-  async followRun(id: string) {
-    try {
-      const r = await this.api!.get<Run>(`/api/v1/runs/${id}`);
-      this.run = r;
-      if (!this.plan || this.plan.id !== r.plan_id) {
-        const p = await this.api!.get<PlanView>(`/api/v1/plans/${r.plan_id}`);
-        this.setPlan(p);
+  /** Follows a run this page did not start (a reload or a late sign-in during a run, or a run
+   *  started elsewhere): the run, its plan and the plan's stored scene, drawn in that order (the
+   *  scene first: loading a scene clears the plan). One follow per run at a time: the sign-in and
+   *  the first telemetry message may both ask. */
+  followRun(id: string): Promise<void> {
+    if (this.following?.id === id) return this.following.done;
+    const done = (async () => {
+      try {
+        const r = await this.api!.get<Run>(`/api/v1/runs/${encodeURIComponent(id)}`);
+        this.run = r;
+        this.runActive = r.status === 'active';
+        if (!this.plan || this.plan.id !== r.plan_id) {
+          const p = await this.api!.get<PlanView>(`/api/v1/plans/${encodeURIComponent(r.plan_id)}`);
+          if (p.scenario_id && p.scenario_id !== this.sceneId) await this.loadScene(p.scenario_id);
+          this.setPlan(p);
+          $('plan-status').textContent = `${p.id}: ${p.status} (run ${r.id})`;
+        }
+        this.plots.clear();
+        this.yard.clearTrail();
+        if (this.runActive) $('run-status').textContent = `run ${r.id}: following`;
+        else this.renderRunResult();
+        this.updateButtons();
+      } catch {
+        /* shown by the next refresh */
+      } finally {
+        if (this.following?.id === id) this.following = null;
       }
-      this.plots.clear();
-      this.yard.clearTrail();
-    } catch {
-      /* shown by the next refresh */
-    }
+    })();
+    this.following = { id, done };
+    return done;
   }
 
   async refreshRun() {
