@@ -27,6 +27,9 @@ import { Yard, type Selection } from './yard';
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
 const TOKEN_KEY = 'dockpilot.token';
+/** Telemetry older than this [ms] is stale: during a run, and when no run is active. */
+const STALE_RUN_MS = 300;
+const STALE_IDLE_MS = 1500;
 
 /** Default sizes [m] of a new obstacle of each type (length along its heading x width). */
 const OBSTACLE_SIZE: Record<ObstacleType, [number, number]> = {
@@ -95,10 +98,18 @@ class App {
   run: Run | null = null;
   runActive = false;
   private refreshing = false;
+  /** The run being followed (followRun), while its run, plan and scene are fetched. */
+  private following: { id: string; done: Promise<void> } | null = null;
   lastState: TelemetryState | null = null;
   /** The online replanner's latest decision for the followed run (telemetry `replanning` events). */
   replan: { action: string; message: string } | null = null;
   telemetryCount = 0;
+  /** performance.now() of the last telemetry message (state or event), or of the socket's open. */
+  lastMessageAt = 0;
+  /** No message for longer than the stale limit while the socket is open (or the socket is down
+   *  with values on screen): the badge says "stale" in red and the live values are greyed. */
+  stale = false;
+  telemetryAgeMs = 0;
   runTelemetry = 0;
   events: TelemetryEvent[] = [];
   history: Run[] = [];
@@ -111,6 +122,7 @@ class App {
     if (saved) void this.signIn(saved, true);
     else $('token').focus();
     setInterval(() => ($('fps').textContent = `${this.yard.fps.toFixed(0)} fps`), 1000);
+    setInterval(() => this.checkStale(), 100);
   }
 
   // ---- helpers ---------------------------------------------------------------------------
@@ -118,6 +130,13 @@ class App {
     const el = $(id);
     el.textContent = e instanceof ApiError ? e.describe() : e ? String((e as Error).message ?? e) : '';
     el.hidden = !el.textContent;
+  }
+  /** The sign-in form's message: text AND visibility (clearError hides the element; setting only
+   *  its text left a refused token's message in the DOM but hidden). */
+  setLoginError(message: string) {
+    const el = $('login-error');
+    el.textContent = message;
+    el.hidden = !message;
   }
   clearError(id: string) {
     this.showError(id, null);
@@ -158,7 +177,7 @@ class App {
       sessionStorage.removeItem(TOKEN_KEY);
       const msg = e instanceof ApiError && e.status === 401 ? `The daemon refused this token (${e.describe()}).` : e instanceof ApiError ? e.describe() : String(e);
       // A stale token from sessionStorage is dropped the same way, and said why.
-      $('login-error').textContent = silent ? `Signed out: ${msg}` : msg;
+      this.setLoginError(silent ? `Signed out: ${msg}` : msg);
       document.body.className = 'signed-out';
       return;
     }
@@ -179,6 +198,17 @@ class App {
       this.yard.baseVehicle = this.vehicle;
       this.yard.invalidate();
     });
+    // A run active at sign-in (a reload or a late sign-in): its scene and plan, not the first
+    // stored scene (refreshScenes autoloads only when no scene is shown yet).
+    try {
+      const health = await this.api!.get<{ active_run?: string | null }>('/api/v1/health');
+      if (health.active_run) {
+        await this.refreshScenes(false);
+        await this.followRun(health.active_run);
+      }
+    } catch {
+      /* the telemetry's run_id follows it too */
+    }
     await this.refreshScenes(true);
     await this.refreshHistory();
     await this.refreshPlans();
@@ -209,7 +239,7 @@ class App {
     this.api = null;
     this.role = null;
     document.body.className = 'signed-out';
-    $('login-error').textContent = message;
+    this.setLoginError(message);
     ($('token') as HTMLInputElement).value = '';
     this.setLink({ kind: 'idle' });
   }
@@ -219,6 +249,7 @@ class App {
     this.link = s;
     const el = $('link');
     el.dataset.state = s.kind;
+    el.title = '';
     el.textContent =
       s.kind === 'open'
         ? 'telemetry: live'
@@ -230,12 +261,37 @@ class App {
             ? `telemetry lost: ${s.reason}; reconnecting in ${s.retryInS.toFixed(1)} s`
             : 'telemetry: not connected';
   }
+  /** The telemetry age check, every 100 ms. The stream sends 20 Hz (50 ms) also when idle; the
+   *  limit is STALE_RUN_MS during a run (the truck moves: 6 missed messages) and STALE_IDLE_MS
+   *  when idle (nothing moves; a busy daemon or network must not flash the alarm). */
+  checkStale() {
+    const now = performance.now();
+    const open = this.link.kind === 'open';
+    this.telemetryAgeMs = this.lastMessageAt ? now - this.lastMessageAt : 0;
+    const limit = this.runActive ? STALE_RUN_MS : STALE_IDLE_MS;
+    const down = this.link.kind === 'connecting' || this.link.kind === 'lost';
+    const stale = (open && this.lastMessageAt > 0 && this.telemetryAgeMs > limit) || (down && this.lastState !== null);
+    // Every tick: a sign-in or sign-out rewrites the body's classes.
+    document.body.classList.toggle('telemetry-stale', stale);
+    if (stale !== this.stale) {
+      this.stale = stale;
+      if (!stale) this.setLink(this.link);
+    }
+    if (stale && open) {
+      const el = $('link');
+      el.dataset.state = 'stale';
+      el.textContent = `telemetry: stale (${(this.telemetryAgeMs / 1000).toFixed(1)} s)`;
+      el.title = `no telemetry message for ${(this.telemetryAgeMs / 1000).toFixed(1)} s (limit ${limit} ms${this.runActive ? ', run active' : ', idle'}): the values shown are old`;
+    }
+  }
   onLink(s: LinkState) {
+    if (s.kind === 'open') this.lastMessageAt = performance.now();
     this.setLink(s);
     // The page may have missed a run's end while the socket was down.
     if (s.kind === 'open' && this.run) void this.refreshRun();
   }
   onState(m: TelemetryState) {
+    this.lastMessageAt = performance.now();
     this.telemetryCount++;
     this.lastState = m;
     if (m.emergency_stop && m.emergency_stop.latched !== this.estop?.latched) this.setLatch(m.emergency_stop);
@@ -264,6 +320,7 @@ class App {
     }
   }
   onEvent(e: TelemetryEvent) {
+    this.lastMessageAt = performance.now();
     this.events.push(e);
     if (this.events.length > 200) this.events.shift();
     if (e.kind === 'run_ended' && e.run_id && e.run_id === this.run?.id) {
@@ -284,18 +341,25 @@ class App {
       sel.innerHTML = '';
       for (const s of this.scenes) sel.add(new Option(`${s.name}`, s.id, false, s.id === this.sceneId));
       if (!this.scenes.length) sel.add(new Option('(no stored scenes)', ''));
-      if (autoload && !this.scene) {
-        if (this.scenes.length) await this.loadScene(this.scenes[0].id);
+      // Not while a run is being followed: its scene comes with it (and loading another one here
+      // would clear the plan the follower has just drawn).
+      if (autoload && !this.scene && !this.following) {
+        if (this.scenes.length) await this.loadScene(this.scenes[0].id, { autoload: true });
         else this.setScene(newScene(), null);
       }
     });
   }
 
-  async loadScene(id: string) {
+  /** autoload: the first stored scene at sign-in. It gives way to a run's scene: when a follower
+   *  started meanwhile or a scene is shown by the time the answer comes, it is dropped; and it
+   *  keeps the active run's plan (a plan on an inline scene has no stored scene to show). */
+  async loadScene(id: string, opts: { autoload?: boolean } = {}) {
     await this.guarded('scene-list-error', async () => {
       const e = await this.api!.get<ScenarioEntry>(`/api/v1/scenarios/${encodeURIComponent(id)}`);
+      if (opts.autoload && (this.scene || this.following)) return;
       this.setScene(e.scenario!, e.id);
-      this.setPlan(null);
+      const runsPlan = this.runActive && !!this.plan && this.plan.id === this.run?.plan_id;
+      if (!(opts.autoload && runsPlan)) this.setPlan(null);
     });
   }
 
@@ -687,19 +751,36 @@ class App {
     this.updateButtons();
   }
 
-  async followRun(id: string) {
-    try {
-      const r = await this.api!.get<Run>(`/api/v1/runs/${id}`);
-      this.run = r;
-      if (!this.plan || this.plan.id !== r.plan_id) {
-        const p = await this.api!.get<PlanView>(`/api/v1/plans/${r.plan_id}`);
-        this.setPlan(p);
+  /** Follows a run this page did not start (a reload or a late sign-in during a run, or a run
+   *  started elsewhere): the run, its plan and the plan's stored scene, drawn in that order (the
+   *  scene first: loading a scene clears the plan). One follow per run at a time: the sign-in and
+   *  the first telemetry message may both ask. */
+  followRun(id: string): Promise<void> {
+    if (this.following?.id === id) return this.following.done;
+    const done = (async () => {
+      try {
+        const r = await this.api!.get<Run>(`/api/v1/runs/${encodeURIComponent(id)}`);
+        this.run = r;
+        this.runActive = r.status === 'active';
+        if (!this.plan || this.plan.id !== r.plan_id) {
+          const p = await this.api!.get<PlanView>(`/api/v1/plans/${encodeURIComponent(r.plan_id)}`);
+          if (p.scenario_id && p.scenario_id !== this.sceneId) await this.loadScene(p.scenario_id);
+          this.setPlan(p);
+          $('plan-status').textContent = `${p.id}: ${p.status} (run ${r.id})`;
+        }
+        this.plots.clear();
+        this.yard.clearTrail();
+        if (this.runActive) $('run-status').textContent = `run ${r.id}: following`;
+        else this.renderRunResult();
+        this.updateButtons();
+      } catch {
+        /* shown by the next refresh */
+      } finally {
+        if (this.following?.id === id) this.following = null;
       }
-      this.plots.clear();
-      this.yard.clearTrail();
-    } catch {
-      /* shown by the next refresh */
-    }
+    })();
+    this.following = { id, done };
+    return done;
   }
 
   async refreshRun() {
@@ -1028,6 +1109,8 @@ const app = new App();
       runStatus: app.run?.status ?? null,
       runActive: app.runActive,
       estopLatched: !!app.estop?.latched,
+      stale: app.stale,
+      telemetryAgeMs: app.telemetryAgeMs,
       replanAction: app.replan?.action ?? null,
       telemetryCount: app.telemetryCount,
       runTelemetry: app.runTelemetry,
