@@ -28,6 +28,29 @@ if(DOCKPILOT_FUZZ)
   set(DOCKPILOT_BUILD_BENCH OFF)
 endif()
 
+# Sanitizer builds (tools/sanitize.sh, docs/sanitizers.md), each in its own build tree:
+#   address: AddressSanitizer (with LeakSanitizer) + UndefinedBehaviorSanitizer; UB aborts the
+#            process (-fno-sanitize-recover), so a finding fails the test that ran into it.
+#   thread:  ThreadSanitizer.
+# Applied to every target (core, server, tools, tests, benchmarks) through the global options.
+set(DOCKPILOT_SANITIZE "" CACHE STRING "Sanitizer build: address (ASan+UBSan), thread (TSan) or empty")
+set_property(CACHE DOCKPILOT_SANITIZE PROPERTY STRINGS "" address thread)
+if(DOCKPILOT_SANITIZE)
+  if(DOCKPILOT_FUZZ)
+    message(FATAL_ERROR "DOCKPILOT_FUZZ brings its own sanitizers: leave DOCKPILOT_SANITIZE empty")
+  endif()
+  if(DOCKPILOT_SANITIZE STREQUAL "address")
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+  elseif(DOCKPILOT_SANITIZE STREQUAL "thread")
+    add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=thread)
+  else()
+    message(FATAL_ERROR "DOCKPILOT_SANITIZE=${DOCKPILOT_SANITIZE}: expected address or thread")
+  endif()
+endif()
+
 # Warnings apply to our own targets only (third-party headers are included as SYSTEM).
 set(DOCKPILOT_WARNINGS -Wall -Wextra -Wpedantic)
 

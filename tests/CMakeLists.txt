@@ -1,11 +1,25 @@
 # Tests mirror the source tree: tests/core/<family>/<Type>Test.cpp tests core/<family>/<Type>.
 include(GoogleTest)
+# Sanitizer builds (DOCKPILOT_SANITIZE, docs/sanitizers.md) run the tests several times slower:
+# every test timeout below is multiplied by DOCKPILOT_TIMEOUT_SCALE (measured slowdowns: see the
+# doc). Labels name the test families, so tools/sanitize.sh can pick them (ctest -L).
+if(DOCKPILOT_SANITIZE STREQUAL "address")
+  set(DOCKPILOT_TIMEOUT_SCALE 4)
+elseif(DOCKPILOT_SANITIZE STREQUAL "thread")
+  set(DOCKPILOT_TIMEOUT_SCALE 8)
+else()
+  set(DOCKPILOT_TIMEOUT_SCALE 1)
+endif()
+math(EXPR DOCKPILOT_T300 "300 * ${DOCKPILOT_TIMEOUT_SCALE}")
+math(EXPR DOCKPILOT_T600 "600 * ${DOCKPILOT_TIMEOUT_SCALE}")
+math(EXPR DOCKPILOT_T900 "900 * ${DOCKPILOT_TIMEOUT_SCALE}")
 file(GLOB_RECURSE DOCKPILOT_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*Test.cpp)
 add_executable(core_tests ${DOCKPILOT_CORE_TESTS})
 target_link_libraries(core_tests PRIVATE dockpilot_core GTest::gtest GTest::gtest_main)
 target_compile_options(core_tests PRIVATE ${DOCKPILOT_WARNINGS})
 target_compile_definitions(core_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT ${DOCKPILOT_T600} LABELS core)
 
 file(GLOB_RECURSE DOCKPILOT_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*Test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cli/*Test.cpp)
@@ -18,7 +32,8 @@ if(DOCKPILOT_IO_TESTS)
   target_compile_definitions(io_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              DOCKPILOT_CLI="$<TARGET_FILE:dockpilot>")
   add_dependencies(io_tests dockpilot)
-  gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${DOCKPILOT_T600} LABELS io)
 endif()
 
 # CAN message set, transports, candump log and the simulated truck (tests/can). The process tests
@@ -40,7 +55,8 @@ if(TARGET dockpilot_can)
   target_compile_definitions(can_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              DOCKPILOT_TRUCKSIM="$<TARGET_FILE:dockpilot-trucksim>")
   add_dependencies(can_tests dockpilot-trucksim)
-  gtest_discover_tests(can_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(can_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${DOCKPILOT_T300} LABELS can)
 endif()
 
 add_subdirectory(server)
@@ -57,8 +73,8 @@ if(DOCKPILOT_NODE AND TARGET hmi)
   add_test(NAME hmi_fps COMMAND ${DOCKPILOT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/hmi_fps.mjs)
   # Both drive the truck and a browser: serial, so they neither share the cores with each other
   # nor measure frames per second while the other renders.
-  set_tests_properties(hmi_e2e hmi_fps PROPERTIES ENVIRONMENT "${_hmi_env}" TIMEOUT 900
-                                                  RUN_SERIAL TRUE LABELS hmi)
+  set_tests_properties(hmi_e2e hmi_fps PROPERTIES ENVIRONMENT "${_hmi_env}"
+                       TIMEOUT ${DOCKPILOT_T900} RUN_SERIAL TRUE LABELS hmi)
 else()
   message(WARNING "node or the hmi target missing: the HMI end-to-end tests are not registered")
 endif()

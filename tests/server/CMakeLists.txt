@@ -5,7 +5,8 @@ add_executable(daemon_tests ${DOCKPILOT_DAEMON_UNIT_TESTS})
 target_link_libraries(daemon_tests PRIVATE dockpilot_daemon GTest::gtest GTest::gtest_main)
 target_compile_options(daemon_tests PRIVATE ${DOCKPILOT_WARNINGS})
 target_compile_definitions(daemon_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT ${DOCKPILOT_T300} LABELS daemon)
 
 file(GLOB DOCKPILOT_DAEMON_IT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
 add_executable(daemon_integration_tests ${DOCKPILOT_DAEMON_IT_SOURCES})
@@ -18,7 +19,8 @@ target_compile_definitions(daemon_integration_tests PRIVATE DOCKPILOT_SOURCE_DIR
                            DOCKPILOTD="$<TARGET_FILE:dockpilotd>"
                            DOCKPILOT_TRUCKSIM="$<TARGET_FILE:dockpilot-trucksim>")
 add_dependencies(daemon_integration_tests dockpilotd dockpilot-trucksim)
-gtest_discover_tests(daemon_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(daemon_integration_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT ${DOCKPILOT_T300} LABELS integration)
 
 # The scenario harness (tools/harness/drive_scenario.py, also docker/compose.yaml's harness
 # service) against a real dockpilotd on a loopback port with a temporary database.
@@ -26,4 +28,4 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME harness_drive_scenario
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/harness/drive_scenario.py
                  --daemon $<TARGET_FILE:dockpilotd>)
-set_tests_properties(harness_drive_scenario PROPERTIES TIMEOUT 300)
+set_tests_properties(harness_drive_scenario PROPERTIES TIMEOUT ${DOCKPILOT_T300} LABELS integration)
