@@ -268,6 +268,24 @@ TEST(Daemon, SigtermStopsTheTruckAndExitsZero) {
   EXPECT_GT(vmax, 0.5);
 }
 
+// Issue 14: handlers still queued when the io_context is destroyed hold WebSocket sessions, whose
+// destructors leave the hub and count in the metrics of the ServerContext; the context must
+// outlive the io_context. Under tools/sanitize.sh (ASan, TSan) a use after free or a race at
+// this shutdown is a report, and the exit status is no longer 0.
+TEST(Daemon, SigtermWithWebSocketClientsConnectedExitsZero) {
+  TempDir d;
+  Daemon dm(d.path, test_config(d.path));
+  const auto port = dm.port();
+  WsClient plain(port, std::string("/api/v1/telemetry?token=") + kViewer);
+  WsClient fox(port, "/api/v1/telemetry", "",
+               {"foxglove.websocket.v1", std::string("bearer.") + kViewer});
+  ASSERT_TRUE(plain.read(2s));  // both joined the hub and are being sent to
+  ASSERT_TRUE(fox.read(2s));
+  dm.signal(SIGTERM);
+  EXPECT_EQ(dm.wait(20s), 0) << dm.log();
+  EXPECT_NE(dm.log().find("exited cleanly"), std::string::npos) << dm.log();
+}
+
 TEST(Daemon, SigkillMidRunThenRestartMarksTheRunAborted) {
   TempDir d;
   std::string rid;
