@@ -9,6 +9,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
 
 #include "daemon/App.hpp"
 #include "daemon/HttpSession.hpp"
@@ -56,13 +57,19 @@ int run_daemon(const Config& config) {
                host, port, config.db_path, app.store().schema_version(), config.planner_threads,
                config.can.transport);
 
+  // The telemetry timer and the signal handler share one strand: with several io threads the
+  // handler that cancels the timer at a signal and the timer's handler that re-arms it would
+  // otherwise touch the timer at the same time (ThreadSanitizer: data race in
+  // deadline_timer_service::cancel, Server.cpp on_timer vs the signal handler).
+  auto strand = net::make_strand(ioc);
+  bool stopping = false;  // on the strand: no re-arming once the signal handler cancelled
   // Telemetry broadcast at the configured rate, on the io threads (never the control thread).
-  net::steady_timer timer(ioc);
+  net::steady_timer timer(strand);
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / config.telemetry_rate_hz));
   auto next = std::chrono::steady_clock::now();
   std::function<void(boost::system::error_code)> on_timer = [&](boost::system::error_code e) {
-    if (e) return;
+    if (e || stopping) return;
     if (app.hub().size() > 0)
       for (const auto& item : app.telemetry_items()) app.hub().broadcast(item);
     next += period;
@@ -73,10 +80,11 @@ int run_daemon(const Config& config) {
   timer.expires_at(next);
   timer.async_wait(on_timer);
 
-  net::signal_set signals(ioc, SIGINT, SIGTERM);
+  net::signal_set signals(strand, SIGINT, SIGTERM);
   signals.async_wait([&](boost::system::error_code e, int sig) {
     if (e) return;
     spdlog::info("signal {}: stopping the truck, then the daemon", sig);
+    stopping = true;
     listener->stop();
     timer.cancel();
     app.shutdown(std::string("daemon received signal ") + std::to_string(sig));
