@@ -54,12 +54,14 @@ done
 SLOW_ADDRESS='^OnlineParkingSimulation/DynamicSuite\.|^GenerateCli\.CommittedHardSet'
 
 # Tests that assert wall-clock figures of the 100 Hz loops (frame rates, period percentiles,
-# stop latencies in milliseconds, a real-time waiter's delay). A sanitizer slows every thread
-# 2-15x and the machine is shared, so those figures say nothing about the code here; the normal
-# suite holds them. They still run (their code paths are what TSan most needs to see) in a
-# second ctest pass whose failed assertions are reported but do not fail the run; a sanitizer
-# report from them does.
-WALLCLOCK='^TruckSimProcess\.FeedbackAt100Hz|^CanRun\.|^PiMutex\.ARealTimeWaiter'
+# stop latencies in milliseconds, a real-time waiter's delay), and the online replanning runs,
+# whose outcome depends on the replanner thread delivering a verdict within 1 s of wall clock
+# (max_verdict_age_s; a late one holds the truck, "stale", and the run never parks). A sanitizer
+# slows every thread 2-15x and the machine is shared, so those figures say nothing about the
+# code here; the normal suite holds them. They still run (their code paths are what TSan most
+# needs to see) in a second ctest pass whose failed assertions are reported but do not fail the
+# run; a sanitizer report from them does.
+WALLCLOCK='^TruckSimProcess\.FeedbackAt100Hz|^CanRun\.|^PiMutex\.ARealTimeWaiter|^OnlineReplanning\.'
 
 t0=$(date +%s)
 if ((BUILD)); then
@@ -70,7 +72,7 @@ if ((BUILD)); then
   fi
   # The benchmarks are not tests (ctest runs none of them): not built here. ASan builds as the
   # normal tree (RelWithDebInfo: -O2 -g); the TSan tree with -O1 -g1 (line tables, enough for the
-  # reports' stacks), which compiles about a third faster on this 2-core machine.
+  # reports' stacks) for a shorter build; TSan itself wants -O1 or more.
   FLAGS=()
   if [[ "$MODE" == thread ]]; then FLAGS=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"); fi
   nice -n 10 cmake -S "$ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
