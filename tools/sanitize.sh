@@ -52,6 +52,11 @@ done
 #  - GenerateCli.CommittedHardSet*: regenerates the whole hard set and compares bytes (the
 #    generator runs in ScenarioGenerator.* and the other GenerateCli tests).
 SLOW_ADDRESS='^OnlineParkingSimulation/DynamicSuite\.|^GenerateCli\.CommittedHardSet'
+# Not under a sanitizer at all (unless --full): ParkingThroughTheApi.* parks six scenes through
+# the daemon within its wall-clock planning budget at 10x real time (sim.time_scale), minutes of
+# planning and driving that a sanitizer slows past the budget and the ctest timeout; the same
+# daemon paths (planning, the control loop, a run to the slot) run in Daemon.RunParks*.
+SLOW_ALWAYS='^ParkingThroughTheApi\.'
 
 # Tests that assert wall-clock figures of the 100 Hz loops (frame rates, period percentiles,
 # stop latencies in milliseconds, a real-time waiter's delay), and the online replanning runs,
@@ -106,6 +111,9 @@ if ((DAEMON_ONLY)); then
   ARGS+=(-L 'daemon|can|integration')
 elif ((!FULL)); then
   EXCLUDE="${EXCLUDE:+$EXCLUDE|}$SLOW_ADDRESS"
+fi
+if ((!FULL)); then
+  EXCLUDE="${EXCLUDE:+$EXCLUDE|}$SLOW_ALWAYS"
 fi
 
 rc=0
