@@ -82,6 +82,15 @@ struct ProfileTable {
 
 }  // namespace
 
+namespace {
+// The guidance point of (5.1): truck rear axle forward, trailer axle in reverse.
+Point2 guidance_point(const TruckAxleState& x, const VehicleParams& v, bool forward) {
+  if (forward) return {x.x, x.y};
+  const TrailerAxleState t = to_trailer_axle(x, v);
+  return {t.x, t.y};
+}
+}  // namespace
+
 struct PlanFollower::Active {
   ReferencePath path;   // what the controller follows (controller_path)
   ReferencePath track;  // the planned states themselves: lateral error and progress
@@ -241,8 +250,7 @@ FollowerCommand PlanFollower::step(const FollowerFeedback& fb, double dt) {
     const ControlOutput out = ctrl.update(in);
     // Progress and lateral error are measured on the planned states (the checked footprints),
     // which is what the controller's own reference was rolled out into.
-    const TrailerAxleState tr = to_trailer_axle(fb.measured, vehicle_);
-    const Point2 g = a.forward ? Point2{fb.measured.x, fb.measured.y} : Point2{tr.x, tr.y};
+    const Point2 g = guidance_point(fb.measured, vehicle_, a.forward);
     const PathProjection on_track = a.track.project(g.x, g.y, a.track_s, 2.0, 1.0);
     a.track_s = on_track.s;
     const double e_lat = on_track.lateral_error;
@@ -309,8 +317,7 @@ ExecutionMetrics PlanFollower::metrics(const TruckAxleState& st, double duration
   mt.ef_lat_m = std::abs(last_e_);
   if (active_ && maneuver_ + 1 == static_cast<int>(plan_.maneuvers.size())) {
     // From the final pose itself (the truth in simulation), not the last controller update.
-    const TrailerAxleState tr = to_trailer_axle(st, vehicle_);
-    const Point2 g = active_->forward ? Point2{st.x, st.y} : Point2{tr.x, tr.y};
+    const Point2 g = guidance_point(st, vehicle_, active_->forward);
     const ReferencePath& path = active_->track;
     mt.ef_lat_m = std::abs(path.project(g.x, g.y, path.length(), 1.0, 2.0).lateral_error);
   }

@@ -46,12 +46,15 @@ PostProcessed PlanPostProcessor::process(const Plan& raw, const StateValidityChe
   }
   // Cruise speeds of the schedule the kept rollout was simulated at (none: the first one).
   std::vector<double> cruise;
+  auto profile = [&](Plan& p) {
+    if (cruise.empty())
+      apply_speed_profile(p, limits_);
+    else
+      apply_speed_profile(p, limits_, cruise);
+  };
   for (int pass = 0; pass < acceptance_.scheduled_passes && accept(r); ++pass) {
     Plan schedule = r.plan;
-    if (cruise.empty())
-      apply_speed_profile(schedule, limits_);
-    else
-      apply_speed_profile(schedule, limits_, cruise);
+    profile(schedule);
     RolloutResult again = rollout.roll_out(*reference, vehicle_pose, &chk, &schedule);
     if (!accept(again)) break;
     r = std::move(again);
@@ -103,10 +106,7 @@ PostProcessed PlanPostProcessor::process(const Plan& raw, const StateValidityChe
     return out;
   }
   out.plan = std::move(rolled);
-  if (cruise.empty())
-    apply_speed_profile(out.plan, limits_);
-  else
-    apply_speed_profile(out.plan, limits_, cruise);
+  profile(out.plan);
   out.drivable = true;
   return out;
 }
