@@ -136,6 +136,15 @@ components:
             duration_s: {type: number}
             success: {type: boolean}
             execution_status: {type: string, description: "completed | jackknife | diverged | timeout | interrupted"}
+            criteria:
+              type: object
+              description: the limits of 5.1 the run was judged by (success needs every value above below its limit)
+              properties:
+                ef_lat_m: {type: number}
+                ef_beta_deg: {type: number}
+                ef_delta_deg: {type: number}
+                mo_lat_m: {type: number}
+                mae_lat_m: {type: number}
             control_loop:
               type: object
               description: control-loop period during the run [ms], jitter = |period - nominal|
@@ -276,15 +285,23 @@ paths:
           content: {application/json: {schema: {type: object}}}
     post:
       summary: Submit a planning job (operator); answers at once, the job runs on the planner pool; a solved plan is smoothed (4.6) and speed-profiled (4.7)
+      description: >-
+        `from_truck: true` plans from the truck's measured pose now (trailer axle) instead of the
+        scenario's start; the 202 answer then carries that `start`. 409 `truck_state_unknown` when
+        no truck state is known (no truck connected, no feedback yet), `truck_not_ready` when its
+        feedback is faulty, `truck_moving` while it moves; nothing is stored then. A run of a plan
+        whose start matches the truck's pose (within the run-start limits) starts where the truck
+        stands: the simulated truck is not moved to the plan's start.
       requestBody:
         required: true
         content: {application/json: {schema: {$ref: 'schemas/plan_request.schema.json'}}}
       responses:
         '202':
           description: accepted; poll GET /api/v1/plans/{id}
-          content: {application/json: {schema: {type: object, required: [id, status], properties: {id: {type: string}, status: {type: string}, planner: {type: string}}}}}
+          content: {application/json: {schema: {type: object, required: [id, status], properties: {id: {type: string}, status: {type: string}, planner: {type: string}, start: {$ref: 'schemas/trailer_state.schema.json'}}}}}
         '400': {$ref: '#/components/responses/BadRequest'}
         '403': {$ref: '#/components/responses/Forbidden'}
+        '409': {$ref: '#/components/responses/Conflict'}
         '503':
           description: the planning queue is full (`planner.max_queued` plans wait); nothing stored; retry after `Retry-After` seconds
           headers:

@@ -1,4 +1,7 @@
 // Routes: /api/v1/plans (submit -> 202, list, get with status/plan/stats/tree, cancel).
+#include <cmath>
+#include <cstdio>
+
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
 #include "daemon/ScenarioView.hpp"
@@ -69,6 +72,28 @@ json App::plan_view(const std::string& id, bool with_tree) {
   return j;
 }
 
+TrailerAxleState App::truck_start_for_plan() {
+  const TruckState st = control_->truck_state();
+  if (!st.ready)
+    throw ApiError{409, "truck_state_unknown",
+                   "no truck state is known: the truck is not connected or has sent no feedback "
+                   "yet, so there is no position to plan from",
+                   "/from_truck"};
+  if (!st.fault.empty())
+    throw ApiError{409, "truck_not_ready",
+                   "the truck's feedback cannot be trusted (" + st.fault +
+                       "): its position is not a start to plan from",
+                   "/from_truck"};
+  if (std::abs(st.speed) > control_->standstill_speed()) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "the truck is moving (%.2f m/s): plan from its position once it stands still",
+                  st.speed);
+    throw ApiError{409, "truck_moving", buf, "/from_truck"};
+  }
+  return to_trailer_axle(st.pose, control_->vehicle());
+}
+
 void App::register_plan_routes() {
   router_.add(
       "POST", "/api/v1/plans", Role::Operator,
@@ -99,7 +124,13 @@ void App::register_plan_routes() {
         pr.scenario = scenario;
         pr.vehicle = view.scene.vehicle;
         pr.scene = view.scene;
-        pr.start = body.contains("start")
+        // from_truck: the truck's measured pose now instead of the scene's start (plan from
+        // where the truck stands; the run then starts there without moving it).
+        const bool from_truck = body.value("from_truck", false);
+        if (from_truck && body.contains("start"))
+          throw_invalid("/from_truck", "start and from_truck exclude each other");
+        pr.start = from_truck ? truck_start_for_plan()
+                   : body.contains("start")
                        ? trailer_state_from_json(body["start"], "/start", view.scene.vehicle)
                        : view.scene.initial;
         const std::string slot_id = body.value("slot", view.scene.target_slot);
@@ -145,8 +176,9 @@ void App::register_plan_routes() {
         row.created_at = Store::now_iso();
         store_->insert_plan(row);
         planners_->submit(job, std::move(place));
-        Response r =
-            json_response(202, {{"id", job->id}, {"status", "queued"}, {"planner", row.planner}});
+        json accepted{{"id", job->id}, {"status", "queued"}, {"planner", row.planner}};
+        if (from_truck) accepted["start"] = trailer_state_to_json(job->request.start);
+        Response r = json_response(202, accepted);
         r.headers.emplace_back("Location", "/api/v1/plans/" + job->id);
         return r;
       });

@@ -77,6 +77,9 @@ class App {
   void latch_estop(const EstopLatchState& cause, bool persist_now);
   /// Throws ApiError 409 emergency_stop_latched while the emergency stop is latched.
   void refuse_if_latched() const;
+  /// The start of a plan request with from_truck: the truck's measured pose (trailer axle);
+  /// 409 when no truck state is known, its feedback is faulty or it is moving.
+  TrailerAxleState truck_start_for_plan();
   void queue_event(nlohmann::json event);
   nlohmann::json plan_view(const std::string& id, bool with_tree);
 

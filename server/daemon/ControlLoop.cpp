@@ -55,6 +55,7 @@ struct ControlLoop::ActiveRun {
   std::shared_ptr<const std::string> id;
   Plan plan;
   std::string candump_path;
+  bool place_truck = true;  // the simulated truck is away from the plan's start: put it there
   std::unique_ptr<PlanFollower> follower;
   double t = 0.0;  // [s] since the run started
   std::int64_t seq = 0;
@@ -153,13 +154,22 @@ std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Pla
   if (!st.ready) return "the truck is not ready: no feedback from it yet";
   if (!st.fault.empty()) return "the truck is not ready: " + st.fault;
   if (st.driver_override) return "the truck is not ready: the driver has taken over";
-  if (transport_ != "sim") {
-    // A real truck starts where it is: the plan must start there.
-    const PlanSample& s0 = plan.maneuvers.front().samples.front();
-    const double d = std::hypot(st.pose.x - s0.x_truck, st.pose.y - s0.y_truck);
-    const double dh = std::max(std::abs(wrap_angle(st.pose.beta - s0.beta)),
-                               std::abs(wrap_angle(st.pose.delta - s0.delta)));
-    if (d > params_.max_start_offset || dh > params_.max_start_heading) {
+  // A real truck starts where it is: the plan must start there (max_start_offset/heading). The
+  // simulated truck is not moved either when it stands at the plan's start (a plan from the
+  // truck's pose or a resumption; within kSimAtStart*, its measurement noise); else it is placed
+  // at the plan's start (a plan from a scene's start pose elsewhere).
+  constexpr double kSimAtStartOffset = 0.25, kSimAtStartHeading = 0.05;  // [m], [rad]
+  const PlanSample& s0 = plan.maneuvers.front().samples.front();
+  const double d = std::hypot(st.pose.x - s0.x_truck, st.pose.y - s0.y_truck);
+  const double dh = std::max(std::abs(wrap_angle(st.pose.beta - s0.beta)),
+                             std::abs(wrap_angle(st.pose.delta - s0.delta)));
+  const bool sim = transport_ == "sim";
+  const bool at_start = d <= (sim ? std::min(kSimAtStartOffset, params_.max_start_offset)
+                                  : params_.max_start_offset) &&
+                        dh <= (sim ? std::min(kSimAtStartHeading, params_.max_start_heading)
+                                   : params_.max_start_heading);
+  if (!sim) {
+    if (!at_start) {
       char buf[200];
       std::snprintf(buf, sizeof buf,
                     "the truck is %.2f m and %.1f deg away from the plan's start (limits %.2f m, "
@@ -182,6 +192,7 @@ std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Pla
   r->id = std::make_shared<const std::string>(run_id);
   r->plan = std::move(plan);
   r->candump_path = candump_path;
+  r->place_truck = !at_start;
   if (guard_checker) {
     r->guard_checker = guard_checker;
     r->guard.emplace(vehicle_, *guard_checker);
@@ -424,6 +435,16 @@ void ControlLoop::finish(const std::string& status, const std::string& reason,
     if (!em.success) final_reason = "plan completed outside the success criteria of 5.1";
   }
   json mj = execution_metrics_json(em);
+  {
+    // The limits of 5.1 the run was judged by, beside the values (the HMI says which one missed).
+    constexpr double to_deg = 180.0 / std::numbers::pi;
+    const ParkingSuccessCriteria& c = params_.execution.criteria;
+    mj["criteria"] = {{"ef_lat_m", c.ef_lat},
+                      {"ef_beta_deg", c.ef_beta * to_deg},
+                      {"ef_delta_deg", c.ef_delta * to_deg},
+                      {"mo_lat_m", c.mo_lat},
+                      {"mae_lat_m", c.mae_lat}};
+  }
   mj["execution_status"] =
       r.follower->finished() ? to_string(r.follower->status()) : std::string("interrupted");
   // Control-loop period during the run [ms]: jitter = |period - nominal|.
@@ -618,7 +639,7 @@ void ControlLoop::online_step(const TruckState& st, SteadyTime now) {
           ++r.resumes;
           std::snprintf(buf, sizeof buf,
                         "the way is clear: resuming at maneuver %d after %.1f s paused",
-                        r.maneuver_offset, r.paused_s);
+                        std::max(0, r.maneuver_offset) + 1, r.paused_s);  // from 1, as the HMI
           online_event("resumed", buf, false);
         }
         // Held without a follower yet: the next update (which knows the truck is held) brings it.
@@ -664,8 +685,9 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
       run_ = std::move(pending_);
       auto& r = *run_;
       const PlanSample& s0 = r.plan.maneuvers.front().samples.front();
-      // The simulated truck is placed at the plan's start (a real truck starts where it is).
-      truck_->place(s0.trailer_state(), s0.steering);
+      // The simulated truck is placed at the plan's start unless it stands there already (a
+      // real truck starts where it is).
+      if (r.place_truck) truck_->place(s0.trailer_state(), s0.steering);
       truck_->clear_faults();
       r.start_time = now;
       r.follower = std::make_unique<PlanFollower>(vehicle_, params_.execution, r.plan);

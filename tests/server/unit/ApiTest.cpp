@@ -540,3 +540,97 @@ TEST_F(ApiFixture, MoreDynamicObjectsThanTheMaximumAreRefusedAndNothingIsReplace
                 .body.find("dockpilot_refused_total{what=\"dynamic_objects\"} 1"),
             std::string::npos);
 }
+
+// Plan from the truck (issue 15): from_truck takes the truck's measured pose instead of the
+// scene's start; 409 while no truck state is known; the run of such a plan starts where the
+// simulated truck stands (it is not moved to the plan's start).
+TEST_F(ApiFixture, PlanFromTheTruckStartsWhereTheTruckStands) {
+  {
+    // A CAN truck that was never heard (nobody on the bus socket): no truck state known.
+    TempDir can_dir;
+    json cfg = config_json(can_dir.path);
+    cfg["can"] = {{"transport", "unix"},
+                  {"local", (can_dir.path / "daemon.sock").string()},
+                  {"remote", (can_dir.path / "nobody.sock").string()}};
+    app.reset();
+    app = std::make_unique<App>(load(can_dir.path, cfg));
+    const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(24.0))["id"];
+    const json unknown = call_json("POST", "/api/v1/plans", 409,
+                                   {{"scenario_id", sid}, {"planner", "direct"}, {"from_truck", true}});
+    EXPECT_EQ(unknown["error"], "truck_state_unknown");
+    EXPECT_EQ(unknown["pointer"], "/from_truck");
+    EXPECT_NE(unknown["message"].get<std::string>().find("no truck state"), std::string::npos);
+    EXPECT_TRUE(call_json("GET", "/api/v1/plans", 200)["plans"].empty()) << "nothing stored";
+    app.reset();
+  }
+  json cfg = config_json(dir.path);
+  cfg["sim"] = {{"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", 32.0}, {"y", 10.0}}}};
+  app = std::make_unique<App>(load(dir.path, cfg));
+  // The scene's start is 8 m from the truck.
+  const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario(24.0))["id"];
+  const json from_truck{{"scenario_id", sid}, {"planner", "direct"}, {"from_truck", true}};
+  // start and from_truck exclude each other; from_truck must be a boolean.
+  json both = from_truck;
+  both["start"] = {{"beta", 0.0}, {"delta", 0.0}, {"x", 30.0}, {"y", 10.0}};
+  EXPECT_EQ(call_json("POST", "/api/v1/plans", 422, both)["pointer"], "/from_truck");
+  json wrong = from_truck;
+  wrong["from_truck"] = "yes";
+  EXPECT_EQ(call("POST", "/api/v1/plans", wrong.dump()).status, 422);
+
+  app->start();
+  json accepted;
+  for (int i = 0; i < 300; ++i) {
+    Response r = call("POST", "/api/v1/plans", from_truck.dump());
+    if (r.status == 202) {
+      accepted = json::parse(r.body);
+      break;
+    }
+    ASSERT_EQ(r.status, 409) << r.body;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(accepted.is_object()) << "the truck never reported a state";
+  EXPECT_NEAR(accepted["start"]["x"].get<double>(), 32.0, 0.05);
+  EXPECT_NEAR(accepted["start"]["y"].get<double>(), 10.0, 0.05);
+  json p = wait_plan(accepted["id"]);
+  ASSERT_EQ(p["status"], "succeeded") << p.dump();
+  const json& first = p["plan"]["maneuvers"][0]["samples"][0];
+  EXPECT_NEAR(first["x_trailer"].get<double>(), 32.0, 0.05) << "from the truck, not the scene";
+
+  // The run: the truck is not teleported to the plan's start (nor anywhere else).
+  const double x0 = app->control().truck_state().pose.x;
+  const std::string rid = call_json("POST", "/api/v1/runs", 201, {{"plan_id", p["id"]}})["id"];
+  json tel;
+  for (int i = 0; i < 300; ++i) {
+    app->writer().flush();
+    tel = call_json("GET", "/api/v1/runs/" + rid + "/telemetry?limit=5", 200);
+    if (tel["samples"].size() >= 5) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_GE(tel["samples"].size(), 1u);
+  EXPECT_NEAR(tel["samples"][0]["x_truck"].get<double>(), x0, 0.05);
+  EXPECT_NEAR(tel["samples"][0]["x_trailer"].get<double>(), 32.0, 0.05);
+  call_json("POST", "/api/v1/runs/" + rid + "/stop", 202);
+
+  // A plan from the scene's start elsewhere: the simulated truck is still placed there.
+  const std::string scene_plan =
+      call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "direct"}})["id"];
+  ASSERT_EQ(wait_plan(scene_plan)["status"], "succeeded");
+  json ended;
+  for (int i = 0; i < 1000; ++i) {
+    ended = call_json("GET", "/api/v1/runs/" + rid, 200);
+    if (ended["status"] != "active") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(ended["status"], "stopped");
+  EXPECT_EQ(ended["reason"], "stopped by op");
+  const std::string rid2 = call_json("POST", "/api/v1/runs", 201, {{"plan_id", scene_plan}})["id"];
+  for (int i = 0; i < 300; ++i) {
+    app->writer().flush();
+    tel = call_json("GET", "/api/v1/runs/" + rid2 + "/telemetry?limit=5", 200);
+    if (tel["samples"].size() >= 1) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_GE(tel["samples"].size(), 1u);
+  EXPECT_NEAR(tel["samples"][0]["x_trailer"].get<double>(), 24.0, 0.05);
+  call_json("POST", "/api/v1/runs/" + rid2 + "/stop", 202);
+}
