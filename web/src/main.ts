@@ -6,6 +6,7 @@ import './style.css';
 import { Api, ApiError, type Role } from './api';
 import { bodyCorners, boxCorners, deg, polygonsOverlap, rad, slotCorners, truckAxle, wrapAngle, zoneMargin } from './geometry';
 import { Plots } from './plots';
+import { deriveRunState, showRunState, type RunStateName } from './runstate';
 import { Telemetry, type LinkState } from './telemetry';
 import { OBSTACLE_TYPES } from './types';
 import type {
@@ -114,6 +115,10 @@ class App {
   events: TelemetryEvent[] = [];
   history: Run[] = [];
   replay: { run: Run; samples: Sample[]; playing: boolean } | null = null;
+  /** The one explicit run state shown in the top bar (runstate.ts). */
+  runState: RunStateName = 'idle';
+  /** The operator's stop was accepted: the run is stopping until it ends. */
+  stopRequested = false;
   vehicle: Vehicle | null = null;
 
   constructor() {
@@ -123,6 +128,9 @@ class App {
     else $('token').focus();
     setInterval(() => ($('fps').textContent = `${this.yard.fps.toFixed(0)} fps`), 1000);
     setInterval(() => this.checkStale(), 100);
+    setInterval(() => {
+      this.updateRunState();
+    }, 100);
   }
 
   // ---- helpers ---------------------------------------------------------------------------
@@ -211,6 +219,12 @@ class App {
     }
     await this.refreshScenes(true);
     await this.refreshHistory();
+    // No run active: the newest run's outcome, as before the reload.
+    if (!this.run && this.history.length && this.history[0].status !== 'active') {
+      this.run = this.history[0];
+      this.renderRunResult();
+      this.updateButtons();
+    }
     await this.refreshPlans();
     await this.refreshDynamicObjects();
   }
@@ -741,13 +755,14 @@ class App {
     const run = await this.api!.post<Run>('/api/v1/runs', { plan_id: id });
     this.run = run;
     this.runActive = true;
+    this.stopRequested = false;
     this.runTelemetry = 0;
     this.plots.clear();
     this.yard.clearTrail();
     $('run-result').hidden = true;
     $('estop-msg').textContent = '';
     this.showReplan('', '');
-    $('run-status').textContent = `run ${run.id} started`;
+    $('run-status').textContent = 'Run started';
     this.updateButtons();
   }
 
@@ -854,7 +869,22 @@ class App {
     }
   }
 
+  /** The run-state badge from the current inputs (also every 100 ms: the telemetry phase). */
+  updateRunState() {
+    if (!this.role) return;
+    this.runState = showRunState($('run-state'), deriveRunState({
+      planning: this.planning,
+      plan: this.plan,
+      run: this.run,
+      runActive: this.runActive,
+      live: this.lastState,
+      estop: this.estop,
+      stopRequested: this.stopRequested,
+    }));
+  }
+
   updateButtons() {
+    this.updateRunState();
     const dis = (id: string, d: boolean) => (($(id) as HTMLButtonElement).disabled = d);
     const solved = this.plan?.status === 'succeeded';
     const latched = !!this.estop?.latched;
@@ -1108,6 +1138,7 @@ const app = new App();
       runId: app.run?.id ?? null,
       runStatus: app.run?.status ?? null,
       runActive: app.runActive,
+      runState: app.runState,
       estopLatched: !!app.estop?.latched,
       stale: app.stale,
       telemetryAgeMs: app.telemetryAgeMs,
