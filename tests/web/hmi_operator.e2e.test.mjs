@@ -153,4 +153,94 @@ describe('depot HMI: an operator on shift', { concurrency: false }, () => {
     for (const [s, v] of seen) assert.equal(v.bg, all[s], `${s} shown in its colour`);
     assert.deepEqual(errors, [], 'no page or console errors');
   });
+
+  test('the e-stop: fixed place and size, Esc outside form controls, a failure is a red alarm, latched until a confirmed reset', async () => {
+    const box = () => page.locator('#estop').boundingBox();
+    const b0 = await box();
+    assert.ok(await page.isVisible('#estop'));
+    assert.ok(b0.width >= 180 && b0.height >= 50, JSON.stringify(b0));
+    assert.ok(Math.abs(b0.x + b0.width - (1366 - 8)) <= 1 && b0.y <= 8, `top right: ${JSON.stringify(b0)}`);
+    // The header's contents change and wrap; the e-stop does not move.
+    await page.evaluate(() => {
+      document.querySelector('#estop-msg').textContent = 'a very long status message '.repeat(8);
+      document.querySelector('#who').textContent = 'operator with a very long name for a header badge '.repeat(2);
+    });
+    assert.deepEqual(await box(), b0, 'same place and size with a wrapping header');
+    await page.setViewportSize({ width: 900, height: 700 });
+    const b1 = await box();
+    assert.equal(b1.width, b0.width);
+    assert.equal(b1.height, b0.height);
+    assert.ok(Math.abs(b1.x + b1.width - (900 - 8)) <= 1 && b1.y === b0.y, JSON.stringify(b1));
+    // Nothing of the header lies under it.
+    const overlaps = await page.evaluate(() => {
+      const e = document.querySelector('#estop').getBoundingClientRect();
+      return [...document.querySelectorAll('header#top > *')].filter((x) => x.checkVisibility()).map((x) => [x.id || x.className, x.getBoundingClientRect()])
+        .filter(([, r]) => r.right > e.left && r.left < e.right && r.bottom > e.top && r.top < e.bottom).map(([n]) => n);
+    });
+    assert.deepEqual(overlaps, [], 'no header element under the e-stop');
+    await page.setViewportSize({ width: 1366, height: 768 });
+    await page.evaluate(() => { document.querySelector('#estop-msg').textContent = ''; });
+    await screenshot(page, '24-estop-fixed');
+
+    // Esc in a form control is that control's key: no e-stop.
+    await page.click('nav.tabs button[data-tab="scene"]');
+    await page.focus('#start-x');
+    await page.keyboard.press('Escape');
+    await page.focus('#slot');
+    await page.keyboard.press('Escape');
+    await page.click('nav.tabs button[data-tab="run"]');
+    await page.focus('#planner');
+    await page.keyboard.press('Escape');
+    await page.focus('#budget');
+    await page.keyboard.press('Escape');
+    assert.equal((await api(daemon, 'GET', '/api/v1/health')).json.emergency_stop.latched, false, 'no e-stop from a form control');
+
+    // During a run, Esc (focus on the page) stops the truck: the run ends emergency-stopped.
+    await planHere();
+    await page.click('#run-start');
+    await waitState(page, (x) => x.runActive && x.runTelemetry > 5 && Math.abs(x.lastState?.state.v ?? 0) > 0.3, 'truck moving', 30000);
+    await page.evaluate(() => document.activeElement?.blur());
+    await page.keyboard.press('Escape');
+    let s = await waitState(page, (x) => x.runStatus === 'emergency_stopped' && x.estopLatched, 'emergency-stopped by the key', 20000);
+    await waitBadge(page, 'e-stopped');
+    assert.ok(await page.isVisible('#estop-latch'));
+    assert.ok(await page.isDisabled('#run-start'), 'Start disabled while latched');
+    assert.ok(await page.isDisabled('#run-resume'), 'Resume disabled while latched');
+    assert.ok(!(await page.isVisible('#estop-alarm')), 'no alarm: the stop was sent');
+    await screenshot(page, '25-estop-by-key-latched');
+
+    // The e-stop request fails: a red alarm banner (role=alert), not grey text.
+    await page.route('**/api/v1/emergency-stop', (r) => r.abort('connectionrefused'));
+    await page.click('#estop');
+    await page.waitForSelector('#estop-alarm', { state: 'visible', timeout: 5000 });
+    assert.equal(await page.getAttribute('#estop-alarm', 'role'), 'alert');
+    assert.match(await page.textContent('#estop-alarm'), /Emergency stop FAILED/);
+    const alarm = await page.evaluate(() => {
+      const r = document.querySelector('#estop-alarm').getBoundingClientRect();
+      return { bg: getComputedStyle(document.querySelector('#estop-alarm')).backgroundColor, top: r.top, height: r.height, width: r.width };
+    });
+    assert.equal(alarm.bg, 'rgb(201, 42, 42)', 'red');
+    assert.ok(alarm.top >= 0 && alarm.top < 200 && alarm.height >= 30 && alarm.width > 1000, `a banner at the top: ${JSON.stringify(alarm)}`);
+    await screenshot(page, '26-estop-failed-alarm');
+    await page.unroute('**/api/v1/emergency-stop');
+    // The next press that gets through clears it.
+    await page.click('#estop');
+    await page.waitForSelector('#estop-alarm', { state: 'hidden', timeout: 5000 });
+    // The console error of the refused request is chromium's own (net::ERR_...), not the page's.
+    for (let i = errors.length - 1; i >= 0; --i) if (/ERR_CONNECTION_REFUSED|Failed to load resource/.test(errors[i])) errors.splice(i, 1);
+
+    // Reset: a confirmation dialog first; dismissed, nothing changes.
+    let dialog = new Promise((resolve) => page.once('dialog', (d) => { resolve(d.message()); void d.dismiss(); }));
+    await page.click('#estop-reset');
+    assert.match(await dialog, /Reset the emergency stop\?/);
+    assert.equal((await api(daemon, 'GET', '/api/v1/health')).json.emergency_stop.latched, true, 'cancelled: still latched');
+    assert.ok(await page.isDisabled('#run-start'));
+    dialog = new Promise((resolve) => page.once('dialog', (d) => { resolve(d.message()); void d.accept(); }));
+    await page.click('#estop-reset');
+    await dialog;
+    s = await waitState(page, (x) => !x.estopLatched, 'reset', 10000);
+    assert.ok(!(await page.isVisible('#estop-latch')));
+    assert.ok(await page.isEnabled('#run-resume'), 'Resume offered after the reset');
+    assert.deepEqual(errors, [], 'no page or console errors');
+  });
 });

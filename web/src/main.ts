@@ -5,6 +5,7 @@
 import './style.css';
 import { Api, ApiError, type Role } from './api';
 import { bodyCorners, boxCorners, deg, polygonsOverlap, rad, slotCorners, truckAxle, wrapAngle, zoneMargin } from './geometry';
+import { EstopAlarm, installEstopShortcut } from './estop';
 import { Plots } from './plots';
 import { deriveRunState, showRunState, type RunStateName } from './runstate';
 import { Telemetry, type LinkState } from './telemetry';
@@ -86,6 +87,7 @@ class App {
   yard = new Yard($('yard') as HTMLCanvasElement);
   plots = new Plots($('plots'));
   replayPlots: Plots | null = null;
+  estopAlarm = new EstopAlarm($('estop-alarm'), $('estop-alarm-text'));
   telemetry: Telemetry | null = null;
   link: LinkState | { kind: 'idle' } = { kind: 'idle' };
 
@@ -835,12 +837,17 @@ class App {
   }
 
   async emergencyStop() {
+    if (!this.api) return;
     $('estop-msg').textContent = 'sending emergency stop...';
     try {
-      const r = await this.api!.post<{ stopping: boolean; run_id: string | null }>('/api/v1/emergency-stop');
-      $('estop-msg').textContent = r.run_id ? `Emergency stop: run ${r.run_id} stopping` : 'Emergency stop sent (no active run)';
+      const r = await this.api.post<{ stopping: boolean; run_id: string | null; emergency_stop?: EmergencyStopLatch }>('/api/v1/emergency-stop');
+      this.estopAlarm.clear();
+      $('estop-msg').textContent = r.run_id ? 'Emergency stop: the truck stops' : 'Emergency stop sent (no run was active)';
+      if (r.emergency_stop) this.setLatch(r.emergency_stop);
     } catch (e) {
-      $('estop-msg').textContent = `Emergency stop FAILED: ${e instanceof ApiError ? e.describe() : String(e)}`;
+      // An alarm, not a status line: the truck may still be moving.
+      $('estop-msg').textContent = '';
+      this.estopAlarm.raise(e instanceof ApiError ? (e.status ? e.message : 'the daemon is not reachable') : String(e));
     }
   }
 
@@ -1015,6 +1022,8 @@ class App {
     });
     $('signout').onclick = () => this.signOut();
     $('estop').onclick = () => void this.emergencyStop();
+    installEstopShortcut(() => !!this.api, () => void this.emergencyStop());
+    $('estop-alarm-dismiss').onclick = () => this.estopAlarm.clear();
     $('estop-reset').onclick = () => void this.resetEstop();
     for (const b of document.querySelectorAll<HTMLButtonElement>('nav.tabs button'))
       b.onclick = () => {
