@@ -243,4 +243,103 @@ describe('depot HMI: an operator on shift', { concurrency: false }, () => {
     assert.ok(await page.isEnabled('#run-resume'), 'Resume offered after the reset');
     assert.deepEqual(errors, [], 'no page or console errors');
   });
+
+  /** No raw ids and no developer words in what the operator reads. */
+  async function assertOperatorWords(where) {
+    const texts = await page.evaluate(() => ['#run-status', '#plan-status', '#scene-status', '#run-result', '#run-replan', '#estop-latch', '#estop-msg', '#truck-state', '#run-state', '#runs tbody', '#replay-status', '#sel-id']
+      .map((q) => [q, document.querySelector(q)?.textContent ?? '']));
+    for (const [q, t] of texts) {
+      assert.doesNotMatch(t, /\b(run|pl|sc)-[0-9a-f]{8,}/, `${where}: no raw id in ${q}: ${t}`);
+      assert.doesNotMatch(t, /succeeded|emergency_stopped|safety_stopped|contact_stopped|steering_at_standstill|clrrt|inline scene|criteria not met|not met\b/, `${where}: no developer words in ${q}: ${t}`);
+      assert.doesNotMatch(t, /maneuver 0 /, `${where}: maneuvers counted from 1 in ${q}`);
+    }
+  }
+
+  test('outcomes in words: stopped by whom, emergency stop by whom, parked, missed with the criterion against its limit', async () => {
+    // The run of the test before: emergency-stopped by the key.
+    await page.click('nav.tabs button[data-tab="run"]');
+    assert.ok(await page.isVisible('#run-result'));
+    assert.equal(await page.getAttribute('#run-result', 'data-outcome'), 'e-stopped');
+    assert.equal(await page.textContent('#run-result .outcome-title'), 'Emergency stop by e2e-operator');
+    assert.equal(await page.locator('#run-result dl').count(), 0, 'no 5.1 figures for an e-stopped run');
+    assert.doesNotMatch(await page.textContent('#run-result'), /criteria|not met|MAE/);
+    await assertOperatorWords('after the e-stop');
+
+    // The history says it the same way; stopped runs without figures.
+    await page.click('nav.tabs button[data-tab="history"]');
+    await page.waitForSelector('#runs tbody tr');
+    const rows = await page.$$eval('#runs tbody tr', (trs) => trs.map((tr) => ({ status: tr.dataset.status, cells: [...tr.cells].map((c) => c.textContent) })));
+    const by = (st) => rows.find((r) => r.status === st);
+    assert.equal(by('emergency_stopped').cells[1], 'emergency stop by e2e-operator');
+    assert.equal(by('stopped').cells[1], 'stopped by e2e-operator');
+    assert.equal(by('parked').cells[1], 'parked ✓');
+    for (const st of ['emergency_stopped', 'stopped']) assert.deepEqual(by(st).cells.slice(2, 8), ['-', '-', '-', '-', '-', '-'], `${st}: no figures`);
+    assert.ok(await page.isVisible('#runs tbody tr[data-status="stopped"] td:nth-child(2)'));
+    await assertOperatorWords('history');
+    await screenshot(page, '27-history-outcomes');
+
+    // An object on the path: paused with the reason, maneuvers counted from 1; parked once it is
+    // gone, and the replanner's message goes with the run.
+    await page.click('nav.tabs button[data-tab="run"]');
+    await planHere();
+    const maneuvers = await page.evaluate(() => window.__hmi.app.plan.plan.maneuvers);
+    const last = maneuvers[maneuvers.length - 1].samples;
+    const at = last[Math.floor(last.length / 2)];
+    assert.equal((await api(daemon, 'POST', '/api/v1/dynamic-objects', {
+      objects: [{ id: 'crate', type: 'generic', length: 1, width: 1, pose: { x: at.x_trailer, y: at.y_trailer, yaw: 0 } }],
+    })).status, 202);
+    await page.click('#run-start');
+    await waitState(page, (x) => x.runActive && x.runTelemetry > 3, 'run telemetry', 20000);
+    assert.match(await page.textContent('#run-status'), /^maneuver [1-9]\d* of \d+/);
+    await waitBadge(page, 'paused', 60000);
+    await record('paused');
+    assert.ok(await page.isVisible('#run-replan'));
+    assert.match(await page.textContent('#run-replan'), /for a moving object: .*crate/);
+    await assertOperatorWords('paused');
+    await screenshot(page, '28-paused');
+    assert.equal((await api(daemon, 'DELETE', '/api/v1/dynamic-objects/crate')).status, 204);
+    await waitState(page, (x) => x.replanAction === 'resumed', 'resumed', 30000);
+    assert.match(await page.textContent('#run-replan'), /Driving on: .*resuming at maneuver [1-9]/);
+    const end = await waitState(page, (x) => x.runStatus && x.runStatus !== 'active', 'run end', 240000);
+    assert.equal(end.runStatus, 'parked', await page.textContent('#run-result'));
+    await page.waitForSelector('#run-replan', { state: 'hidden', timeout: 5000 });
+    assert.equal(await page.textContent('#run-replan'), '', 'the last replanning message is cleared');
+    assert.equal(await page.textContent('#run-result .outcome-title'), 'Parked');
+    assert.ok(await page.isVisible('#run-result dl'), 'the figures of a parked run');
+    assert.match(await page.textContent('#run-result dl'), /final lateral offset \(ef_lat\)\d\.\d{3} m \(limit 0\.100 m\)/);
+    await assertOperatorWords('parked');
+
+    // A missed run (the daemon's run, its figures changed: MO_lat beyond its limit), after a
+    // reload: the criterion, its value and the limit, and the state "missed".
+    const real = (await api(daemon, 'GET', `/api/v1/runs/${end.runId}`)).json;
+    const missed = { ...real, status: 'failed', reason: 'plan completed outside the success criteria of 5.1',
+                     metrics: { ...real.metrics, mo_lat_m: 0.62, success: false } };
+    await page.route('**/api/v1/runs?limit=100', async (r) => {
+      const res = await r.fetch();
+      const j = await res.json();
+      j.runs = j.runs.map((x) => (x.id === real.id ? missed : x));
+      await r.fulfill({ response: res, json: j });
+    });
+    await page.route(`**/api/v1/runs/${real.id}`, (r) => r.fulfill({ json: missed }));
+    await page.reload();
+    await waitState(page, (x) => x.role === 'operator' && x.runStatus === 'failed', 'the missed run shown');
+    await waitBadge(page, 'missed', 10000);
+    await record('missed');
+    await page.click('nav.tabs button[data-tab="run"]');
+    assert.ok(await page.isVisible('#run-result'));
+    assert.equal(await page.textContent('#run-result .outcome-title'), 'Missed the slot');
+    assert.equal(await page.textContent('#run-result .outcome-detail'), 'largest overshoot from the path 0.620 m (limit 0.400 m)');
+    assert.ok(await page.isVisible('#run-result dd[data-criterion="mo_lat_m"][data-met="false"]'));
+    assert.match(await page.textContent('#run-result dd[data-criterion="mo_lat_m"]'), /0\.620 m \(limit 0\.400 m\) - missed/);
+    await assertOperatorWords('missed');
+    await screenshot(page, '29-missed');
+    await page.click('nav.tabs button[data-tab="history"]');
+    await page.waitForSelector(`#runs tr[data-run="${real.id}"]`);
+    assert.equal(await page.textContent(`#runs tr[data-run="${real.id}"] td:nth-child(2)`), 'missed: largest overshoot from the path ✗');
+    await page.unroute('**/api/v1/runs?limit=100');
+    await page.unroute(`**/api/v1/runs/${real.id}`);
+    await page.reload();
+    await waitState(page, (x) => x.role === 'operator' && x.runStatus === 'parked', 'the real run again');
+    assert.deepEqual(errors, [], 'no page or console errors');
+  });
 });

@@ -6,6 +6,7 @@ import './style.css';
 import { Api, ApiError, type Role } from './api';
 import { bodyCorners, boxCorners, deg, polygonsOverlap, rad, slotCorners, truckAxle, wrapAngle, zoneMargin } from './geometry';
 import { EstopAlarm, installEstopShortcut } from './estop';
+import { describeOutcome, criteriaChecks, outcomeShort, PHASE_WORDS } from './outcome';
 import { Plots } from './plots';
 import { deriveRunState, showRunState, type RunStateName } from './runstate';
 import { Telemetry, type LinkState } from './telemetry';
@@ -16,6 +17,7 @@ import type {
   ObstacleType,
   PlanView,
   Run,
+  RunMetrics,
   Sample,
   Scenario,
   ScenarioEntry,
@@ -312,16 +314,18 @@ class App {
     this.lastState = m;
     if (m.emergency_stop && m.emergency_stop.latched !== this.estop?.latched) this.setLatch(m.emergency_stop);
     const s = m.state;
-    $('truck-state').textContent = `truck ${s.state} ${s.v.toFixed(2)} m/s`;
+    $('truck-state').textContent = `truck ${PHASE_WORDS[s.state] ?? s.state.replace(/_/g, ' ')} ${s.v.toFixed(2)} m/s`;
     if (this.replay?.playing) return;
     const mine = m.run_id !== null && m.run_id === this.run?.id;
     this.yard.setLive(s, mine ? s.maneuver : -1);
     if (mine) {
       this.runTelemetry++;
       this.plots.push([s]);
-      $('run-status').textContent = `run ${m.run_id}: maneuver ${s.maneuver + 1} of ${m.maneuvers} (${
-        this.plan?.plan?.maneuvers[s.maneuver]?.direction ?? '-'
-      }), ${s.state}, t = ${s.t.toFixed(1)} s`;
+      // Maneuvers counted from 1, as everywhere in the page.
+      const dir = this.plan?.plan?.maneuvers[s.maneuver]?.direction;
+      $('run-status').textContent = `maneuver ${Math.max(0, s.maneuver) + 1} of ${m.maneuvers}${dir ? ` (${dir})` : ''}: ${
+        PHASE_WORDS[s.state] ?? s.state.replace(/_/g, ' ')
+      }, ${s.t.toFixed(1)} s`;
     }
     if (this.runActive && this.run && m.run_status === 'idle' && !this.refreshing) {
       // The run ended but its event was missed (socket down at that moment): ask the store.
@@ -390,13 +394,13 @@ class App {
     ($('scene-name') as HTMLInputElement).value = s.name;
     ($('scene-list') as HTMLSelectElement).value = id ?? '';
     this.fillSceneFields();
-    $('scene-status').textContent = id ? `stored as ${id}` : 'not stored yet';
+    $('scene-status').textContent = id ? 'stored' : 'not stored yet';
     this.updateButtons();
   }
 
   markDirty() {
     this.sceneDirty = true;
-    $('scene-status').textContent = this.sceneId ? `${this.sceneId}: unsaved changes` : 'not stored yet';
+    $('scene-status').textContent = this.sceneId ? 'unsaved changes' : 'not stored yet';
     this.fillSceneFields();
   }
 
@@ -585,7 +589,7 @@ class App {
       this.scene!.name = doc.name;
       this.sceneId = e.id;
       this.sceneDirty = false;
-      $('scene-status').textContent = `saved as ${e.id}`;
+      $('scene-status').textContent = 'saved';
       await this.refreshScenes();
     });
   }
@@ -644,13 +648,13 @@ class App {
         view = await this.api!.get<PlanView>(`/api/v1/plans/${job.id}${wantTree ? '?tree=true' : ''}`);
         const el = (performance.now() - t0) / 1000;
         progress.value = Math.min(1, el / (Number.isFinite(budget) ? budget : 5));
-        $('plan-status').textContent = `${job.id}: ${view.status} (${el.toFixed(1)} s)`;
+        $('plan-status').textContent = `planning... ${el.toFixed(1)} s`;
         if (view.status !== 'queued' && view.status !== 'running') break;
         await sleep(150);
       }
       const edges = view.tree && Array.isArray(view.tree.edges) ? view.tree.edges : null;
       this.setPlan(view, edges);
-      $('plan-status').textContent = `${job.id}: ${view.status}`;
+      $('plan-status').textContent = planWords(view.status);
       void this.refreshPlans();
       return view;
     } finally {
@@ -668,8 +672,8 @@ class App {
       sel.innerHTML = '';
       sel.add(new Option(`(recent plans: ${r.plans.length})`, ''));
       for (const p of r.plans) {
-        const scene = this.scenes.find((x) => x.id === p.scenario_id)?.name ?? (p.scenario_id ? p.scenario_id : 'inline scene');
-        sel.add(new Option(`${p.created_at.replace(/^.*T/, '').replace(/\..*$/, '')} ${p.planner} ${p.status} - ${scene}`, p.id, false, p.id === this.plan?.id));
+        const scene = this.scenes.find((x) => x.id === p.scenario_id)?.name ?? (p.scenario_id ? 'a deleted scene' : 'an unsaved scene');
+        sel.add(new Option(`${p.created_at.replace(/^.*T/, '').replace(/\..*$/, '')} ${plannerName(p.planner)}: ${planWords(p.status).toLowerCase()} - ${scene}`, p.id, false, p.id === this.plan?.id));
       }
     });
   }
@@ -679,7 +683,7 @@ class App {
       const view = await this.api!.get<PlanView>(`/api/v1/plans/${encodeURIComponent(id)}?tree=true`);
       if (view.scenario_id && view.scenario_id !== this.sceneId && this.scenes.some((x) => x.id === view.scenario_id)) await this.loadScene(view.scenario_id);
       this.setPlan(view, view.tree && Array.isArray(view.tree.edges) ? view.tree.edges : null);
-      $('plan-status').textContent = `${view.id}: ${view.status}`;
+      $('plan-status').textContent = `${planWords(view.status)} (from the list)`;
     });
   }
 
@@ -748,7 +752,7 @@ class App {
     el.hidden = !this.replan;
     el.dataset.action = action;
     el.className = `msg ${action === 'resumed' || action === 'switched' ? '' : 'error'}`;
-    el.textContent = this.replan ? `${words[action] ?? action}: ${message}` : '';
+    el.textContent = this.replan ? `${words[action] ?? action.replace(/_/g, ' ')}: ${message.replace(/m\/s\^2/g, 'm/s²')}` : '';
   }
 
   async startRun(planId?: string) {
@@ -783,11 +787,11 @@ class App {
           const p = await this.api!.get<PlanView>(`/api/v1/plans/${encodeURIComponent(r.plan_id)}`);
           if (p.scenario_id && p.scenario_id !== this.sceneId) await this.loadScene(p.scenario_id);
           this.setPlan(p);
-          $('plan-status').textContent = `${p.id}: ${p.status} (run ${r.id})`;
+          $('plan-status').textContent = "the active run's plan";
         }
         this.plots.clear();
         this.yard.clearTrail();
-        if (this.runActive) $('run-status').textContent = `run ${r.id}: following`;
+        if (this.runActive) $('run-status').textContent = 'Following the active run';
         else this.renderRunResult();
         this.updateButtons();
       } catch {
@@ -805,26 +809,43 @@ class App {
     const r = await this.api!.get<Run>(`/api/v1/runs/${this.run.id}`);
     this.run = r;
     this.runActive = r.status === 'active';
-    if (!this.runActive) this.renderRunResult();
+    if (!this.runActive) {
+      this.stopRequested = false;
+      this.renderRunResult();
+    }
     this.updateButtons();
   }
 
+  /** The ended run's outcome in words (outcome.ts): the 5.1 figures only for a run that drove to
+   *  its end (parked or missed), a missed criterion with its value and limit. The replanner's last
+   *  message goes with the run. */
   renderRunResult() {
     const r = this.run!;
+    const o = describeOutcome(r);
     const el = $('run-result');
     el.hidden = false;
-    el.className = `result ${r.status === 'parked' ? 'good' : 'bad'}`;
+    el.className = `result ${o.good ? 'good' : 'bad'}`;
     el.dataset.status = r.status;
+    el.dataset.outcome = o.kind;
     el.innerHTML = '';
-    el.append(h('strong', `Run ${r.status.replace('_', ' ')}`), h('span', r.reason ? `: ${r.reason}` : ''));
-    if (r.metrics) el.append(metricsList(r.metrics));
-    $('run-status').textContent = `run ${r.id} ended: ${r.status}`;
+    const title = h('strong', o.title);
+    title.className = 'outcome-title';
+    el.append(title);
+    if (o.detail) {
+      const d = h('p', o.detail);
+      d.className = 'outcome-detail';
+      el.append(d);
+    }
+    if (o.figures && r.metrics) el.append(metricsList(r.metrics));
+    $('run-status').textContent = `Run ended: ${o.title}`;
+    this.showReplan('', '');
   }
 
   async stopRun() {
     if (!this.run) return;
     await this.api!.post(`/api/v1/runs/${this.run.id}/stop`);
-    $('run-status').textContent = `run ${this.run.id}: stopping`;
+    this.stopRequested = true;
+    $('run-status').textContent = 'Stopping';
   }
 
   /** Resume after a stop: plan again from where the truck stands, then drive that plan. */
@@ -856,7 +877,7 @@ class App {
     this.estop = l;
     const badge = $('estop-latch');
     badge.hidden = !l.latched;
-    badge.textContent = l.latched ? `E-STOP LATCHED (${l.source}): runs refused until reset` : '';
+    badge.textContent = l.latched ? `E-STOP LATCHED (${latchSource(l)}): no run starts until reset` : '';
     badge.title = l.latched ? `${l.at}: ${l.reason}` : '';
     $('estop-reset').hidden = !l.latched;
     this.updateButtons();
@@ -915,12 +936,13 @@ class App {
         const tr = document.createElement('tr');
         tr.dataset.run = run.id;
         tr.dataset.status = run.status;
-        const m = run.metrics;
+        // The 5.1 figures judge a run that drove to its end; a stopped one shows none.
+        const m = ['parked', 'failed'].includes(run.status) ? run.metrics : null;
         const f = (v: number | undefined, d = 3) => (v === undefined || v === null ? '-' : Number(v).toFixed(d));
         const cells = [
           run.started_at.replace(/^.*T/, '').replace(/\..*$/, ''),
           // The 5.1 criteria judge a completed run; a stopped one only has its figures so far.
-          run.status.replace('_', ' ') + (m && ['parked', 'failed'].includes(run.status) ? (m.success ? ' ✓' : ' ✗') : ''),
+          outcomeShort(run) + (m && ['parked', 'failed'].includes(run.status) ? (m.success ? ' ✓' : ' ✗') : ''),
           f(m?.ef_lat_m),
           f(m?.ef_beta_deg, 2),
           f(m?.ef_delta_deg, 2),
@@ -943,7 +965,7 @@ class App {
   }
 
   async startReplay(run: Run) {
-    $('replay-status').textContent = `loading ${run.id}...`;
+    $('replay-status').textContent = 'loading the run...';
     const samples: Sample[] = [];
     let from = 0;
     for (;;) {
@@ -972,7 +994,7 @@ class App {
     pos.value = '0';
     this.yard.clearTrail();
     this.showReplayAt(0);
-    $('replay-status').textContent = `${run.id}: ${run.status}, ${samples.length} samples, ${tEnd.toFixed(1)} s`;
+    $('replay-status').textContent = `${outcomeShort(run)}, ${samples.length} samples, ${tEnd.toFixed(1)} s`;
   }
 
   showReplayAt(t: number) {
@@ -1100,6 +1122,12 @@ class App {
   }
 }
 
+/** Who or what latched the e-stop, in words. */
+function latchSource(l: EmergencyStopLatch) {
+  if (l.source === 'api') return l.by ? `pressed by ${l.by}` : 'pressed';
+  return ({ fault: 'truck feedback fault', bus: 'the truck reported a fault', control_loop: 'control fault' } as Record<string, string>)[l.source ?? ''] ?? 'fault';
+}
+
 function h(tag: string, text: string) {
   const e = document.createElement(tag);
   e.textContent = text;
@@ -1108,19 +1136,27 @@ function h(tag: string, text: string) {
 function polyCenter(p: { x: number; y: number }[]) {
   return { x: p.reduce((a, q) => a + q.x, 0) / p.length, y: p.reduce((a, q) => a + q.y, 0) / p.length };
 }
-function metricsList(m: Record<string, any>) {
+/** The 5.1 figures of a run that drove to its end: each criterion's value against its limit
+ *  (a missed one marked), and IAE_lat. */
+function metricsList(m: RunMetrics) {
   const dl = document.createElement('dl');
-  const rows: [string, string][] = [
-    ['ef_lat', `${Number(m.ef_lat_m).toFixed(3)} m`],
-    ['ef_β', `${Number(m.ef_beta_deg).toFixed(2)}°`],
-    ['ef_δ', `${Number(m.ef_delta_deg).toFixed(2)}°`],
-    ['MO_lat', `${Number(m.mo_lat_m).toFixed(3)} m`],
-    ['MAE_lat', `${Number(m.mae_lat_m).toFixed(3)} m`],
-    ['IAE_lat', `${Number(m.iae_lat).toFixed(3)} m s`],
-    ['criteria of 5.1', m.success ? 'met' : 'not met'],
-  ];
-  for (const [k, v] of rows) dl.append(h('dt', k), h('dd', v));
+  const symbols: Record<string, string> = { ef_lat_m: 'ef_lat', ef_beta_deg: 'ef_β', ef_delta_deg: 'ef_δ', mo_lat_m: 'MO_lat', mae_lat_m: 'MAE_lat' };
+  for (const c of criteriaChecks(m)) {
+    const dd = h('dd', `${c.text.slice(c.words.length + 1)}${c.met ? '' : ' - missed'}`);
+    dd.dataset.criterion = c.key;
+    dd.dataset.met = String(c.met);
+    if (!c.met) dd.className = 'missed';
+    dl.append(h('dt', `${c.words} (${symbols[c.key]})`), dd);
+  }
+  dl.append(h('dt', 'integral of the distance from the path (IAE_lat)'), h('dd', `${Number(m.iae_lat).toFixed(3)} m s`));
   return dl;
+}
+function planWords(status: string) {
+  return ({ succeeded: 'Plan ready', failed: 'No plan', cancelled: 'Planning cancelled', queued: 'waiting for a planner', running: 'planning...' } as Record<string, string>)[status] ?? status;
+}
+const PLANNER_NAMES: Record<string, string> = { clrrt: 'CL-RRT', iam: 'IAM', cascade: 'cascade', direct: 'direct' };
+function plannerName(p: string | null | undefined) {
+  return p ? PLANNER_NAMES[p] ?? p : '-';
 }
 const sleep = (ms: number) => new Promise((r) => setTimeout(r, ms));
 
