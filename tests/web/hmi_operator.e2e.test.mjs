@@ -342,4 +342,50 @@ describe('depot HMI: an operator on shift', { concurrency: false }, () => {
     await waitState(page, (x) => x.role === 'operator' && x.runStatus === 'parked', 'the real run again');
     assert.deepEqual(errors, [], 'no page or console errors');
   });
+
+  test('plan from the truck\'s position: the scene start as a ghost, the plan starts at the truck, the run does not move it', async () => {
+    await loadDefaultScene();
+    await lineUpStart(page);
+    await planHere();
+    await page.click('#run-start');
+    await waitState(page, (x) => x.runActive && Math.abs(x.lastState?.state.v ?? 0) > 0.3 &&
+                                 Math.hypot(x.lastState.state.x_trailer - 28, x.lastState.state.y_trailer - 24) > 3, 'truck 3 m along', 60000);
+    // While it drives there is no position to plan from: the daemon says so.
+    await page.check('#plan-from-truck');
+    await page.click('#plan-btn');
+    await page.waitForSelector('#plan-error', { state: 'visible', timeout: 10000 });
+    assert.match(await page.textContent('#plan-error'), /moving/);
+    for (let i = errors.length - 1; i >= 0; --i) if (/status of 409/.test(errors[i])) errors.splice(i, 1);
+    await page.click('#run-stop');
+    let s = await waitState(page, (x) => x.runStatus === 'stopped' && Math.abs(x.lastState?.state.v ?? 1) < 1e-3, 'stopped, standing', 30000);
+    // The scene's start is elsewhere: drawn as a ghost, with its legend.
+    s = await waitState(page, (x) => x.startGhost, 'the scene start drawn as a ghost', 5000);
+    await page.waitForSelector('#legend-ghost', { state: 'visible', timeout: 5000 });
+    const stand = s.lastState.state;
+    const stoppedRun = s.runId;
+
+    assert.ok(await page.isChecked('#plan-from-truck'));
+    await page.click('#plan-btn');
+    s = await waitState(page, (x) => x.planStatus && !['queued', 'running'].includes(x.planStatus), 'plan from the truck', 60000);
+    assert.equal(s.planStatus, 'succeeded', await page.textContent('#plan-result'));
+    assert.ok(await page.isVisible('#plan-start'));
+    assert.equal(await page.textContent('#plan-start'), "the truck's position");
+    const plan = (await api(daemon, 'GET', `/api/v1/plans/${s.planId}`)).json;
+    const first = plan.plan.maneuvers[0].samples[0];
+    assert.ok(Math.hypot(first.x_trailer - stand.x_trailer, first.y_trailer - stand.y_trailer) < 0.1, `the plan starts at the truck: ${JSON.stringify(first)} vs ${JSON.stringify(stand)}`);
+    assert.ok(Math.hypot(first.x_trailer - 28, first.y_trailer - 24) > 2, 'not at the scene start');
+    await screenshot(page, '30-plan-from-truck-ghost');
+
+    // The run starts where the truck stands: no jump.
+    await page.click('#run-start');
+    s = await waitState(page, (x) => x.runActive && x.runId !== stoppedRun && x.runTelemetry > 0, 'run of the plan from the truck', 10000);
+    const jump = Math.hypot(s.lastState.state.x_trailer - stand.x_trailer, s.lastState.state.y_trailer - stand.y_trailer);
+    assert.ok(jump < 0.3, `not teleported: ${jump.toFixed(3)} m`);
+    const samples = (await api(daemon, 'GET', `/api/v1/runs/${s.runId}/telemetry?limit=3`)).json.samples;
+    assert.ok(Math.hypot(samples[0].x_trailer - stand.x_trailer, samples[0].y_trailer - stand.y_trailer) < 0.1, 'the run\'s first sample is where the truck stood');
+    const end = await waitState(page, (x) => x.runStatus && x.runStatus !== 'active', 'run end', 240000);
+    assert.equal(end.runStatus, 'parked', await page.textContent('#run-result'));
+    await page.uncheck('#plan-from-truck');
+    assert.deepEqual(errors, [], 'no page or console errors');
+  });
 });

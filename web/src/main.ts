@@ -27,7 +27,7 @@ import type {
   TreeEdge,
   Vehicle,
 } from './types';
-import { Yard, type Selection } from './yard';
+import { startDiffers, Yard, type Selection } from './yard';
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
 const TOKEN_KEY = 'dockpilot.token';
@@ -134,6 +134,7 @@ class App {
     setInterval(() => this.checkStale(), 100);
     setInterval(() => {
       this.updateRunState();
+      $('legend-ghost').hidden = !this.yard.startIsGhost;
     }, 100);
   }
 
@@ -631,7 +632,11 @@ class App {
     if (this.sceneId && !this.sceneDirty) body.scenario_id = this.sceneId;
     else body.scenario = this.sceneDoc();
     body.slot = s.target_slot;
+    // From the truck's position: the daemon takes the truck's measured pose (409 with the reason
+    // when it knows none); an explicit start (Resume) is that pose already.
+    const fromTruck = !start && ($('plan-from-truck') as HTMLInputElement).checked;
     if (start) body.start = start;
+    else if (fromTruck) body.from_truck = true;
     this.planning = true;
     this.updateButtons();
     const progress = $('plan-progress') as HTMLProgressElement;
@@ -719,12 +724,15 @@ class App {
     for (const m of plan.maneuvers) length += m.samples[m.samples.length - 1].s;
     // Wall time of the job as the daemon measured it; the plan's own figure as a fallback.
     const ms = p.stats?.elapsed_ms ?? plan.stats?.planning_ms;
-    const used = plan.planner + (p.planner && p.planner !== plan.planner ? ` (via ${p.planner})` : '') + (st.iam_chosen !== undefined && p.planner === 'cascade' ? (st.iam_chosen ? ', selector chose IAM' : ', selector chose CL-RRT') : '');
+    const used = plannerName(plan.planner) + (p.planner && p.planner !== plan.planner ? ` (chosen by the ${plannerName(p.planner)})` : '') + (st.iam_chosen !== undefined && p.planner === 'cascade' ? (st.iam_chosen ? ', selector chose IAM' : ', selector chose CL-RRT') : '');
     el.className = 'result good';
     el.dataset.outcome = 'solved';
     el.innerHTML = '';
     const dl = document.createElement('dl');
+    const s0 = plan.maneuvers[0]?.samples[0];
+    const fromTruck = !!this.lastState && !!s0 && !startDiffers({ x: s0.x_trailer, y: s0.y_trailer, beta: s0.beta, delta: s0.delta }, this.lastState.state);
     const rows: [string, string][] = [
+      ['starts at', this.scene && s0 && !startDiffers(this.scene.initial, { x_trailer: s0.x_trailer, y_trailer: s0.y_trailer, beta: s0.beta, delta: s0.delta }) ? 'the scene start' : fromTruck ? "the truck's position" : 'another pose'],
       ['planner used', used],
       ['planning time', ms !== undefined ? `${Number(ms).toFixed(0)} ms` : '-'],
       ['cost', st.cost !== undefined ? Number(st.cost).toFixed(1) : '-'],
@@ -733,7 +741,8 @@ class App {
     ];
     if (this.yard.tree) rows.push(['search tree', `${this.yard.tree.length} edges`]);
     for (const [k, v] of rows) dl.append(h('dt', k), h('dd', v));
-    dl.querySelectorAll('dd')[3].id = 'plan-maneuvers';
+    dl.querySelectorAll('dd')[0].id = 'plan-start';
+    dl.querySelectorAll('dd')[4].id = 'plan-maneuvers';
     el.append(dl);
   }
 
@@ -1179,6 +1188,7 @@ const app = new App();
       planStatus: app.plan?.status ?? null,
       planOutcome: app.plan?.outcome ?? null,
       maneuversDrawn: app.yard.plan?.maneuvers.length ?? 0,
+      startGhost: app.yard.startIsGhost,
       treeEdgesDrawn: app.yard.tree?.length ?? 0,
       runId: app.run?.id ?? null,
       runStatus: app.run?.status ?? null,

@@ -77,6 +77,8 @@ export class Yard {
   live: Sample | null = null;
   /** Moving objects pushed to the daemon (POST /api/v1/dynamic-objects), drawn, not editable. */
   liveObjects: DynamicObstacle[] = [];
+  /** The scene's start is drawn as a ghost: it differs from the live truck (startDiffers). */
+  startIsGhost = false;
   activeManeuver = -1;
   selection: Selection = null;
   /** Redraw everything on every frame (the responsiveness benchmark's worst case). */
@@ -552,9 +554,22 @@ export class Yard {
       c.lineWidth = this.px(1.5);
       c.stroke();
     }
-    if (s && (!this.live || this.editable)) {
+    // The scene's start where the live truck is not (issue 15): a grey ghost labelled "scene
+    // start", so the two are never read as two trucks; where they match, the dashed start.
+    this.startIsGhost = !!s && !!this.live && startDiffers(s.initial, this.live);
+    if (s && (!this.live || this.editable || this.startIsGhost)) {
       const a = truckAxle(s.initial, this.vehicle);
-      this.drawRig(c, a.x, a.y, s.initial.beta, s.initial.x, s.initial.y, s.initial.delta, 'start');
+      this.drawRig(c, a.x, a.y, s.initial.beta, s.initial.x, s.initial.y, s.initial.delta, this.startIsGhost ? 'ghost' : 'start');
+      if (this.startIsGhost) {
+        c.save();
+        this.screenTransform(c);
+        const p = this.toScreen({ x: s.initial.x, y: s.initial.y });
+        c.font = '600 12px system-ui, sans-serif';
+        c.textAlign = 'center';
+        c.fillStyle = '#495057';
+        c.fillText('scene start', p.x, p.y - 6);
+        c.restore();
+      }
     }
     if (this.live) {
       const q = this.live;
@@ -838,4 +853,12 @@ function rotated(o: any, c: Point, da: number, dynamic: boolean) {
     }));
   }
   return n;
+}
+
+/** The scene's start and the live truck differ by more than 0.5 m or 3 degrees (trailer axle,
+ *  headings): two places, not one truck. */
+export function startDiffers(initial: { x: number; y: number; beta: number; delta: number }, live: { x_trailer: number; y_trailer: number; beta: number; delta: number }) {
+  const d = Math.hypot(initial.x - live.x_trailer, initial.y - live.y_trailer);
+  const da = Math.max(Math.abs(wrapAngle(initial.beta - live.beta)), Math.abs(wrapAngle(initial.delta - live.delta)));
+  return d > 0.5 || da > (3 * Math.PI) / 180;
 }
