@@ -388,4 +388,83 @@ describe('depot HMI: an operator on shift', { concurrency: false }, () => {
     await page.uncheck('#plan-from-truck');
     assert.deepEqual(errors, [], 'no page or console errors');
   });
+
+  test('editing hazards: Backspace/Delete in a form control never deletes the obstacle; a delete asks first; ranges checked before sending', async () => {
+    await loadDefaultScene();
+    const sent = [];
+    const onRequest = (r) => { if (['POST', 'PUT', 'DELETE'].includes(r.method())) sent.push(`${r.method()} ${new URL(r.url()).pathname}`); };
+    page.on('request', onRequest);
+    const n0 = (await state(page)).obstacles;
+    await page.selectOption('#obs-type', 'car');
+    await page.click('#obs-add');
+    await waitState(page, (x) => x.obstacles === n0 + 1, 'obstacle added');
+    assert.ok(await page.isVisible('#obs-selected'));
+    for (const sel of ['#sel-type', '#obs-type', '#slot', '#sel-x', '#scene-name']) {
+      await page.focus(sel);
+      await page.keyboard.press('Backspace');
+      await page.keyboard.press('Delete');
+      assert.equal((await state(page)).obstacles, n0 + 1, `Backspace/Delete in ${sel} leaves the obstacle`);
+    }
+    assert.ok(await page.isVisible('#obs-selected'), 'still selected');
+    // Outside a form control the Delete key deletes the selected obstacle.
+    await page.evaluate(() => document.activeElement?.blur());
+    await page.keyboard.press('Delete');
+    await waitState(page, (x) => x.obstacles === n0, 'deleted by the key outside form controls', 5000);
+
+    // Ranges: the hitch angle within the vehicle's bound, named before anything is sent.
+    const before = (await state(page)).initial;
+    await page.fill('#start-hitch', '120');
+    await page.waitForSelector('#start-error', { state: 'visible', timeout: 5000 });
+    assert.equal(await page.textContent('#start-error'), 'Hitch angle must be between -45° and 45° (not 120°)');
+    assert.equal(await page.getAttribute('#start-hitch', 'aria-invalid'), '');
+    assert.deepEqual((await state(page)).initial, before, 'not applied');
+    await page.click('#scene-save');
+    await page.waitForSelector('#scene-error', { state: 'visible', timeout: 5000 });
+    assert.match(await page.textContent('#scene-error'), /^Not sent: Hitch angle must be between -45° and 45°/);
+    await screenshot(page, '31-hitch-out-of-range');
+    await page.fill('#start-hitch', '10');
+    await page.waitForSelector('#start-error', { state: 'hidden', timeout: 5000 });
+    assert.equal(await page.getAttribute('#start-hitch', 'aria-invalid'), null);
+    assert.ok(Math.abs((await state(page)).initial.beta - (await state(page)).initial.delta - (10 * Math.PI) / 180) < 1e-6, 'applied once valid');
+
+    // An obstacle's width must be > 0 (0 used to keep the old width silently).
+    await page.click('#obs-add');
+    await waitState(page, (x) => x.obstacles === n0 + 1, 'obstacle added');
+    const w0 = await page.evaluate(() => window.__hmi.app.scene.static_obstacles.at(-1).box.width);
+    await page.fill('#sel-width', '0');
+    await page.waitForSelector('#sel-error', { state: 'visible', timeout: 5000 });
+    assert.equal(await page.textContent('#sel-error'), 'Obstacle width must be greater than 0 m (not 0 m)');
+    assert.equal(await page.evaluate(() => window.__hmi.app.scene.static_obstacles.at(-1).box.width), w0);
+    await page.fill('#sel-width', '2.5');
+    await page.waitForSelector('#sel-error', { state: 'hidden', timeout: 5000 });
+    assert.equal(await page.evaluate(() => window.__hmi.app.scene.static_obstacles.at(-1).box.width), 2.5);
+
+    // The planning budget: (0, 60] s.
+    await page.click('nav.tabs button[data-tab="run"]');
+    await page.fill('#budget', '0');
+    await page.click('#plan-btn');
+    await page.waitForSelector('#plan-error', { state: 'visible', timeout: 5000 });
+    assert.match(await page.textContent('#plan-error'), /Planning budget must be between 0 s and 60 s \(not 0 s\)/);
+    await page.fill('#budget', '20');
+    assert.deepEqual(sent, [], `nothing sent while a field is out of range: ${sent}`);
+
+    // Deleting a stored scene asks first; cancelled, it stays.
+    const created = await api(daemon, 'POST', '/api/v1/scenarios', { ...(await api(daemon, 'GET', `/api/v1/scenarios/${sceneId}`)).json.scenario, name: 'zz scene to delete' });
+    assert.equal(created.status, 201);
+    await page.click('nav.tabs button[data-tab="scene"]');
+    await page.click('#scene-refresh');
+    await page.waitForSelector(`#scene-list option[value="${created.json.id}"]`, { state: 'attached' });
+    await page.selectOption('#scene-list', created.json.id);
+    let dialog = new Promise((resolve) => page.once('dialog', (d) => { resolve(d.message()); void d.dismiss(); }));
+    await page.click('#scene-delete');
+    assert.match(await dialog, /^Delete the stored scene "zz scene to delete"\?/);
+    assert.equal((await api(daemon, 'GET', `/api/v1/scenarios/${created.json.id}`)).status, 200, 'cancelled: still stored');
+    dialog = new Promise((resolve) => page.once('dialog', (d) => { resolve(d.message()); void d.accept(); }));
+    await page.click('#scene-delete');
+    await dialog;
+    await page.waitForSelector(`#scene-list option[value="${created.json.id}"]`, { state: 'detached', timeout: 5000 });
+    assert.equal((await api(daemon, 'GET', `/api/v1/scenarios/${created.json.id}`)).status, 404, 'deleted once confirmed');
+    page.off('request', onRequest);
+    assert.deepEqual(errors, [], 'no page or console errors');
+  });
 });

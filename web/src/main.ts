@@ -5,7 +5,8 @@
 import './style.css';
 import { Api, ApiError, type Role } from './api';
 import { bodyCorners, boxCorners, deg, polygonsOverlap, rad, slotCorners, truckAxle, wrapAngle, zoneMargin } from './geometry';
-import { EstopAlarm, installEstopShortcut } from './estop';
+import { EstopAlarm, inFormControl, installEstopShortcut } from './estop';
+import { checkFields, editorRules, SELECTION_FIELDS, START_FIELDS } from './validate';
 import { describeOutcome, criteriaChecks, outcomeShort, PHASE_WORDS } from './outcome';
 import { Plots } from './plots';
 import { deriveRunState, showRunState, type RunStateName } from './runstate';
@@ -448,12 +449,19 @@ class App {
       setv('sel-length', o.box.length);
       setv('sel-width', o.box.width);
     }
-    $('sel-id').textContent = `${dyn ? 'moving' : 'static'} obstacle ${o.id}`;
+    $('sel-id').textContent = `${dyn ? 'Moving' : 'Static'} obstacle "${o.id}"`;
+  }
+
+  /** The editor's field ranges for the scene and vehicle on screen (validate.ts). */
+  rules() {
+    return editorRules(this.scene?.workspace ?? null, this.yard.vehicle?.gamma_max ?? this.vehicle?.gamma_max ?? null);
   }
 
   applySelectionFields() {
     const o = this.selectedObstacle();
     if (!o) return;
+    // A value out of range is not applied (width 0 used to keep the old width silently).
+    if (!checkFields(SELECTION_FIELDS, this.rules(), $('sel-error'))) return;
     const num = (id: string) => parseFloat(($(id) as HTMLInputElement).value);
     o.type = ($('sel-type') as HTMLSelectElement).value as ObstacleType;
     const x = num('sel-x'),
@@ -486,6 +494,7 @@ class App {
   applyStartFields() {
     const s = this.scene;
     if (!s) return;
+    if (!checkFields(START_FIELDS, this.rules(), $('start-error'))) return;
     const num = (id: string) => parseFloat(($(id) as HTMLInputElement).value);
     const x = num('start-x'),
       y = num('start-y'),
@@ -580,7 +589,19 @@ class App {
     return s;
   }
 
+  /** Every editor field in use within its range; else the message names the field and nothing is sent. */
+  fieldsValid(errorId: string, extra: string[] = []) {
+    const rules = this.rules();
+    const ok = [checkFields(START_FIELDS, rules, $('start-error')), checkFields(SELECTION_FIELDS, rules, $('sel-error')), checkFields(extra, rules, $(errorId))].every(Boolean);
+    if (!ok) {
+      const msgs = [$('start-error').textContent, $('sel-error').textContent, extra.length ? $(errorId).textContent : ''].filter(Boolean).join('\n');
+      this.showError(errorId, new Error(`Not sent: ${msgs}`));
+    }
+    return ok;
+  }
+
   async saveScene(asNew: boolean) {
+    if (!this.fieldsValid('scene-error')) return;
     await this.guarded('scene-error', async () => {
       const doc = this.sceneDoc();
       const e =
@@ -598,6 +619,8 @@ class App {
   async deleteScene() {
     const id = ($('scene-list') as HTMLSelectElement).value;
     if (!id) return;
+    const name = this.scenes.find((x) => x.id === id)?.name ?? 'this scene';
+    if (!window.confirm(`Delete the stored scene "${name}"?\n\nIt is removed from the store for every operator; this cannot be undone.`)) return;
     await this.guarded('scene-error', async () => {
       await this.api!.del(`/api/v1/scenarios/${encodeURIComponent(id)}`);
       if (id === this.sceneId) {
@@ -1103,7 +1126,8 @@ class App {
     $('obs-delete').onclick = () => this.deleteSelected();
     $('gen-random').onclick = () => this.randomObstacles();
     window.addEventListener('keydown', (e) => {
-      if (!this.operator || (e.target as HTMLElement).tagName === 'INPUT') return;
+      // Never while a form control has the focus: Backspace in a list or a field is that control's.
+      if (!this.operator || inFormControl(e.target) || inFormControl(document.activeElement)) return;
       if (e.key === 'Delete' || e.key === 'Backspace') this.deleteSelected();
     });
     this.yard.onEdit = () => this.markDirty();
@@ -1115,7 +1139,9 @@ class App {
       this.markDirty();
     };
 
-    $('plan-btn').onclick = () => void this.guarded('plan-error', async () => void (await this.planNow()));
+    $('plan-btn').onclick = () => {
+      if (this.fieldsValid('plan-error', ['budget'])) void this.guarded('plan-error', async () => void (await this.planNow()));
+    };
     $('plan-cancel').onclick = () => void this.cancelPlan();
     $('plan-list-refresh').onclick = () => void this.refreshPlans();
     $('plan-list').onchange = () => {
