@@ -348,7 +348,9 @@ describe('depot HMI: an operator on shift', { concurrency: false }, () => {
     await lineUpStart(page);
     await planHere();
     await page.click('#run-start');
-    await waitState(page, (x) => x.runActive && Math.abs(x.lastState?.state.v ?? 0) > 0.3 &&
+    // The run's own telemetry (run_id), 3 m along its plan.
+    await waitState(page, (x) => x.runActive && x.lastState?.run_id === x.runId && x.runTelemetry > 10 &&
+                                 Math.abs(x.lastState.state.v) > 0.3 &&
                                  Math.hypot(x.lastState.state.x_trailer - 28, x.lastState.state.y_trailer - 24) > 3, 'truck 3 m along', 60000);
     // While it drives there is no position to plan from: the daemon says so.
     await page.check('#plan-from-truck');
