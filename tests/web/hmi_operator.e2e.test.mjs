@@ -469,4 +469,45 @@ describe('depot HMI: an operator on shift', { concurrency: false }, () => {
     page.off('request', onRequest);
     assert.deepEqual(errors, [], 'no page or console errors');
   });
+
+  test('charts: clean ticks, all four in view during a run at 1366x768 (2x2); run controls and e-stop above the fold on a 768x1024 tablet', async () => {
+    await loadDefaultScene();
+    await lineUpStart(page);
+    await planHere();
+    await page.click('#run-start');
+    let s = await waitState(page, (x) => x.runActive && x.lastState?.run_id === x.runId && x.plotted > 80, 'four seconds of the run plotted', 30000);
+    const plots = await page.evaluate(() => [...document.querySelectorAll('#plots .plot')].map((e) => {
+      const r = e.getBoundingClientRect();
+      return { title: e.dataset.plot, x: r.x, y: r.y, w: r.width, h: r.height, visible: e.checkVisibility() };
+    }));
+    assert.equal(plots.length, 4);
+    for (const p of plots) assert.ok(p.visible && p.y >= 0 && p.y + p.h <= 768 && p.x >= 0 && p.x + p.w <= 1366 && p.h > 100, `${p.title} in view: ${JSON.stringify(p)}`);
+    // A 2x2 grid: two columns, two rows.
+    assert.equal(new Set(plots.map((p) => Math.round(p.x))).size, 2, JSON.stringify(plots));
+    assert.equal(new Set(plots.map((p) => Math.round(p.y))).size, 2, JSON.stringify(plots));
+    assert.ok(await page.isVisible('#run-stop') && await page.isVisible('#estop'), 'controls in view with the charts');
+    await screenshot(page, '32-run-charts-2x2');
+    s = await state(page);
+    for (const [i, axes] of s.plotTicks.entries()) {
+      for (const [a, labels] of axes.entries()) {
+        assert.ok(labels.length >= (a === 1 ? 2 : 1), `chart ${i} axis ${a}: enough ticks ${JSON.stringify(labels)}`);
+        assert.equal(new Set(labels).size, labels.length, `chart ${i} axis ${a}: no repeated tick label ${JSON.stringify(labels)}`);
+        for (const l of labels) assert.doesNotMatch(l, /^[-\u2212]0(\.0+)?$/, `chart ${i} axis ${a}: no "-0" in ${JSON.stringify(labels)}`);
+      }
+    }
+
+    // Tablet, portrait: the run controls and the e-stop above the fold.
+    await page.setViewportSize({ width: 768, height: 1024 });
+    await page.waitForTimeout(300);
+    for (const q of ['#run-start', '#run-stop', '#run-resume', '#estop', '#run-state']) {
+      const b = await page.locator(q).boundingBox();
+      assert.ok(b && b.y >= 0 && b.y + b.height <= 1024 && b.x >= 0 && b.x + b.width <= 768, `${q} above the fold: ${JSON.stringify(b)}`);
+      assert.ok(await page.isVisible(q), `${q} visible`);
+    }
+    await screenshot(page, '33-tablet-run-controls');
+    if ((await state(page)).runActive) await page.click('#run-stop');
+    await waitState(page, (x) => !x.runActive, 'run ended', 60000);
+    await page.setViewportSize({ width: 1366, height: 768 });
+    assert.deepEqual(errors, [], 'no page or console errors');
+  });
 });

@@ -932,6 +932,7 @@ class App {
   /** The run-state badge from the current inputs (also every 100 ms: the telemetry phase). */
   updateRunState() {
     if (!this.role) return;
+    document.body.classList.toggle('run-active', this.runActive);
     this.runState = showRunState($('run-state'), deriveRunState({
       planning: this.planning,
       plan: this.plan,
@@ -1227,6 +1228,7 @@ const app = new App();
       telemetryCount: app.telemetryCount,
       runTelemetry: app.runTelemetry,
       plotted: app.plots.count,
+      plotTicks: app.plots.ticks,
       lastState: app.lastState,
       link: app.link.kind,
       historyIds: app.history.map((r) => r.id),
