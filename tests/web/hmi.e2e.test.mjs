@@ -188,10 +188,22 @@ describe('depot HMI', { concurrency: false }, () => {
     await page.mouse.click(box.x + pc.x, box.y + pc.y);
     await page.waitForSelector('#obs-selected:not([hidden])');
     assert.equal(await page.inputValue('#sel-type'), 'car');
-    // A bad value from the form: the daemon's error appears next to the save button.
+    // A bad value from the form is refused in the page, the field named, nothing sent (issue 15).
     await page.fill('#sel-width', '-3');
     await page.click('#scene-save');
     await page.waitForFunction(() => document.querySelector('#scene-error').textContent.length > 0);
+    assert.equal(await page.textContent('#scene-error'), 'Not sent: Obstacle width must be greater than 0 m (not -3 m)');
+    assert.ok(await page.isVisible('#sel-error'));
+    // One the page cannot see (set in the scene behind the form): the daemon's error appears
+    // next to the save button.
+    await page.fill('#sel-width', '2');
+    await page.evaluate(() => {
+      const app = window.__hmi.app;
+      app.selectedObstacle().box.width = -3;
+      app.markDirty();
+    });
+    await page.click('#scene-save');
+    await page.waitForFunction(() => /422/.test(document.querySelector('#scene-error').textContent));
     assert.match(await page.textContent('#scene-error'), /422.*static_obstacles\/\d+\/box\/width/);
     // The obstacle the error names is the one selected.
     const named = /static_obstacles\/(\d+)/.exec(await page.textContent('#scene-error'))[1];
