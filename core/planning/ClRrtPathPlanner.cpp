@@ -15,6 +15,26 @@ ClRrtPathPlanner::ClRrtPathPlanner(const ClRrtParams& params, int trees, int thr
   ClRrtPlanner check(VehicleParams{}, params);  // validates the parameters now, not per request
 }
 
+std::vector<Maneuver> ClRrtPathPlanner::to_maneuvers(const std::vector<ClRrtManeuver>& maneuvers,
+                                                   const VehicleParams& vp) {
+  std::vector<Maneuver> out;
+  for (const ClRrtManeuver& m : maneuvers) {
+    Maneuver man;
+    man.direction = m.direction;
+    double arc = 0.0;
+    const std::size_t n = m.states.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 0)
+        arc += std::hypot(m.states[i].x - m.states[i - 1].x, m.states[i].y - m.states[i - 1].y);
+      // The steering held on the step that leaves sample i (the last sample keeps its own).
+      const double alpha = m.steering[i + 1 < n ? i + 1 : i];
+      man.samples.push_back(make_sample(m.states[i], vp, arc, std::tan(alpha) / vp.L2));
+    }
+    out.push_back(std::move(man));
+  }
+  return out;
+}
+
 Plan ClRrtPathPlanner::to_plan(const ClRrtResult& r, const VehicleParams& vp,
                                const std::string& name) {
   Plan plan;
@@ -37,20 +57,7 @@ Plan ClRrtPathPlanner::to_plan(const ClRrtResult& r, const VehicleParams& vp,
       plan.status = PlanStatus::TimeBudgetSpent;
       break;
   }
-  for (const ClRrtManeuver& m : r.maneuvers) {
-    Maneuver out;
-    out.direction = m.direction;
-    double arc = 0.0;
-    const std::size_t n = m.states.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i > 0)
-        arc += std::hypot(m.states[i].x - m.states[i - 1].x, m.states[i].y - m.states[i - 1].y);
-      // The steering held on the step that leaves sample i (the last sample keeps its own).
-      const double alpha = m.steering[i + 1 < n ? i + 1 : i];
-      out.samples.push_back(make_sample(m.states[i], vp, arc, std::tan(alpha) / vp.L2));
-    }
-    plan.maneuvers.push_back(std::move(out));
-  }
+  plan.maneuvers = to_maneuvers(r.maneuvers, vp);
   plan.stats.iterations = r.stats.iterations;
   plan.stats.evaluations = r.stats.simulations;
   plan.stats.collision_checks = r.stats.collision_checks;
@@ -72,8 +79,13 @@ Plan ClRrtPathPlanner::plan(const PlanningRequest& request) {
   }
   const ClRrtPlanner planner(request.scenario.vehicle, params_);
   if (trees_ == 1) {
-    last_ =
-        planner.solve(*problem, request.checker, request.seed, request.should_stop, record_tree_);
+    ClRrtPlanner::AcceptSolution accept;
+    if (request.accept)
+      accept = [&](const ClRrtResult& r) {
+        return request.accept(to_plan(r, request.scenario.vehicle, name_));
+      };
+    last_ = planner.solve(*problem, request.checker, request.seed, request.should_stop,
+                          record_tree_, accept);
   } else {
     last_ = ParallelClRrt(planner, trees_, threads_)
                 .solve(*problem, request.checker, request.seed, request.should_stop);

@@ -36,6 +36,9 @@ class ClRrtPathPlanner : public Planner {
   /// axles, yaw angles, curvature tan(alpha) / L2 (3.1) and steering; t and v stay 0 until a
   /// speed profile is applied).
   static Plan to_plan(const ClRrtResult& r, const VehicleParams& vehicle, const std::string& name);
+  /// The maneuvers of a CL-RRT solution as plan maneuvers (the samples of to_plan).
+  static std::vector<Maneuver> to_maneuvers(const std::vector<ClRrtManeuver>& maneuvers,
+                                            const VehicleParams& vehicle);
 
  private:
   ClRrtParams params_;

@@ -16,7 +16,8 @@ namespace {
 // Sol_max solutions or, once solved, at the shortened budget TS_max / T_max.
 ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleParams& vp,
                        const StateValidityChecker& checker,
-                       const std::function<bool()>& should_stop, bool record_tree) {
+                       const std::function<bool()>& should_stop, bool record_tree,
+                       const ClRrtPlanner::AcceptSolution& accept) {
   ClRrtResult res;
   const TruckAxleState goal = search.goal();
   if (std::abs(hitch_angle(goal.beta, goal.delta)) > vp.gamma_max || !checker.is_valid(goal)) {
@@ -56,26 +57,38 @@ ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleP
     res.status = cancelled ? ClRrtStatus::Cancelled : ClRrtStatus::NoSolution;
     return res;
   }
-  // Cheapest solution (ties: the first found).
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < found.size(); ++i)
-    if (found[i].cost < found[best].cost) best = i;
-  ClRrtSearch::Solution sol = std::move(found[best]);
-  res.stats.cost_before_optimization = sol.cost;
-  if (p.optimize) sol = search.optimize(std::move(sol), should_stop);
-  res.stats.cost = sol.cost;
-  res.stats.shortcuts = search.shortcuts();
-  res.stats.simulations = search.simulations();
-  res.stats.collision_checks = search.collision_checks();
-  res.maneuvers = search.to_maneuvers(sol);
-  const TruckAxleState& first = res.maneuvers.front().states.front();
-  const Direction d0 = sol.branches.back().dir;
-  const Pose2 a = guidance_pose(first, vp, d0), g = guidance_pose(goal, vp, d0);
-  res.start_error_distance = std::hypot(a.x - g.x, a.y - g.y);
-  res.start_error_beta = std::abs(wrap_angle(first.beta - goal.beta));
-  res.start_error_delta = std::abs(wrap_angle(first.delta - goal.delta));
-  res.status = ClRrtStatus::Solved;
-  return res;
+  // Cheapest solution first (ties: the first found).
+  std::stable_sort(found.begin(), found.end(),
+                   [](const ClRrtSearch::Solution& a, const ClRrtSearch::Solution& b) {
+                     return a.cost < b.cost;
+                   });
+  const std::size_t offered =
+      accept ? std::min(found.size(), static_cast<std::size_t>(p.max_alternatives) + 1) : 1;
+  std::optional<ClRrtResult> best;
+  for (std::size_t k = 0; k < offered; ++k) {
+    ClRrtSearch::Solution sol = std::move(found[k]);
+    res.stats.cost_before_optimization = sol.cost;
+    if (p.optimize) sol = search.optimize(std::move(sol), should_stop);
+    res.stats.cost = sol.cost;
+    res.stats.shortcuts = search.shortcuts();
+    res.stats.simulations = search.simulations();
+    res.stats.collision_checks = search.collision_checks();
+    res.maneuvers = search.to_maneuvers(sol);
+    const TruckAxleState& first = res.maneuvers.front().states.front();
+    const Direction d0 = sol.branches.back().dir;
+    const Pose2 a = guidance_pose(first, vp, d0), g = guidance_pose(goal, vp, d0);
+    res.start_error_distance = std::hypot(a.x - g.x, a.y - g.y);
+    res.start_error_beta = std::abs(wrap_angle(first.beta - goal.beta));
+    res.start_error_delta = std::abs(wrap_angle(first.delta - goal.delta));
+    res.status = ClRrtStatus::Solved;
+    res.solution_rank = static_cast<int>(k);
+    if (!accept || accept(res)) return res;
+    if (!best) best = res;
+    if (should_stop && should_stop()) break;
+  }
+  best->accepted = false;
+  best->stats = res.stats;  // the effort of every solution offered
+  return std::move(*best);
 }
 
 }  // namespace
@@ -122,6 +135,8 @@ ClRrtPlanner::ClRrtPlanner(const VehicleParams& vehicle, const ClRrtParams& para
     : vehicle_(vehicle), params_(params) {
   if (params.iterations_per_tree < 1 || params.max_trees < 1 || params.enough_solutions < 1)
     throw std::invalid_argument("ClRrtParams: iteration budget, trees and solutions must be >= 1");
+  if (params.max_alternatives < 0)
+    throw std::invalid_argument("ClRrtParams: max_alternatives must be >= 0");
   if (!(params.mu_b >= 0.0 && params.mu_b <= 1.0))
     throw std::invalid_argument("ClRrtParams::mu_b: must be in [0, 1]");
   if (!(params.index_cell > 0.0) || !(params.sample_cell > 0.0) || !(params.arc_check_step > 0.0))
@@ -134,9 +149,9 @@ ClRrtPlanner::ClRrtPlanner(const VehicleParams& vehicle, const ClRrtParams& para
 
 ClRrtResult ClRrtPlanner::solve(const ClRrtProblem& problem, const StateValidityChecker& checker,
                                 std::uint64_t seed, const std::function<bool()>& should_stop,
-                                bool record_tree) const {
+                                bool record_tree, const AcceptSolution& accept) const {
   ClRrtSearch search(vehicle_, params_, problem, checker, seed);
-  return run_search(search, params_, vehicle_, checker, should_stop, record_tree);
+  return run_search(search, params_, vehicle_, checker, should_stop, record_tree, accept);
 }
 
 std::vector<ClRrtTreeEdge> tree_edges(const ClRrtSearch& search) {

@@ -104,6 +104,10 @@ struct ClRrtParams {
 
   // --- path optimisation (Algorithm 3) ---
   bool optimize = true;
+  /// Further solutions of the tree offered to solve()'s `accept` predicate, cheapest first and
+  /// each optimised in turn, when it rejects the best one: one optimisation and the caller's
+  /// check cost a fraction of growing another tree. [0 = the best only, the thesis]
+  int max_alternatives = 0;
   int max_shortcut_attempts = 40;
   double shortcut_tolerance = 0.25;  ///< [m] / [rad] how close a shortcut must land on its target
 
@@ -175,6 +179,10 @@ struct ClRrtResult {
   double start_error_beta = 0.0;
   double start_error_delta = 0.0;
   std::vector<ClRrtTreeEdge> tree;  ///< last tree grown, only when record_tree was asked for
+  /// Which solution of the tree this is, cheapest first (0 the best; > 0 only when `accept`
+  /// rejected the cheaper ones), and whether `accept` took it (true without a predicate).
+  int solution_rank = 0;
+  bool accepted = true;
 
   bool solved() const { return status == ClRrtStatus::Solved; }
 };
@@ -194,9 +202,14 @@ class ClRrtPlanner {
 
   /// Plans. `should_stop` (may be empty) is polled once per iteration: when it returns true the
   /// best solution so far is returned (status Solved), or Cancelled when there is none.
+  /// `accept` (may be empty) is the caller's verdict on an optimised solution: when it rejects
+  /// the best one, up to ClRrtParams::max_alternatives further solutions are optimised and
+  /// offered in cost order, and the first accepted is returned; when it rejects every one
+  /// offered, the best is returned with `accepted` false.
+  using AcceptSolution = std::function<bool(const ClRrtResult&)>;
   ClRrtResult solve(const ClRrtProblem& problem, const StateValidityChecker& checker,
                     std::uint64_t seed, const std::function<bool()>& should_stop = {},
-                    bool record_tree = false) const;
+                    bool record_tree = false, const AcceptSolution& accept = {}) const;
 
   /// (4.12) of maneuvers ending at the slot, starting near `start`.
   double cost(const std::vector<ClRrtManeuver>& maneuvers, const TrailerAxleState& start) const;

@@ -12,8 +12,12 @@ DrivablePlanSearch::DrivablePlanSearch(std::vector<DrivableAttempt> attempts,
       post_processor_(std::move(post_processor)),
       max_rounds_(max_rounds) {
   if (attempts_.empty()) throw std::invalid_argument("DrivablePlanSearch: no attempts");
-  for (const auto& a : attempts_)
-    if (a.planner == nullptr) throw std::invalid_argument("DrivablePlanSearch: null planner");
+  for (std::size_t i = 0; i < attempts_.size(); ++i) {
+    if (attempts_[i].planner == nullptr)
+      throw std::invalid_argument("DrivablePlanSearch: null planner");
+    if (attempts_[i].pointless_after >= static_cast<int>(i))
+      throw std::invalid_argument("DrivablePlanSearch: pointless_after must name an earlier attempt");
+  }
   if (max_rounds_ < 1) throw std::invalid_argument("DrivablePlanSearch: max_rounds must be >= 1");
 }
 
@@ -25,6 +29,15 @@ bool request_failure(PlanStatus s) {
 }
 }  // namespace
 
+bool DrivablePlanSearch::skipped(std::size_t i, int round, const std::vector<bool>& exhausted) const {
+  const DrivableAttempt& a = attempts_[i];
+  // A tree more constrained than one that found no path finds none either.
+  if (a.pointless_after >= 0 && exhausted[static_cast<std::size_t>(a.pointless_after)]) return true;
+  // A search that spent its whole iteration budget without a solution rarely finds one with
+  // another seed; the last (least constrained) attempt keeps trying while rounds remain.
+  return round > 0 && exhausted[i] && i + 1 < attempts_.size();
+}
+
 DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
                                               const TrailerAxleState& vehicle_pose,
                                               const StateValidityChecker* with_margin) const {
@@ -33,10 +46,13 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
   int since_fallback = 0;
   PlanningRequest req = request;
   bool any_solved = false, any_no_solution = false, spent = false;
+  // Attempts whose search ended without a solution (not cut by the budget).
+  std::vector<bool> exhausted(attempts_.size(), false);
   for (int round = 0; round < max_rounds_ && !spent; ++round) {
     for (std::size_t i = 0; i < attempts_.size(); ++i) {
       const DrivableAttempt& a = attempts_[i];
       if (round > 0 && !a.seeded) continue;
+      if (skipped(i, round, exhausted)) continue;
       if ((out.attempts > 0 && request.stop_requested()) ||
           (fallback && since_fallback >= kFallbackAttempts)) {
         spent = true;
@@ -46,9 +62,40 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
       // Rounds step the seed by a large odd number so that the seeds of round r never meet
       // those a caller would pass for its next request (seed + 1).
       req.seed = request.seed + static_cast<std::uint64_t>(round) * 7919u;
+      const std::string who = a.planner->name() + " seed " + std::to_string(req.seed);
+      // Every solved plan the planner offers is post-processed here; a planner with several
+      // solutions (the CL-RRT's tree) offers the next one when this says no, which costs one
+      // post-processing instead of another search.
+      std::optional<PostProcessed> taken;
+      int offered = 0;
+      bool fallback_here = false;
+      req.accept = [&](const Plan& candidate) {
+        const std::string which =
+            offered == 0 ? who : who + " solution " + std::to_string(offered + 1);
+        ++offered;
+        PostProcessed pp = post_processor_.process(
+            candidate, with_margin ? *with_margin : req.checker, vehicle_pose);
+        if (pp.drivable) {
+          taken = std::move(pp);
+          return true;
+        }
+        if (with_margin && !fallback && pp.rollout.status == RolloutStatus::Collision) {
+          PostProcessed plain = post_processor_.process(candidate, req.checker, vehicle_pose);
+          if (plain.drivable) {
+            fallback = out;
+            fallback->raw = candidate;
+            fallback->processed = std::move(plain);
+            fallback->accepted_attempt = static_cast<int>(i);
+            fallback->accepted_seed = req.seed;
+            fallback->keeps_margin = false;
+            fallback_here = true;
+          }
+        }
+        out.failures.push_back(which + ": solved, not drivable: " + pp.why);
+        return false;
+      };
       Plan raw = a.planner->plan(req);
       ++out.attempts;
-      const std::string who = a.planner->name() + " seed " + std::to_string(req.seed);
       if (!raw.solved()) {
         out.failures.push_back(who + ": " + to_string(raw.status));
         if (request_failure(raw.status) && !any_solved) {
@@ -59,32 +106,24 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
           return out;
         }
         any_no_solution = any_no_solution || raw.status == PlanStatus::NoSolution;
+        if (raw.status == PlanStatus::NoSolution) exhausted[i] = true;
         out.raw = std::move(raw);
         continue;
       }
       any_solved = true;
       ++out.solved_attempts;
-      PostProcessed pp =
-          post_processor_.process(raw, with_margin ? *with_margin : req.checker, vehicle_pose);
-      if (pp.drivable) {
+      // A planner that ignores `accept` returns its plan unchecked.
+      if (offered == 0) (void)req.accept(raw);
+      // The returned plan's statistics (a cascade adds its own) over the offered candidate's.
+      if (fallback_here) fallback->raw.stats = fallback->processed.plan.stats = raw.stats;
+      if (taken) {
+        taken->plan.stats = raw.stats;
         out.raw = std::move(raw);
-        out.processed = std::move(pp);
+        out.processed = std::move(*taken);
         out.accepted_attempt = static_cast<int>(i);
         out.accepted_seed = req.seed;
         return out;
       }
-      if (with_margin && !fallback && pp.rollout.status == RolloutStatus::Collision) {
-        PostProcessed plain = post_processor_.process(raw, req.checker, vehicle_pose);
-        if (plain.drivable) {
-          fallback = out;
-          fallback->raw = raw;
-          fallback->processed = std::move(plain);
-          fallback->accepted_attempt = static_cast<int>(i);
-          fallback->accepted_seed = req.seed;
-          fallback->keeps_margin = false;
-        }
-      }
-      out.failures.push_back(who + ": solved, not drivable: " + pp.why);
       out.raw = std::move(raw);
     }
   }

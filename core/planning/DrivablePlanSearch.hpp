@@ -15,6 +15,9 @@ struct DrivableAttempt {
   /// The planner samples (CL-RRT, the cascade's fallback): later rounds run it with other seeds.
   /// A deterministic planner (IAM) runs in the first round only.
   bool seeded = true;
+  /// Index of an earlier attempt that is strictly less constrained (e.g. the same tree with a
+  /// looser hitch bound): once that one ended without a solution, this one is skipped. -1: none.
+  int pointless_after = -1;
 };
 
 struct DrivablePlanResult {
@@ -40,7 +43,10 @@ struct DrivablePlanResult {
 /// the closed-loop rollout from the vehicle's pose, collision-checked, ending at the planned
 /// end), the request's should_stop fires, or max_rounds rounds are spent. Planners that
 /// sample often find a drivable plan with another seed or another tree configuration when the
-/// first one's rollout collides or ends off the slot. A request that no attempt could plan for
+/// first one's rollout collides or ends off the slot; before that, a planner with several
+/// solutions offers the others (PlanningRequest::accept). An attempt whose search ended
+/// without a solution is not repeated with other seeds unless it is the last one, and an attempt
+/// marked pointless_after a looser one that found nothing is skipped. A request that no attempt could plan for
 /// a reason of the request itself (start or goal in collision, invalid input) is not retried.
 /// Deterministic for a given request seed.
 class DrivablePlanSearch {
@@ -62,6 +68,8 @@ class DrivablePlanSearch {
   const PlanPostProcessor& post_processor() const { return post_processor_; }
 
  private:
+  bool skipped(std::size_t i, int round, const std::vector<bool>& exhausted) const;
+
   std::vector<DrivableAttempt> attempts_;
   PlanPostProcessor post_processor_;
   int max_rounds_;

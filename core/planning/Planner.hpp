@@ -22,6 +22,10 @@ struct PlanningRequest {
   std::string target_slot;            ///< id of the slot to park in (usually scenario.target_slot)
   std::uint64_t seed = 1;             ///< for sampling planners; deterministic ones ignore it
   std::function<bool()> should_stop;  ///< may be empty (= never stop)
+  /// The caller's verdict on a solved plan (may be empty = every plan is taken). A planner that
+  /// finds several solutions offers them best first and returns the first accepted one, or its
+  /// best when none is; a planner with one solution may ignore it (the caller checks that plan).
+  std::function<bool(const Plan&)> accept;
 
   PlanningRequest(const Scenario& sc, const StateValidityChecker& ch)
       : scenario(sc), checker(ch), start(sc.initial), target_slot(sc.target_slot) {}

@@ -17,6 +17,8 @@ ClRrtParams drivable_clrrt_params(double max_reverse_driven_hitch) {
   // A bounded tree that finds nothing in two trees rarely does in five: the search moves on to
   // the next configuration instead (the unbounded one keeps the thesis's five).
   if (std::isfinite(max_reverse_driven_hitch)) p.max_trees = 2;
+  // The search tries a tree's further solutions before it grows another tree.
+  p.max_alternatives = 5;
   return p;
 }
 
@@ -65,10 +67,13 @@ DrivablePlanning make_drivable_planning(const std::string& name, const VehiclePa
     // The CL-RRT alone with a tighter, then without a reverse-hitch bound: the tighter tree's
     // plans track better, the unbounded one plans where the bound leaves no path (mazes, long
     // docking rows); each keeps the 20 m straight approach.
+    const double first_bound = drivable_clrrt_params().max_reverse_driven_hitch;
     for (double hitch : {0.22, std::numeric_limits<double>::infinity()}) {
       out.instances.push_back(
           make_planner_with("clrrt", vehicle, options, drivable_clrrt_params(hitch)));
-      attempts.push_back({out.instances.back().planner.get(), true});
+      // The 0.22 rad tree is the first attempt's tree with a tighter bound: where that one
+      // found no path, this one finds none either.
+      attempts.push_back({out.instances.back().planner.get(), true, hitch < first_bound ? 0 : -1});
     }
   }
   out.search = std::make_unique<DrivablePlanSearch>(std::move(attempts));

@@ -3,6 +3,7 @@
 // and the driven footprints are checked here, independently of what the pipeline reports about
 // itself, with the exact geometric reference. Timing figures are wall-clock on whatever machine
 // runs it (core reads no clock; the clock is read here).
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -323,6 +324,14 @@ const ParkingSlot* find_slot(const Scenario& sc) {
   return nullptr;
 }
 
+// CPU time of the calling thread [ms]: the planning work, unaffected by other processes sharing
+// the cores (the planners run on the calling thread).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::string& case_name,
                  const Scenario& sc, const TwoLevelCollisionChecker& chk,
                  const ExactCollisionReference& exact, std::uint64_t seed) {
@@ -333,10 +342,12 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
   o.budget_ms = cfg.budget_ms;
   json row = {{"planner", planner}, {"case", case_name}, {"seed", seed}};
   const auto t0 = clock::now();
+  const double cpu0 = thread_cpu_ms();
   // The product's chain: a plan is a result only when it is drivable (DrivablePlanSearch over
   // planners and seeds, each plan post-processed from the truck's pose).
   const DrivableTimedPlan dp = plan_drivable(o, sc, chk, sc.initial);
   const auto t2 = clock::now();
+  const double cpu = thread_cpu_ms() - cpu0;
   PostProcessed pp = dp.result.processed;
   const bool planned = dp.result.solved_attempts > 0;
   pp.plan.vehicle = sc.vehicle;
@@ -346,6 +357,7 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
   row["plan_ms"] = dp.ms;
   row["post_ms"] = 0.0;  // inside plan_ms: every attempt is post-processed by the search
   row["e2e_ms"] = e2e;
+  row["e2e_cpu_ms"] = cpu;
   row["attempts"] = dp.result.attempts;
   row["not_drivable_because"] = pp.drivable ? json(nullptr) : json(pp.why);
   row["connection"] = planned ? json(to_string(pp.connection)) : json(nullptr);
@@ -480,7 +492,7 @@ json summarize(const json& config, const json& rows) {
     int collision_runs = 0, contact_samples = 0;
     std::set<std::string> cases;
     std::map<std::string, int> defect_plans, defect_occ, reasons;
-    std::vector<double> e2e, first;
+    std::vector<double> e2e, e2e_cpu, first;
     std::map<std::string, std::vector<double>> figs;
     for (const auto& r : rows) {
       if (r["planner"] != name) continue;
@@ -491,6 +503,7 @@ json summarize(const json& config, const json& rows) {
       drivable += r["drivable"].get<bool>();
       parked += r["parked"].get<bool>();
       e2e.push_back(r["e2e_ms"].get<double>());
+      if (r.contains("e2e_cpu_ms")) e2e_cpu.push_back(r["e2e_cpu_ms"].get<double>());
       if (!r["first_drivable_ms"].is_null()) first.push_back(r["first_drivable_ms"].get<double>());
       if (!r["reason"].is_null()) ++reasons[r["reason"].get<std::string>()];
       if (!r["check"].is_null())
@@ -540,6 +553,7 @@ json summarize(const json& config, const json& rows) {
                    {"driven_contact_samples", contact_samples},
                    {"defects", defects},
                    {"e2e_ms", dist(e2e)},
+                   {"e2e_cpu_ms", dist(e2e_cpu)},
                    {"first_drivable_ms", dist(first)},
                    {"errors", errors},
                    {"reasons", reasons}});
@@ -552,8 +566,9 @@ std::string markdown(const json& doc) {
   std::ostringstream md;
   md << "| planner | attempts | planned | drivable (claimed) | met 5.1 | parked within 5.1 + slot "
         "| "
-        "driven collisions | e2e planning mean / p50 / p95 [ms] | first drivable p50 [ms] |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
+        "driven collisions | e2e planning mean / p50 / p95 [ms] | CPU mean / p50 / p95 [ms] | first "
+        "drivable p50 [ms] |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
   auto pct = [](const json& s, const char* n) {
     const int a = s["attempts"].get<int>();
     return fmt("%.1f %%", a ? 100.0 * s[n].get<int>() / a : 0.0) + " (" +
@@ -566,6 +581,11 @@ std::string markdown(const json& doc) {
        << pct(s, "parked") << " | " << s["driven_collision_runs"].get<int>() << " | "
        << fmt("%.1f / %.1f / %.1f", s["e2e_ms"]["mean"].get<double>(),
               s["e2e_ms"]["p50"].get<double>(), s["e2e_ms"]["p95"].get<double>())
+       << " | "
+       << (s.contains("e2e_cpu_ms") && s["e2e_cpu_ms"]["n"].get<int>() > 0
+               ? fmt("%.1f / %.1f / %.1f", s["e2e_cpu_ms"]["mean"].get<double>(),
+                     s["e2e_cpu_ms"]["p50"].get<double>(), s["e2e_cpu_ms"]["p95"].get<double>())
+               : std::string("-"))
        << " | "
        << (s["first_drivable_ms"]["n"].get<int>() > 0
                ? fmt("%.1f", s["first_drivable_ms"]["p50"].get<double>())

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -205,6 +206,51 @@ TEST(ClRrtPlanner, DeterministicForASeed) {
     }
   }
   EXPECT_TRUE(d.stats.nodes != a.stats.nodes || d.stats.cost != a.stats.cost);
+}
+
+// A caller that rejects the best solution is offered the tree's further ones, cheapest first,
+// each optimised and satisfying every invariant; without a predicate the result is unchanged.
+TEST(ClRrtPlanner, RejectedSolutionsAreFollowedByTheTreesFurtherOnes) {
+  ClRrtParams with;
+  with.max_alternatives = 3;
+  const ClRrtPlanner plain(VehicleParams{}), alt(VehicleParams{}, with);
+  const Case c(dock_scene());
+  int offered_more = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const ClRrtResult a = plain.solve(c.problem, c.checker, seed);
+    const ClRrtResult b = alt.solve(c.problem, c.checker, seed);
+    ASSERT_TRUE(a.solved());
+    EXPECT_EQ(a.stats.cost, b.stats.cost);
+    EXPECT_EQ(a.solution_rank, 0);
+    EXPECT_TRUE(a.accepted);
+
+    std::vector<double> costs;
+    const ClRrtResult none = alt.solve(c.problem, c.checker, seed, {}, false,
+                                       [&](const ClRrtResult& r) {
+                                         EXPECT_EQ(r.solution_rank, static_cast<int>(costs.size()));
+                                         expect_plan_invariants(r, alt, c.checker, c.problem);
+                                         costs.push_back(r.stats.cost_before_optimization);
+                                         return false;
+                                       });
+    ASSERT_TRUE(none.solved());
+    EXPECT_FALSE(none.accepted);
+    EXPECT_EQ(none.solution_rank, 0);  // the best comes back when every one is rejected
+    EXPECT_EQ(none.maneuvers.front().states.front().x, a.maneuvers.front().states.front().x);
+    EXPECT_EQ(static_cast<int>(costs.size()), std::min(a.stats.solutions, 1 + with.max_alternatives));
+    for (std::size_t k = 1; k < costs.size(); ++k) EXPECT_LE(costs[k - 1], costs[k]);
+    offered_more += costs.size() > 1;
+
+    // Accepting the second: that one is returned.
+    if (costs.size() > 1) {
+      const ClRrtResult second = alt.solve(c.problem, c.checker, seed, {}, false,
+                                           [](const ClRrtResult& r) { return r.solution_rank == 1; });
+      EXPECT_TRUE(second.accepted);
+      EXPECT_EQ(second.solution_rank, 1);
+    }
+  }
+  EXPECT_GE(offered_more, 2);
+  with.max_alternatives = -1;
+  EXPECT_THROW(ClRrtPlanner(VehicleParams{}, with), std::invalid_argument);
 }
 
 TEST(ClRrtPlanner, StatusInvalidStartGoalCancelledNoSolution) {

@@ -31,17 +31,28 @@ class StraightReverse : public Planner {
     p.status = status_;
     p.vehicle = req.scenario.vehicle;
     if (status_ != PlanStatus::Solved) return p;
+    p.maneuvers.push_back(reverse(req, y_offset_, p.vehicle));
+    // Further solutions offered in turn, as the CL-RRT offers those of its tree.
+    if (!alternative_offsets.empty() && req.accept && !req.accept(p))
+      for (double dy : alternative_offsets) {
+        Plan alt = p;
+        alt.maneuvers = {reverse(req, dy, p.vehicle)};
+        if (req.accept(alt)) return alt;
+      }
+    return p;
+  }
+  static Maneuver reverse(const PlanningRequest& req, double dy, const VehicleParams& vp) {
     Maneuver m;
     m.direction = Direction::Reverse;
-    const double x0 = req.start.x, y = req.start.y + y_offset_;
+    const double x0 = req.start.x, y = req.start.y + dy;
     for (int i = 0; i <= 300; ++i) {
       const double x = x0 - (x0 - 30.0) * i / 300.0;
       const TrailerAxleState t{0.0, 0.0, x, y};
-      m.samples.push_back(make_sample(to_truck_axle(t, p.vehicle), p.vehicle, (x0 - x), 0.0));
+      m.samples.push_back(make_sample(to_truck_axle(t, vp), vp, (x0 - x), 0.0));
     }
-    p.maneuvers.push_back(m);
-    return p;
+    return m;
   }
+  std::vector<double> alternative_offsets;  ///< lateral offsets of further solutions [m]
   int calls = 0;
   std::vector<std::uint64_t> seeds;
 
@@ -119,6 +130,59 @@ TEST(DrivablePlanSearch, RequestFailuresAreNotRetriedAndTheBudgetIsKept) {
   req.should_stop = nullptr;
   (void)DrivablePlanSearch({{&det, false}}, PlanPostProcessor(), 5).search(req, s.initial);
   EXPECT_EQ(det.calls, 1);
+}
+
+TEST(DrivablePlanSearch, APlannersFurtherSolutionsAreTriedBeforeAnotherAttempt) {
+  const Scenario s = yard();
+  const TwoLevelCollisionChecker chk(s);
+  StraightReverse first(6.0);
+  first.alternative_offsets = {5.0, 0.0, 0.0};  // the second alternative is drivable
+  StraightReverse good(0.0);
+  PlanningRequest req(s, chk);
+  const DrivablePlanResult r =
+      DrivablePlanSearch({{&first, true}, {&good, true}}).search(req, s.initial);
+  ASSERT_TRUE(r.found());
+  EXPECT_EQ(r.accepted_attempt, 0);
+  EXPECT_EQ(r.attempts, 1);
+  EXPECT_EQ(good.calls, 0);
+  ASSERT_EQ(r.failures.size(), 2u);  // the best and the first alternative
+  EXPECT_NE(r.failures[1].find("solution 2"), std::string::npos) << r.failures[1];
+  // The plan driven is the accepted alternative's (on the truck's line), not the best one's.
+  EXPECT_NEAR(r.raw.maneuvers.front().samples.front().y_trailer, s.initial.y, 1e-9);
+  EXPECT_NEAR(r.processed.plan.maneuvers.back().samples.back().y_trailer, s.initial.y, 0.05);
+}
+
+TEST(DrivablePlanSearch, ASearchThatFoundNothingIsNotRepeatedNorItsTighterVariant) {
+  const Scenario s = yard();
+  const TwoLevelCollisionChecker chk(s);
+  StraightReverse loose(0.0, PlanStatus::NoSolution);
+  StraightReverse tight(0.0, PlanStatus::NoSolution);
+  StraightReverse last(6.0);  // solved, never drivable
+  PlanningRequest req(s, chk);
+  const DrivablePlanResult r =
+      DrivablePlanSearch({{&loose, true}, {&tight, true, 0}, {&last, true}}, PlanPostProcessor(), 4)
+          .search(req, s.initial);
+  EXPECT_FALSE(r.found());
+  EXPECT_EQ(loose.calls, 1);  // round 0 only
+  EXPECT_EQ(tight.calls, 0);  // pointless after `loose` found nothing
+  EXPECT_EQ(last.calls, 4);   // every round
+  EXPECT_EQ(r.processed.plan.status, PlanStatus::NoSolution);
+
+  // The last attempt keeps trying with new seeds even when it finds nothing.
+  StraightReverse only(0.0, PlanStatus::NoSolution);
+  (void)DrivablePlanSearch({{&only, true}}, PlanPostProcessor(), 3).search(req, s.initial);
+  EXPECT_EQ(only.calls, 3);
+
+  // A solution of the loose search keeps the tight one in play.
+  StraightReverse loose_solved(6.0);
+  StraightReverse tight_good(0.0);
+  const DrivablePlanResult t =
+      DrivablePlanSearch({{&loose_solved, true}, {&tight_good, true, 0}}).search(req, s.initial);
+  ASSERT_TRUE(t.found());
+  EXPECT_EQ(t.accepted_attempt, 1);
+
+  // pointless_after must name an earlier attempt.
+  EXPECT_THROW(DrivablePlanSearch({{&loose, true, 0}}), std::invalid_argument);
 }
 
 }  // namespace
