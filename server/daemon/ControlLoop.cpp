@@ -276,6 +276,14 @@ void ControlLoop::thread_main() {
   for (;;) {
     std::this_thread::sleep_until(next);
     const auto start = clock_type::now();
+    const auto scheduled = next;
+    if (start > scheduled) {
+      const auto late = static_cast<std::uint64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(start - scheduled).count());
+      auto prev = metrics_.control_max_wakeup_late_ns.load();
+      while (late > prev && !metrics_.control_max_wakeup_late_ns.compare_exchange_weak(prev, late)) {
+      }
+    }
     double measured = params_.period_s;
     if (!first) {
       const auto p =
@@ -329,6 +337,11 @@ void ControlLoop::thread_main() {
     const auto end = clock_type::now();
     if (end > next) {
       metrics_.control_deadline_misses.fetch_add(1, std::memory_order_relaxed);
+      // Whichever took longer: the wait for a CPU before the period began, or the period's work.
+      if (start - scheduled > end - start)
+        metrics_.control_misses_late_wakeup.fetch_add(1, std::memory_order_relaxed);
+      else
+        metrics_.control_misses_overrun.fetch_add(1, std::memory_order_relaxed);
       // Never burst to catch up: resume the grid from now.
       if (end > next + period) next = end;
     }

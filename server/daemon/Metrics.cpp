@@ -79,6 +79,19 @@ std::string Metrics::render() const {
   counter(out, "dockpilot_control_deadline_misses_total",
           "control-loop periods whose work ended after the next period started",
           control_deadline_misses.load());
+  out +=
+      "# HELP dockpilot_control_deadline_misses_by_cause_total deadline misses by what took the "
+      "time: late_wakeup (the thread got no CPU in time), overrun (the period's work, lock waits "
+      "included, ran long)\n# TYPE dockpilot_control_deadline_misses_by_cause_total counter\n";
+  out += "dockpilot_control_deadline_misses_by_cause_total{cause=\"late_wakeup\"} " +
+         std::to_string(control_misses_late_wakeup.load()) + "\n";
+  out += "dockpilot_control_deadline_misses_by_cause_total{cause=\"overrun\"} " +
+         std::to_string(control_misses_overrun.load()) + "\n";
+  out +=
+      "# HELP dockpilot_control_wakeup_late_max_seconds largest lateness of a control period's "
+      "start against its schedule\n# TYPE dockpilot_control_wakeup_late_max_seconds gauge\n"
+      "dockpilot_control_wakeup_late_max_seconds " +
+      fmt_double(static_cast<double>(control_max_wakeup_late_ns.load()) * 1e-9) + "\n";
   counter(out, "dockpilot_control_internal_errors_total",
           "control-loop periods that threw and stopped the truck (last-resort guard)",
           control_internal_errors.load());

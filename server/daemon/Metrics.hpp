@@ -43,6 +43,13 @@ struct Metrics {
 
   // Control loop
   std::atomic<std::uint64_t> control_ticks{0}, control_deadline_misses{0};
+  /// The misses split by what took the time: the thread woke up late (it was not given a CPU:
+  /// the scheduler or the machine; its SCHED_FIFO priority is above every thread that serves the
+  /// API) or the period's own work ran long (which includes waiting for a lock another thread
+  /// holds). Each miss is counted in exactly one of them.
+  std::atomic<std::uint64_t> control_misses_late_wakeup{0}, control_misses_overrun{0};
+  /// Largest wake-up lateness of a period [ns] (start vs. its scheduled time).
+  std::atomic<std::uint64_t> control_max_wakeup_late_ns{0};
   /// Periods whose tick threw (the truck was stopped by the last-resort guard).
   std::atomic<std::uint64_t> control_internal_errors{0};
   /// Unexpected exceptions caught by the last-resort guard of the other daemon threads.

@@ -105,6 +105,11 @@ TEST_F(ApiFixture, HealthIsPublicMetricsNeedAToken) {
   Response m = call("GET", "/metrics", "", kViewerToken);
   EXPECT_EQ(m.status, 200);
   EXPECT_NE(m.body.find("dockpilot_control_deadline_misses_total"), std::string::npos);
+  EXPECT_NE(m.body.find("dockpilot_control_deadline_misses_by_cause_total{cause=\"late_wakeup\"}"),
+            std::string::npos);
+  EXPECT_NE(m.body.find("dockpilot_control_deadline_misses_by_cause_total{cause=\"overrun\"}"),
+            std::string::npos);
+  EXPECT_NE(m.body.find("dockpilot_control_wakeup_late_max_seconds"), std::string::npos);
   EXPECT_NE(m.body.find("dockpilot_telemetry_dropped_total"), std::string::npos);
 }
 
