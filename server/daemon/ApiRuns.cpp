@@ -124,6 +124,11 @@ void App::register_run_routes() {
                          "/plan_id"};
         if (control_->active_run())
           throw ApiError{409, "run_active", "run " + *control_->active_run() + " is active", ""};
+        // Feedback errors latched while no run was active (a frame lost, or a truck whose ECU
+        // restarted and counts its alive counters anew) are forgotten first, as the run's first
+        // period forgets them anyway; the truck's state of the next period decides. Without this
+        // the start was refused on the stale error for good: only a run start forgot it.
+        control_->truck_state_after_clearing_faults(std::chrono::milliseconds(500));
         bool profiled = false;
         Plan exec = executable_plan(json::parse(plan->result), control_->vehicle(),
                                     config_.forward_speed, config_.reverse_speed, profiled);

@@ -506,3 +506,38 @@ TEST(CanRun, AFaultLatchesTheEmergencyStopUntilItIsGoneAndReset) {
   EXPECT_TRUE(wait_truck_ready(port, 2s)) << health(port).dump();
   EXPECT_EQ(health(port)["active_run"], nullptr);  // the reset started nothing
 }
+
+// Found by the soak test (tools/bench/daemon_soak.py): a truck whose ECU restarts while no run is
+// active starts its alive counters anew, the daemon latches "alive counter error ... frame(s)
+// lost", and every later run start was refused on it (409 truck_not_ready) until the daemon was
+// restarted: only a run's first period forgot latched feedback errors, and no run could start.
+TEST(CanRun, ARunStartsAfterTheTruckRestartedWhileIdle) {
+  TempDir d;
+  auto truck = start_truck(d.path, kLineStart);
+  Daemon dm(d.path, can_config(d.path));
+  const auto port = dm.port();
+  const std::string pid = plan_scenario(port, line_scenario(), "direct");
+  ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump() << truck->log();
+  truck.reset();  // the ECU goes off the bus ...
+  const auto gone_until = std::chrono::steady_clock::now() + 10s;
+  while (health(port)["truck_state"]["fault"].is_null() &&
+         std::chrono::steady_clock::now() < gone_until)
+    std::this_thread::sleep_for(20ms);
+  truck = start_truck(d.path, kLineStart);  // ... and comes back, its counters from 0
+  // Its feedback is fresh again; the counter jump stays latched while no run is active.
+  json h;
+  const auto back_until = std::chrono::steady_clock::now() + 10s;
+  do {
+    h = health(port);
+    const json& f = h["truck_state"]["fault"];
+    if (f.is_null() || f.get<std::string>().find("feedback older than") == std::string::npos)
+      break;
+    std::this_thread::sleep_for(20ms);
+  } while (std::chrono::steady_clock::now() < back_until);
+  std::cout << "[figures] truck back on the bus, daemon's truck state " << h["truck_state"].dump()
+            << "\n";
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  ASSERT_EQ(run.status, 201) << run.body;
+  const json r = wait_run_end(port, run.json()["id"].get<std::string>(), 120s);
+  EXPECT_EQ(r["status"], "parked") << r.dump().substr(0, 1000);
+}
