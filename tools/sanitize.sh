@@ -66,7 +66,9 @@ SLOW_ALWAYS='^ParkingThroughTheApi\.'
 # code here; the normal suite holds them. They still run (their code paths are what TSan most
 # needs to see) in a second ctest pass whose failed assertions are reported but do not fail the
 # run; a sanitizer report from them does.
-WALLCLOCK='^TruckSimProcess\.FeedbackAt100Hz|^CanRun\.|^PiMutex\.ARealTimeWaiter|^OnlineReplanning\.'
+# The soak (daemon_soak_short) too: it asserts zero deadline misses not explained by the machine
+# and a flat RSS, neither of which a sanitizer's slowdown and shadow memory leave meaningful.
+WALLCLOCK='^TruckSimProcess\.FeedbackAt100Hz|^CanRun\.|^PiMutex\.ARealTimeWaiter|^OnlineReplanning\.|^daemon_soak_short$'
 
 t0=$(date +%s)
 if ((BUILD)); then

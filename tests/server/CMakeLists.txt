@@ -29,3 +29,17 @@ add_test(NAME harness_drive_scenario
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/harness/drive_scenario.py
                  --daemon $<TARGET_FILE:dockpilotd>)
 set_tests_properties(harness_drive_scenario PROPERTIES TIMEOUT ${DOCKPILOT_T300} LABELS integration)
+
+# The soak and fault test (issue 14 item 6), short version: tools/bench/daemon_soak.py for 150 s
+# against the real dockpilotd and dockpilot-trucksim on the datagram CAN transport (runs with
+# injected CAN faults and emergency stops, latches reset, plans, 20 WebSocket clients, pushed
+# objects, malformed requests); exits non-zero when a check fails (daemon death, 5xx, a fault
+# that did not stop the run, deadline misses not explained by the machine, RSS growth > 20 %,
+# PRAGMA integrity_check). The 30-minute run and its figures: docs/daemon.md.
+add_test(NAME daemon_soak_short
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/bench/daemon_soak.py
+                 --daemon $<TARGET_FILE:dockpilotd> --trucksim $<TARGET_FILE:dockpilot-trucksim>
+                 --seconds 150)
+math(EXPR DOCKPILOT_SOAK_TIMEOUT "420 * ${DOCKPILOT_TIMEOUT_SCALE}")
+set_tests_properties(daemon_soak_short PROPERTIES TIMEOUT ${DOCKPILOT_SOAK_TIMEOUT} RUN_SERIAL TRUE
+                     LABELS "integration;soak")
