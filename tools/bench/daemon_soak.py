@@ -14,16 +14,17 @@ dockpilot-trucksim on the AF_UNIX datagram CAN transport, then for --seconds N, 
   - pushed dynamic objects (replaced every 0.5 s, far from the truck's path, some deleted);
   - malformed requests: invalid UTF-8 in URLs, keys and values, truncated JSON, huge headers,
     random bytes, bad WebSocket frames, unauthenticated writes;
-  - samples: VmRSS every second, /metrics every second, an independent SCHED_FIFO stall probe
-    (a process of its own that sleeps 10 ms periods and records every wake-up late by >= 5 ms).
+  - samples: VmRSS every second, /metrics every second, independent SCHED_FIFO stall probes
+    (one process pinned to each CPU that sleeps 10 ms periods and records every wake-up late by
+    >= 5 ms).
 At the end: the daemon alive and answering, SIGTERM and its exit code, `PRAGMA integrity_check`
 on the database. Checks (exit 1 when one fails):
   - daemon deaths 0, no 5xx answer to any request (well-formed or not), exit code 0 on SIGTERM;
   - every faulted run stopped, every latch reset;
   - deadline misses attributable to the API 0: a miss counts as the machine's when the control
     thread woke up late (cause late_wakeup: it runs SCHED_FIFO above every API thread, so only
-    the scheduler/VM or another real-time thread can delay its start) or when the stall probe,
-    a separate process, stalled in the same second; the rest (overruns with the machine fine)
+    the scheduler/VM or another real-time thread can delay its start) or when a stall probe
+    (one per CPU) stalled within a second of it; the rest (overruns while the machine was fine)
     are counted against the API;
   - RSS flat: mean of the last quarter vs. the first quarter of the samples after the warm-up
     (the first 20 % of the time) grows by at most --rss-tolerance (0.20);
@@ -527,7 +528,12 @@ class Soak:
                 with open(f"/proc/{self.proc.pid}/status") as f:
                     for line in f:
                         if line.startswith("VmRSS:"):
-                            self.rss.append((t, int(line.split()[1])))
+                            kib = int(line.split()[1])
+                            if self.rss and kib - self.rss[-1][1] > 20 * 1024:
+                                c = self.cycles[-1] if self.cycles else {}
+                                self.log(f"RSS jumped {self.rss[-1][1] / 1024:.1f} -> {kib / 1024:.1f} MiB "
+                                         f"(cycle {c.get('n')} {c.get('kind')}, {c.get('result', 'running')})")
+                            self.rss.append((t, kib))
                 status, text = self.call(api, "GET", "/metrics")
                 if status == 200:
                     self.metric_samples.append((t, parse_metrics(text)))
@@ -539,7 +545,11 @@ class Soak:
     # -- the whole -----------------------------------------------------------------------------
     def run(self):
         probe_file = os.path.join(self.tmp, "stalls.txt")
-        probe = subprocess.Popen([sys.executable, os.path.abspath(__file__), "--stall-probe", probe_file])
+        # One probe pinned to each CPU: a stall of the CPU the control thread runs on is seen by
+        # the probe on that CPU.
+        cpus = sorted(os.sched_getaffinity(0))
+        probes = [subprocess.Popen([sys.executable, os.path.abspath(__file__), "--stall-probe",
+                                    f"{probe_file}.{cpu}", str(cpu)]) for cpu in cpus]
         self.start_daemon()
         self.t0 = now()
         self.probe_t0 = time.monotonic()
@@ -560,13 +570,15 @@ class Soak:
             t.join(150)
             if t.is_alive():
                 self.fail(f"thread {t.name} did not finish")
-        probe.send_signal(signal.SIGTERM)
-        probe.wait(10)
         self.stalls = []
-        if os.path.exists(probe_file):
-            for line in open(probe_file):
-                a, b = line.split()
-                self.stalls.append((float(a) - self.t0, float(b)))
+        for cpu, probe in zip(cpus, probes):
+            probe.send_signal(signal.SIGTERM)
+            probe.wait(10)
+            if os.path.exists(f"{probe_file}.{cpu}"):
+                for line in open(f"{probe_file}.{cpu}"):
+                    a, b = line.split()
+                    self.stalls.append((float(a) - self.t0, float(b)))
+        self.stalls.sort()
         return self.finish()
 
     def finish(self):
@@ -605,7 +617,7 @@ class Soak:
         fig["control_wakeup_late_max_ms"] = round(final.get("dockpilot_control_wakeup_late_max_seconds", 0) * 1e3, 2)
         fig["stall_probe_stalls_ge_5ms"] = len(self.stalls)
         fig["stall_probe_max_ms"] = round(max((s for _, s in self.stalls), default=0.0), 2)
-        attributable, machine = 0, 0
+        attributable, machine, unexplained = 0, 0, []
         samples = self.metric_samples + ([(now() - self.t0, final)] if final else [])
         key_o = 'dockpilot_control_deadline_misses_by_cause_total{cause="overrun"}'
         key_w = 'dockpilot_control_deadline_misses_by_cause_total{cause="late_wakeup"}'
@@ -619,7 +631,9 @@ class Soak:
                     machine += d_over
                 else:
                     attributable += d_over
+                    unexplained.append(round(t, 1))
             prev_t, prev = t, m
+        fig["unexplained_misses_at_s"] = unexplained
         fig["misses_attributed_to_machine"] = int(machine)
         fig["misses_attributable_to_api"] = int(attributable)
         if attributable:
@@ -638,8 +652,10 @@ class Soak:
         else:
             self.fail("too few RSS samples after the warm-up")
         if self.rss:
-            fig.update(rss_start_mib=round(self.rss[0][1] / 1024, 1), rss_max_mib=round(max(k for _, k in self.rss) / 1024, 1),
-                       rss_end_mib=round(self.rss[-1][1] / 1024, 1))
+            t_max, k_max = max(self.rss, key=lambda r: r[1])
+            fig.update(rss_start_mib=round(self.rss[0][1] / 1024, 1), rss_max_mib=round(k_max / 1024, 1),
+                       rss_max_at_s=round(t_max, 1), rss_end_mib=round(self.rss[-1][1] / 1024, 1),
+                       rss_timeline_mib=[[round(t), round(k / 1024, 1)] for t, k in self.rss[::10]])
         # The store.
         db = os.path.join(self.tmp, "dockpilot.db")
         try:
@@ -668,10 +684,11 @@ class Soak:
         return fig
 
 
-def stall_probe(path):
-    """A SCHED_FIFO 20 sleeper with 10 ms periods (as the control loop): every wake-up late by
-    5 ms or more is written as "monotonic_s lateness_ms". Ends on SIGTERM."""
+def stall_probe(path, cpu):
+    """A SCHED_FIFO 20 sleeper with 10 ms periods (as the control loop) pinned to `cpu`: every
+    wake-up late by 5 ms or more is written as "monotonic_s lateness_ms". Ends on SIGTERM."""
     try:
+        os.sched_setaffinity(0, {cpu})
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(20))
         ctypes.CDLL(None, use_errno=True).mlockall(3)  # MCL_CURRENT | MCL_FUTURE
     except (OSError, AttributeError):
@@ -696,8 +713,8 @@ def stall_probe(path):
 
 
 def main():
-    if len(sys.argv) == 3 and sys.argv[1] == "--stall-probe":
-        stall_probe(sys.argv[2])
+    if len(sys.argv) == 4 and sys.argv[1] == "--stall-probe":
+        stall_probe(sys.argv[2], int(sys.argv[3]))
         return 0
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--daemon", required=True)
@@ -729,7 +746,7 @@ def main():
         fig = {"failures": soak.failures}
     print("soak figures:")
     for k, v in fig.items():
-        if k != "failures":
+        if k not in ("failures", "rss_timeline_mib"):
             print(f"  {k}: {v}")
     ok = not fig["failures"]
     print("soak: " + ("PASSED" if ok else "FAILED:\n  " + "\n  ".join(fig["failures"])))
