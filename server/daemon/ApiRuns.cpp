@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
@@ -128,7 +129,13 @@ void App::register_run_routes() {
         // restarted and counts its alive counters anew) are forgotten first, as the run's first
         // period forgets them anyway; the truck's state of the next period decides. Without this
         // the start was refused on the stale error for good: only a run start forgot it.
-        control_->truck_state_after_clearing_faults(std::chrono::milliseconds(500));
+        // Then three feedback periods (100 Hz): an error that persists (a truck sending bad
+        // checksums or a frozen counter) latches again and the start is refused as before,
+        // instead of a run that starts and stops at once.
+        if (control_->transport() != "sim") {
+          control_->truck_state_after_clearing_faults(std::chrono::milliseconds(500));
+          std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        }
         bool profiled = false;
         Plan exec = executable_plan(json::parse(plan->result), control_->vehicle(),
                                     config_.forward_speed, config_.reverse_speed, profiled);

@@ -541,3 +541,25 @@ TEST(CanRun, ARunStartsAfterTheTruckRestartedWhileIdle) {
   const json r = wait_run_end(port, run.json()["id"].get<std::string>(), 120s);
   EXPECT_EQ(r["status"], "parked") << r.dump().substr(0, 1000);
 }
+
+// The other side of the one above: an error that persists while idle (a truck sending bad
+// checksums) is not forgotten into a run that starts and stops at once: the start is refused,
+// nothing latches.
+TEST(CanRun, APersistentFeedbackErrorStillRefusesTheStart) {
+  TempDir d;
+  auto truck = start_truck(d.path, kLineStart);
+  Daemon dm(d.path, can_config(d.path));
+  const auto port = dm.port();
+  const std::string pid = plan_scenario(port, line_scenario(), "direct");
+  ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump() << truck->log();
+  ASSERT_EQ(truck->control("corrupt-checksum on"), "ok");
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (health(port)["truck_state"]["fault"].is_null() && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(10ms);
+  auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
+  EXPECT_EQ(run.status, 409) << run.body;
+  EXPECT_NE(run.body.find("checksum error"), std::string::npos) << run.body;
+  EXPECT_EQ(health(port)["emergency_stop"]["latched"], false);
+  EXPECT_EQ(health(port)["active_run"], nullptr);
+  ASSERT_EQ(truck->control("corrupt-checksum off"), "ok");
+}
