@@ -25,7 +25,8 @@ on the database. Checks (exit 1 when one fails):
     thread woke up late (cause late_wakeup: it runs SCHED_FIFO above every API thread, so only
     the scheduler/VM or another real-time thread can delay its start) or when a stall probe
     (one per CPU) stalled within a second of it; the rest (overruns while the machine was fine)
-    are counted against the API;
+    are counted against the API (misses before the first sample, the daemon's start-up, are
+    reported apart);
   - RSS flat: mean of the last quarter vs. the first quarter of the samples after the warm-up
     (the first 20 % of the time) grows by at most --rss-tolerance (0.20);
   - the database `PRAGMA integrity_check` = ok and every started run stored.
@@ -621,8 +622,11 @@ class Soak:
         samples = self.metric_samples + ([(now() - self.t0, final)] if final else [])
         key_o = 'dockpilot_control_deadline_misses_by_cause_total{cause="overrun"}'
         key_w = 'dockpilot_control_deadline_misses_by_cause_total{cause="late_wakeup"}'
-        prev_t, prev = 0.0, {key_o: 0, key_w: 0}
-        for t, m in samples:
+        # The first sample's counts are the start-up's (mlockall, migrations, the first periods
+        # before the port is open), taken as the load begins. Reported, not attributed.
+        prev_t, prev = samples[0] if samples else (0.0, {})
+        fig["misses_during_startup"] = int(prev.get(key_o, 0) + prev.get(key_w, 0))
+        for t, m in samples[1:]:
             d_over = m.get(key_o, 0) - prev.get(key_o, 0)
             d_wake = m.get(key_w, 0) - prev.get(key_w, 0)
             machine += d_wake
