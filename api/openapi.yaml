@@ -30,11 +30,24 @@ info:
     subscribe / unsubscribe, binary message data. A slow client loses its oldest messages
     (counted in /metrics as dockpilot_telemetry_dropped_total).
 
+    Transport security: when the configuration names a certificate and key (`http/tls`), the
+    daemon serves HTTPS and WSS only, on the same port (a plain HTTP request there is answered
+    400 `https_required` and closed, never routed). Without TLS it listens on a non-loopback
+    address only when the configuration says so (`http/allow_insecure: true`). Tokens may be
+    configured as `sha256:<hex>` of the token; clients send the token itself either way.
+
+    Audit trail: every action that took effect (scenario created, replaced or deleted, plan
+    submitted or cancelled, run started or stopped, emergency stop and its reset, vehicle changed)
+    is stored with the token's name, role, time, target id and a short detail, and read by
+    operators with `GET /api/v1/audit`. Refused requests leave no entry.
+
     Not part of this API: GET/HEAD of any other path (outside /api/ and /metrics) serves the
     browser HMI's files from the configured web root (`paths/web`, default the built web/dist),
     without a token; a missing file is a plain-text 404.
 servers:
   - url: http://127.0.0.1:8080
+  - url: https://dockpilot.depot.example:8443
+    description: with http/tls configured (the host name of the certificate)
 security:
   - bearer: []
 components:
@@ -78,6 +91,21 @@ components:
   schemas:
     EmergencyStop:
       $ref: 'schemas/telemetry_state.schema.json#/definitions/emergency_stop'
+    AuditEntry:
+      type: object
+      required: [id, at, actor, role, action, target, detail, remote]
+      properties:
+        id: {type: integer, description: increasing with time}
+        at: {type: string, format: date-time, description: "UTC, e.g. 2026-12-18T10:00:00.000Z"}
+        actor: {type: string, description: "the token's name from the configuration (never the token)"}
+        role: {type: string, enum: [viewer, operator]}
+        action:
+          type: string
+          enum: [scenario_created, scenario_replaced, scenario_deleted, plan_submitted, plan_cancelled,
+                 run_started, run_stopped, emergency_stop, emergency_stop_reset, vehicle_changed]
+        target: {type: string, nullable: true, description: "id of the scenario, plan or run acted on (the run of an emergency stop; null when none)"}
+        detail: {type: string, description: "short detail, at most 200 bytes (e.g. \"plan pl-...\", \"changed L1, trailer\")"}
+        remote: {type: string, nullable: true, description: "the client's address:port"}
     ScenarioEntry:
       type: object
       required: [id, name, created_at, updated_at]
@@ -450,6 +478,29 @@ paths:
       parameters: [{$ref: '#/components/parameters/limit'}]
       responses:
         '200': {description: events, content: {application/json: {schema: {type: object}}}}
+  /api/v1/audit:
+    get:
+      summary: The audit trail, newest first (operators only)
+      parameters:
+        - {$ref: '#/components/parameters/limit'}
+        - name: since
+          in: query
+          required: false
+          schema: {type: string, example: '2026-12-18T10:00:00Z'}
+          description: only entries at or after this UTC time (YYYY-MM-DDTHH:MM:SS[.fff]Z)
+      responses:
+        '200':
+          description: entries (at most limit, default 100)
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [entries]
+                properties:
+                  entries: {type: array, items: {$ref: '#/components/schemas/AuditEntry'}}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '422': {$ref: '#/components/responses/Invalid'}
   /api/v1/telemetry:
     get:
       summary: Live telemetry WebSocket (upgrade); see the description at the top

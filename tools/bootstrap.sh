@@ -11,6 +11,7 @@ PACKAGES=(
   libboost-dev libboost-system-dev libboost-program-options-dev
   libompl-dev
   libexpat1-dev
+  libssl-dev openssl  # HTTPS/WSS and hashed tokens (docs/daemon.md "Security"); the CLI for certs
   chromium fonts-liberation
   python3  # the scenario harness and the load benchmark (tools/harness, tools/bench)
   clang libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh, docs/fuzzing.md)

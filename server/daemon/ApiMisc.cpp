@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <regex>
 
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
@@ -35,6 +36,24 @@ static int limit_param(const Request& req, int fallback, int max) {
     throw ApiError{422, "invalid", "must be an integer in [1, " + std::to_string(max) + "]",
                    "/query/limit"};
   }
+}
+
+// ?since= of GET /api/v1/audit: a UTC time YYYY-MM-DDTHH:MM:SS[.f]Z, returned in the store's
+// form (milliseconds), so that comparing the text compares the times; "" when absent.
+static std::string audit_since_param(const Request& req) {
+  const std::string s = req.query_or("since", "");
+  if (s.empty()) return s;
+  static const std::regex re(
+      "^([0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2})(\\.([0-9]{1,3}))?Z$");
+  std::smatch m;
+  if (!std::regex_match(s, m, re))
+    throw ApiError{422, "invalid",
+                   "must be a UTC time such as 2026-12-18T10:00:00Z or "
+                   "2026-12-18T10:00:00.250Z",
+                   "/query/since"};
+  std::string ms = m[3].str();
+  ms.resize(3, '0');
+  return m[1].str() + "." + ms + "Z";
 }
 
 // The validated document's objects as the replanner takes them: an oriented box of length x
@@ -126,6 +145,14 @@ void App::register_misc_routes() {
           control_->set_vehicle(before);  // not stored: not in effect either
           throw;
         }
+        // The top-level settings that changed ("L1, trailer"), as the short detail.
+        const json was = vehicle_to_json(before), now = vehicle_to_json(v);
+        std::string changed;
+        for (auto it = now.begin(); it != now.end(); ++it)
+          if (!was.contains(it.key()) || was.at(it.key()) != it.value())
+            changed += (changed.empty() ? "" : ", ") + it.key();
+        audit(who, req, "vehicle_changed", "",
+              changed.empty() ? "unchanged" : "changed " + changed);
         return json_response(200, vehicle_to_json(v));
       });
 
@@ -201,7 +228,7 @@ void App::register_misc_routes() {
   // Any valid token may stop the truck. The stop latches: runs are refused until an operator
   // resets it.
   router_.add("POST", "/api/v1/emergency-stop", Role::Viewer,
-              [this](const Request&, const PathParams&, const Principal& who) {
+              [this](const Request& req, const PathParams&, const Principal& who) {
                 auto run = control_->active_run();
                 control_->emergency_stop(who.name);  // the truck first, the bookkeeping after
                 latch_estop(EstopLatchState{true, "api",
@@ -210,6 +237,8 @@ void App::register_misc_routes() {
                                             Store::now_iso(), who.name},
                             true);
                 store_->add_event(run ? *run : "", "emergency_stop", "by " + who.name);
+                audit(who, req, "emergency_stop", run ? *run : "",
+                      run ? "during run " + *run : "no run active");
                 return json_response(202, {{"stopping", true},
                                            {"run_id", run ? json(*run) : json(nullptr)},
                                            {"emergency_stop", estop_json(latch_.state())}});
@@ -219,7 +248,7 @@ void App::register_misc_routes() {
   // fault gone. It does not start anything: the operator starts the next run.
   router_.add(
       "POST", "/api/v1/emergency-stop/reset", Role::Operator,
-      [this](const Request&, const PathParams&, const Principal& who) {
+      [this](const Request& req, const PathParams&, const Principal& who) {
         const std::uint64_t generation = latch_.generation();
         const EstopLatchState was = latch_.state();
         if (!was.latched)
@@ -255,10 +284,29 @@ void App::register_misc_routes() {
               {{"emergency_stop", estop_json(latch_.state())}}};
         }
         queue_event({{"type", "event"}, {"kind", "emergency_stop_reset"}, {"by", who.name}});
+        audit(who, req, "emergency_stop_reset", "",
+              "latched by " + was.source + " at " + was.at + ": " + was.reason);
         return json_response(200, {{"emergency_stop", estop_json(latch_.state())},
                                    {"reset_by", who.name},
                                    {"was", estop_json(was)}});
       });
+
+  // The audit trail (migrations/0007_audit.sql): operators only, newest first.
+  router_.add("GET", "/api/v1/audit", Role::Operator,
+              [this](const Request& req, const PathParams&, const Principal&) {
+                const std::string since = audit_since_param(req);
+                json out = json::array();
+                for (const auto& a : store_->list_audit(limit_param(req, 100, 1000), since))
+                  out.push_back({{"id", a.id},
+                                 {"at", a.at},
+                                 {"actor", a.actor},
+                                 {"role", a.role},
+                                 {"action", a.action},
+                                 {"target", a.target.empty() ? json(nullptr) : json(a.target)},
+                                 {"detail", a.detail},
+                                 {"remote", a.remote.empty() ? json(nullptr) : json(a.remote)}});
+                return json_response(200, {{"entries", out}});
+              });
 
   router_.add_listed("GET", "/api/v1/telemetry", Role::Viewer);
 

@@ -72,7 +72,7 @@ json App::plan_view(const std::string& id, bool with_tree) {
 void App::register_plan_routes() {
   router_.add(
       "POST", "/api/v1/plans", Role::Operator,
-      [this](const Request& req, const PathParams&, const Principal&) {
+      [this](const Request& req, const PathParams&, const Principal& who) {
         json body = parse_json_body(req.body);
         validate("plan_request", body);
         json scenario;
@@ -145,6 +145,10 @@ void App::register_plan_routes() {
         row.created_at = Store::now_iso();
         store_->insert_plan(row);
         planners_->submit(job, std::move(place));
+        audit(who, req, "plan_submitted", job->id,
+              "planner " + row.planner + ", " +
+                  (scenario_id.empty() ? "inline scenario" : "scenario " + scenario_id) +
+                  ", slot " + slot_id);
         Response r =
             json_response(202, {{"id", job->id}, {"status", "queued"}, {"planner", row.planner}});
         r.headers.emplace_back("Location", "/api/v1/plans/" + job->id);
@@ -178,13 +182,14 @@ void App::register_plan_routes() {
               });
 
   router_.add("DELETE", "/api/v1/plans/{id}", Role::Operator,
-              [this](const Request&, const PathParams& p, const Principal&) {
+              [this](const Request& req, const PathParams& p, const Principal& who) {
                 auto row = store_->get_plan(p.at("id"));
                 if (!row) throw ApiError{404, "not_found", "no plan " + p.at("id"), ""};
                 if (!planners_->cancel(p.at("id")))
                   throw ApiError{
                       409, "finished",
                       "plan " + p.at("id") + " has already finished (" + row->status + ")", ""};
+                audit(who, req, "plan_cancelled", p.at("id"), "");
                 return json_response(202, {{"id", p.at("id")}, {"status", "cancelling"}});
               });
 }

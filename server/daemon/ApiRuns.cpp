@@ -168,6 +168,7 @@ void App::register_run_routes() {
           store_->add_event(row.id, "speed_profile",
                             "plan " + plan_id + " had no speed profile: core's profile applied");
         store_->add_event(row.id, "run_started", "plan " + plan_id + " by " + who.name);
+        audit(who, req, "run_started", row.id, "plan " + plan_id);
         Response r = json_response(201, run_json(row));
         r.headers.emplace_back("Location", "/api/v1/runs/" + row.id);
         return r;
@@ -245,7 +246,7 @@ void App::register_run_routes() {
       });
 
   router_.add("POST", "/api/v1/runs/{id}/stop", Role::Operator,
-              [this](const Request&, const PathParams& p, const Principal& who) {
+              [this](const Request& req, const PathParams& p, const Principal& who) {
                 auto row = store_->get_run(p.at("id"));
                 if (!row) throw ApiError{404, "not_found", "no run " + p.at("id"), ""};
                 auto active = control_->active_run();
@@ -253,6 +254,7 @@ void App::register_run_routes() {
                   throw ApiError{409, "not_active",
                                  "run " + row->id + " is " + row->status + ", not active", ""};
                 control_->stop_run("stopped by " + who.name);
+                audit(who, req, "run_stopped", row->id, "");
                 return json_response(202, {{"id", row->id}, {"status", "stopping"}});
               });
 }

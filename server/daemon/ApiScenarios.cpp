@@ -36,7 +36,7 @@ void App::register_scenario_routes() {
               });
 
   router_.add("POST", "/api/v1/scenarios", Role::Operator,
-              [this, check](const Request& req, const PathParams&, const Principal&) {
+              [this, check](const Request& req, const PathParams&, const Principal& who) {
                 json body = parse_json_body(req.body);
                 check(body);
                 ScenarioRow row;
@@ -45,6 +45,7 @@ void App::register_scenario_routes() {
                 row.body = dump_json(body);
                 row.created_at = row.updated_at = Store::now_iso();
                 store_->insert_scenario(row);
+                audit(who, req, "scenario_created", row.id, "'" + row.name + "'");
                 Response r = json_response(201, scenario_json(row, true));
                 r.headers.emplace_back("Location", "/api/v1/scenarios/" + row.id);
                 return r;
@@ -58,7 +59,7 @@ void App::register_scenario_routes() {
               });
 
   router_.add("PUT", "/api/v1/scenarios/{id}", Role::Operator,
-              [this, check](const Request& req, const PathParams& p, const Principal&) {
+              [this, check](const Request& req, const PathParams& p, const Principal& who) {
                 if (!store_->get_scenario(p.at("id")))
                   throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
                 json body = parse_json_body(req.body);
@@ -66,6 +67,8 @@ void App::register_scenario_routes() {
                 if (!store_->replace_scenario(p.at("id"), body.at("name").get<std::string>(),
                                               dump_json(body)))
                   throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
+                audit(who, req, "scenario_replaced", p.at("id"),
+                      "'" + body.at("name").get<std::string>() + "'");
                 return json_response(200, scenario_json(*store_->get_scenario(p.at("id")), true));
               });
 
@@ -73,7 +76,7 @@ void App::register_scenario_routes() {
   // scenario as it is at the run (a crate added after planning stops the run), so a plan cannot
   // do without it. Plans do not keep a copy for the same reason.
   router_.add("DELETE", "/api/v1/scenarios/{id}", Role::Operator,
-              [this](const Request&, const PathParams& p, const Principal&) {
+              [this](const Request& req, const PathParams& p, const Principal& who) {
                 const auto d = store_->delete_scenario(p.at("id"));
                 if (!d.found) throw ApiError{404, "not_found", "no scenario " + p.at("id"), ""};
                 if (!d.deleted) {
@@ -88,6 +91,7 @@ void App::register_scenario_routes() {
                                  "",
                                  {{"plans", d.plans}, {"runs", d.runs}}};
                 }
+                audit(who, req, "scenario_deleted", p.at("id"), "");
                 Response r;
                 r.status = 204;
                 r.content_type = "application/json";

@@ -201,6 +201,25 @@ void App::refuse_if_latched() const {
                  {{"emergency_stop", estop_json(l)}}};
 }
 
+void App::audit(const Principal& who, const Request& req, const std::string& action,
+                const std::string& target, const std::string& detail) {
+  AuditRow row;
+  row.actor = who.name;
+  row.role = role_name(who.role);
+  row.action = action;
+  row.target = target;
+  row.detail = detail;
+  row.remote = req.remote;
+  try {
+    store_->add_audit(row);
+  } catch (const std::exception& e) {
+    metrics_.audit_failures.fetch_add(1);
+    spdlog::error("audit row not stored ({}): {} {} {} {} [{}]", log_safe(e.what()),
+                  log_safe(row.actor), log_safe(row.action), log_safe(row.target),
+                  log_safe(row.detail), log_safe(row.remote));
+  }
+}
+
 void App::queue_event(json event) {
   std::lock_guard lock(events_mutex_);
   if (events_.size() < 1000) events_.push_back(std::move(event));

@@ -78,6 +78,11 @@ class App {
   /// Throws ApiError 409 emergency_stop_latched while the emergency stop is latched.
   void refuse_if_latched() const;
   void queue_event(nlohmann::json event);
+  /// Appends to the audit trail (Store::add_audit) what `who` did. An action has taken effect
+  /// when this is called: a store failure here is logged with the whole row (so the trail is at
+  /// least in the log) and counted, never turned into an error response.
+  void audit(const Principal& who, const Request& req, const std::string& action,
+             const std::string& target, const std::string& detail);
   nlohmann::json plan_view(const std::string& id, bool with_tree);
 
   Config config_;

@@ -2,26 +2,69 @@
 
 #include <algorithm>
 #include <cctype>
+#include <stdexcept>
+
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
 
 namespace dockpilot::server {
 
-static bool constant_time_equal(const std::string& a, const std::string& b) {
-  // Length leaks, content does not.
-  unsigned char diff = a.size() == b.size() ? 0 : 1;
-  const std::size_t n = std::max(a.size(), b.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    unsigned char ca = i < a.size() ? static_cast<unsigned char>(a[i]) : 0;
-    unsigned char cb = i < b.size() ? static_cast<unsigned char>(b[i]) : 0;
-    diff |= static_cast<unsigned char>(ca ^ cb);
+Sha256Digest sha256(const std::string& data) {
+  Sha256Digest d{};
+  unsigned int n = 0;
+  if (EVP_Digest(data.data(), data.size(), d.data(), &n, EVP_sha256(), nullptr) != 1 ||
+      n != d.size())
+    throw std::runtime_error("SHA-256 (OpenSSL EVP_Digest) failed");
+  return d;
+}
+
+std::string to_hex(const Sha256Digest& d) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  out.reserve(2 * d.size());
+  for (unsigned char b : d) {
+    out += digits[b >> 4];
+    out += digits[b & 0xf];
   }
-  return diff == 0;
+  return out;
+}
+
+static int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+std::optional<Sha256Digest> configured_token_digest(const std::string& token) {
+  const std::string prefix = kSha256Prefix;
+  if (token.compare(0, prefix.size(), prefix) != 0) return sha256(token);
+  const std::string hex = token.substr(prefix.size());
+  Sha256Digest d{};
+  if (hex.size() != 2 * d.size()) return std::nullopt;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const int hi = hex_value(hex[2 * i]), lo = hex_value(hex[2 * i + 1]);
+    if (hi < 0 || lo < 0) return std::nullopt;
+    d[i] = static_cast<unsigned char>(hi << 4 | lo);
+  }
+  return d;
+}
+
+Auth::Auth(const std::vector<ApiToken>& tokens) {
+  for (const auto& t : tokens) {
+    auto d = configured_token_digest(t.token);
+    if (!d) throw std::invalid_argument("token " + t.name + ": \"sha256:\" needs 64 hex digits");
+    entries_.push_back(Entry{t.name, t.role, *d});
+  }
 }
 
 std::optional<Principal> Auth::authenticate_token(const std::string& token) const {
   if (token.empty()) return std::nullopt;
+  const Sha256Digest presented = sha256(token);
   std::optional<Principal> found;
-  for (const auto& t : tokens_) {
-    if (constant_time_equal(t.token, token) && !found) found = Principal{t.name, t.role};
+  for (const auto& e : entries_) {
+    const bool same = CRYPTO_memcmp(e.digest.data(), presented.data(), presented.size()) == 0;
+    if (same && !found) found = Principal{e.name, e.role};
   }
   return found;
 }

@@ -3,11 +3,15 @@
 find_package(Boost 1.74 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
 find_package(spdlog REQUIRED)
+# HTTPS/WSS (Beast ssl_stream over Asio's OpenSSL binding) and the SHA-256 of hashed tokens:
+# Debian's libssl-dev (tools/bootstrap.sh).
+find_package(OpenSSL REQUIRED)
 
 add_library(dockpilot_asio STATIC AsioImpl.cpp)
 target_compile_definitions(dockpilot_asio PUBLIC BOOST_ASIO_SEPARATE_COMPILATION
                                                  BOOST_BEAST_SEPARATE_COMPILATION)
-target_link_libraries(dockpilot_asio PUBLIC Boost::boost Threads::Threads)
+target_link_libraries(dockpilot_asio PUBLIC Boost::boost Threads::Threads OpenSSL::SSL
+                                            OpenSSL::Crypto)
 
 file(GLOB DOCKPILOT_DAEMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM DOCKPILOT_DAEMON_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/AsioImpl.cpp

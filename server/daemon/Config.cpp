@@ -6,6 +6,7 @@
 #include <sstream>
 #include <thread>
 
+#include <boost/asio/ip/address.hpp>
 #include <nlohmann/json.hpp>
 
 #include "daemon/JsonUtil.hpp"
@@ -18,17 +19,22 @@ using nlohmann::json;
 
 std::string usage() {
   return "usage: dockpilotd --config FILE [--listen HOST:PORT] [--db PATH] [--log-level LEVEL]\n"
-         "                  [--port-file PATH]\n"
+         "                  [--port-file PATH] [--allow-insecure]\n"
          "  --config FILE      JSON configuration (tokens, vehicle, CAN transport, ...)\n"
          "  --listen HOST:PORT address to serve on (default 127.0.0.1:8080; port 0 = any)\n"
          "  --db PATH          SQLite database (overrides \"db\" in the file)\n"
          "  --log-level LEVEL  trace|debug|info|warn|error (default info)\n"
          "  --port-file PATH   write the bound TCP port to PATH once listening\n"
+         "  --allow-insecure   as http/allow_insecure: plain HTTP on a non-loopback address\n"
          "Bounds (in the file; config/dockpilotd.example.json lists every setting):\n"
          "  http/max_connections          open connections (default 128; more: 503)\n"
          "  telemetry/max_clients         WebSocket clients (default 32; more: 503)\n"
          "  planner/max_queued            plans waiting (default 64; more: 503 + Retry-After)\n"
-         "  dynamic_objects/max_objects   objects per push (default 256; more: 409)\n";
+         "  dynamic_objects/max_objects   objects per push (default 256; more: 409)\n"
+         "Security (docs/daemon.md \"Security\"):\n"
+         "  http/tls/certificate, http/tls/private_key  PEM files: serve HTTPS and WSS only\n"
+         "  http/allow_insecure           plain HTTP on a non-loopback address (default false)\n"
+         "  tokens/N/token                plain, or \"sha256:<hex>\" of the token\n";
 }
 
 static void parse_listen(const std::string& s, const std::string& what, Config& c) {
@@ -118,13 +124,35 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
 
   if (j.contains("http")) {
     const json& h = get_object(j, "http", "");
-    check_keys(h, "/http", {"body_limit_bytes", "timeout_s", "io_threads", "max_connections"});
+    check_keys(h, "/http",
+               {"body_limit_bytes", "timeout_s", "io_threads", "max_connections", "tls",
+                "allow_insecure"});
     c.body_limit =
         static_cast<std::size_t>(count(h, "/http", "body_limit_bytes", double(c.body_limit), 1));
     c.http_timeout_s = positive(h, "/http", "timeout_s", c.http_timeout_s);
     c.io_threads = static_cast<int>(count(h, "/http", "io_threads", c.io_threads, 1));
     c.max_connections = static_cast<std::size_t>(
         count(h, "/http", "max_connections", double(c.max_connections), 1));
+    if (h.contains("allow_insecure")) {
+      if (!h.at("allow_insecure").is_boolean())
+        throw_invalid("/http/allow_insecure", "must be true or false");
+      c.allow_insecure = h.at("allow_insecure").get<bool>();
+    }
+    if (h.contains("tls")) {
+      const json& t = get_object(h, "tls", "/http");
+      check_keys(t, "/http/tls", {"certificate", "private_key"});
+      auto pem_file = [&](const char* key) {
+        const std::string ptr = pointer_child("/http/tls", key);
+        if (!t.contains(key))
+          throw_invalid(ptr, "is required with /http/tls (a PEM file; relative to this file)");
+        const std::string file = resolve(base, get_string(t, key, "/http/tls"));
+        if (!fs::is_regular_file(file)) throw_invalid(ptr, "no such file: " + file);
+        if (!std::ifstream(file)) throw_invalid(ptr, "cannot read " + file);
+        return file;
+      };
+      c.tls.certificate = pem_file("certificate");
+      c.tls.private_key = pem_file("private_key");
+    }
   }
   if (j.contains("telemetry")) {
     const json& t = get_object(j, "telemetry", "");
@@ -200,9 +228,21 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
     ApiToken t;
     t.name = get_string(toks[i], "name", p);
     t.token = get_string(toks[i], "token", p);
-    if (t.token.size() < 16)
+    // Plain text, or "sha256:<64 hex>": the SHA-256 of the plain text (`printf %s TOKEN |
+    // sha256sum`), so the file does not hold the secret.
+    const bool hashed = t.token.rfind(kSha256Prefix, 0) == 0;
+    if (!hashed && t.token.size() < 16)
       throw_invalid(pointer_child(p, "token"), "must be at least 16 characters");
-    if (!seen.insert(t.token).second) throw_invalid(pointer_child(p, "token"), "duplicate token");
+    auto digest = configured_token_digest(t.token);
+    if (!digest)
+      throw_invalid(pointer_child(p, "token"),
+                    "a hashed token is \"sha256:\" followed by the 64 hex digits of the token's "
+                    "SHA-256 (got " +
+                        std::to_string(t.token.size() - std::string(kSha256Prefix).size()) +
+                        " characters, or not all hex digits)");
+    // A hashed and a plain form of the same secret are the same token.
+    if (!seen.insert(to_hex(*digest)).second)
+      throw_invalid(pointer_child(p, "token"), "duplicate token");
     auto role = parse_role(get_string(toks[i], "role", p));
     if (!role) throw_invalid(pointer_child(p, "role"), "must be \"viewer\" or \"operator\"");
     t.role = *role;
@@ -252,9 +292,30 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
   }
 }
 
+bool is_loopback_host(const std::string& host) {
+  if (host == "localhost") return true;
+  boost::system::error_code ec;
+  const auto a = boost::asio::ip::make_address(host, ec);
+  return !ec && a.is_loopback();
+}
+
+// Issue 14 item 8: tokens and commands in plain text only on this machine. Checked after the
+// flags, so that --listen cannot bypass it.
+static void check_listen_security(const Config& c) {
+  if (c.tls.enabled() || c.allow_insecure || is_loopback_host(c.listen_host)) return;
+  throw ConfigError("listen address " + c.listen_host + ":" + std::to_string(c.listen_port) +
+                    " is not a loopback address and no TLS is configured: bearer tokens and "
+                    "commands would cross the network in plain text. Set /http/tls "
+                    "(certificate and private_key) in " +
+                    c.config_path +
+                    ", or, on a network you trust, \"allow_insecure\": true in /http "
+                    "(/http/allow_insecure; or the --allow-insecure flag)");
+}
+
 Config load_config(const std::vector<std::string>& args) {
   Config c;
   std::string listen_flag, db_flag, log_flag;
+  bool allow_insecure_flag = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -271,6 +332,8 @@ Config load_config(const std::vector<std::string>& args) {
       log_flag = value();
     else if (a == "--port-file")
       c.port_file = value();
+    else if (a == "--allow-insecure")
+      allow_insecure_flag = true;
     else
       throw ConfigError("unknown argument '" + a + "'\n" + usage());
   }
@@ -291,7 +354,9 @@ Config load_config(const std::vector<std::string>& args) {
   if (!listen_flag.empty()) parse_listen(listen_flag, "--listen", c);
   if (!db_flag.empty()) c.db_path = db_flag;
   if (!log_flag.empty()) c.log_level = log_flag;
+  if (allow_insecure_flag) c.allow_insecure = true;
   static const std::set<std::string> levels{"trace", "debug", "info", "warn", "error"};
+  check_listen_security(c);
   if (!levels.count(c.log_level))
     throw ConfigError("log level: must be trace|debug|info|warn|error, got '" + c.log_level + "'");
   if (c.db_path.empty()) throw ConfigError("--db: required (or \"db\" in the config file)");

@@ -31,6 +31,17 @@ struct CanConfig {
   bool candump = true;              ///< log every frame of each run beside the database
 };
 
+/// HTTPS and WSS ("http/tls"): when both files are named, every connection must be TLS (a
+/// plain HTTP request is answered 400 and closed, never routed).
+struct TlsConfig {
+  std::string certificate;  ///< PEM certificate chain (the server's first), resolved path
+  std::string private_key;  ///< PEM private key of that certificate, resolved path
+  bool enabled() const { return !certificate.empty(); }
+};
+
+/// Whether `host` (an IP address or "localhost") is a loopback address (127.0.0.0/8, ::1).
+bool is_loopback_host(const std::string& host);
+
 /// Everything dockpilotd needs. Required in the file: "tokens", "vehicle", "can"; the rest have
 /// the defaults written here (documented in config/dockpilotd.example.json).
 struct Config {
@@ -56,6 +67,10 @@ struct Config {
   /// Open TCP connections (HTTP and WebSocket) served at once; one more is answered 503 with
   /// Retry-After and closed ("http/max_connections").
   std::size_t max_connections = 128;
+  TlsConfig tls;  ///< "http/tls"
+  /// "http/allow_insecure": listen on a non-loopback address without TLS. Without it (or TLS)
+  /// such a listen address is a start-up error.
+  bool allow_insecure = false;
 
   // Telemetry ("telemetry").
   double telemetry_rate_hz = 20.0;  ///< WebSocket state rate

@@ -113,6 +113,14 @@ std::string Metrics::render() const {
   for (const auto& [what, n] : refused)
     out +=
         std::string("dockpilot_refused_total{what=\"") + what + "\"} " + std::to_string(n) + "\n";
+  counter(out, "dockpilot_audit_failures_total",
+          "audit rows that could not be stored (each logged as an error with the whole row)",
+          audit_failures.load());
+  counter(out, "dockpilot_tls_handshake_failures_total", "TLS handshakes that failed",
+          tls_handshake_failures.load());
+  counter(out, "dockpilot_tls_plain_refused_total",
+          "plain HTTP connections to the TLS listener, answered 400 and closed",
+          tls_plain_refused.load());
   for (const auto& f : extra) f(out);
   return out;
 }

@@ -59,6 +59,12 @@ struct Metrics {
       refused_objects{0};
   std::atomic<std::uint64_t> ws_messages_sent{0}, ws_messages_dropped{0};
 
+  // Security (issue 14 item 8)
+  std::atomic<std::uint64_t> audit_failures{0};  ///< audit rows the store refused (logged)
+  /// Connections refused before any request was routed: a failed TLS handshake, or plain HTTP
+  /// to a TLS listener.
+  std::atomic<std::uint64_t> tls_handshake_failures{0}, tls_plain_refused{0};
+
   /// Extra gauges rendered by whoever owns the value (e.g. store writer counters).
   std::vector<std::function<void(std::string&)>> extra;
 

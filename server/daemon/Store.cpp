@@ -444,4 +444,49 @@ std::vector<EventRow> Store::list_events(int limit) {
   return out;
 }
 
+static std::string cut_utf8(std::string s, std::size_t max) {
+  if (s.size() <= max) return s;
+  std::size_t n = max;
+  // Back to the first byte of a character (continuation bytes are 10xxxxxx).
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+  s.resize(n);
+  return s;
+}
+
+std::int64_t Store::add_audit(AuditRow row) {
+  if (row.at.empty()) row.at = now_iso();
+  row.detail = cut_utf8(std::move(row.detail), kAuditDetailMax);
+  std::lock_guard lock(mutex_);
+  SQLite::Transaction tx(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+  SQLite::Statement q(*db_,
+                      "INSERT INTO audit(at, actor, role, action, target, detail, remote) "
+                      "VALUES(?, ?, ?, ?, ?, ?, ?)");
+  q.bind(1, row.at);
+  q.bind(2, row.actor);
+  q.bind(3, row.role);
+  q.bind(4, row.action);
+  bind_text_or_null(q, 5, row.target);
+  q.bind(6, row.detail);
+  bind_text_or_null(q, 7, row.remote);
+  q.exec();
+  const std::int64_t id = db_->getLastInsertRowid();
+  tx.commit();
+  return id;
+}
+
+std::vector<AuditRow> Store::list_audit(int limit, const std::string& since) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement q(*db_,
+                      "SELECT id, at, actor, role, action, target, detail, remote FROM audit "
+                      "WHERE at >= ? ORDER BY id DESC LIMIT ?");
+  q.bind(1, since);
+  q.bind(2, limit);
+  std::vector<AuditRow> out;
+  while (q.executeStep())
+    out.push_back(AuditRow{q.getColumn(0).getInt64(), col_text(q, 1), col_text(q, 2),
+                           col_text(q, 3), col_text(q, 4), col_text(q, 5), col_text(q, 6),
+                           col_text(q, 7)});
+  return out;
+}
+
 }  // namespace dockpilot::server

@@ -35,6 +35,19 @@ struct EventRow {
   std::string at, run_id, kind, message;
 };
 
+/// One row of the audit trail (migrations/0007_audit.sql).
+struct AuditRow {
+  std::int64_t id = 0;
+  std::string at;      ///< UTC, Store::now_iso()
+  std::string actor;   ///< token name
+  std::string role;    ///< viewer | operator
+  std::string action;  ///< plan_submitted, run_started, ...
+  std::string target;  ///< id acted on, "" when none
+  std::string detail;  ///< short, at most kAuditDetailMax bytes
+  std::string remote;  ///< peer address, "" when unknown
+};
+inline constexpr std::size_t kAuditDetailMax = 200;
+
 /// Opens a connection the way every daemon connection is opened: WAL, busy timeout, foreign
 /// keys on.
 std::unique_ptr<SQLite::Database> open_database(const std::string& path);
@@ -99,6 +112,12 @@ class Store {
   void save_estop_latch(const EstopLatchState& s);
   /// Stores the reset of the latch by `by` (and its event) in one transaction.
   void reset_estop_latch(const std::string& by, const EstopLatchState& was);
+
+  /// Appends an audit row (at, when empty, is now; detail cut to kAuditDetailMax bytes at a
+  /// UTF-8 character boundary). Returns its id.
+  std::int64_t add_audit(AuditRow row);
+  /// Newest first, at most `limit`; `since` (an ISO time as written, "" = none): rows at or after.
+  std::vector<AuditRow> list_audit(int limit, const std::string& since);
 
   void add_event(const std::string& run_id, const std::string& kind, const std::string& message);
   std::vector<EventRow> list_events(int limit);

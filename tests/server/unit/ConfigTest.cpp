@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "TestConfig.hpp"
 
 using namespace dockpilot::server;
@@ -21,7 +23,7 @@ static std::string error_of(const std::filesystem::path& dir, const nlohmann::js
 TEST(Config, ValidFileAndFlagOverrides) {
   TempDir d;
   Config c = load_config({"--config", write_config(d.path, config_json(d.path)), "--listen",
-                          "0.0.0.0:9001", "--db", "/tmp/x.db"});
+                          "0.0.0.0:9001", "--db", "/tmp/x.db", "--allow-insecure"});
   EXPECT_EQ(c.listen_host, "0.0.0.0");
   EXPECT_EQ(c.listen_port, 9001);
   EXPECT_EQ(c.db_path, "/tmp/x.db");
@@ -166,4 +168,108 @@ TEST(Config, BoundsHaveDefaultsAndBadValuesNameTheSetting) {
   EXPECT_NE(error_of(d.path, unknown).find("/dynamic_objects/max: unknown setting"),
             std::string::npos);
   EXPECT_NE(usage().find("planner/max_queued"), std::string::npos);
+}
+
+// Issue 14 item 8: plain HTTP only on loopback unless the configuration says otherwise.
+TEST(Config, NonLoopbackListenNeedsTlsOrAnExplicitAllowInsecure) {
+  TempDir d;
+  const auto j = config_json(d.path);
+  const std::string file = write_config(d.path, j);
+  for (const char* listen : {"0.0.0.0:8080", "192.168.10.4:80", "[::]:8080", "::0:8080"}) {
+    const std::string e = error_of({"--config", file, "--listen", listen});
+    EXPECT_NE(e.find("not a loopback address"), std::string::npos) << listen << ": " << e;
+    EXPECT_NE(e.find("/http/tls"), std::string::npos) << e;
+    EXPECT_NE(e.find("/http/allow_insecure"), std::string::npos) << e;
+  }
+  auto in_file = j;
+  in_file["listen"] = "10.0.0.1:8080";
+  EXPECT_NE(error_of(d.path, in_file).find("10.0.0.1:8080 is not a loopback address"),
+            std::string::npos);
+  // Loopback addresses need nothing.
+  for (const char* listen : {"127.0.0.1:0", "127.1.2.3:8080", "localhost:8080", "::1:8080"})
+    EXPECT_EQ(error_of({"--config", file, "--listen", listen}), "") << listen;
+  EXPECT_TRUE(is_loopback_host("::1"));
+  EXPECT_FALSE(is_loopback_host("dockpilot.example"));
+  // Said explicitly: in the file, or by the flag.
+  auto allowed = j;
+  allowed["http"] = {{"allow_insecure", true}};
+  Config c = load_config({"--config", write_config(d.path, allowed), "--listen", "0.0.0.0:8080"});
+  EXPECT_TRUE(c.allow_insecure);
+  EXPECT_EQ(c.listen_host, "0.0.0.0");
+  EXPECT_EQ(error_of({"--config", file, "--listen", "0.0.0.0:8080", "--allow-insecure"}), "");
+  auto denied = j;
+  denied["http"] = {{"allow_insecure", false}};
+  EXPECT_NE(error_of({"--config", write_config(d.path, denied), "--listen", "0.0.0.0:1"})
+                .find("not a loopback address"),
+            std::string::npos);
+}
+
+TEST(Config, TlsSettingsAreResolvedAndErrorsNameTheField) {
+  TempDir d;
+  std::ofstream(d.path / "cert.pem") << "-----BEGIN CERTIFICATE-----\n";
+  std::ofstream(d.path / "key.pem") << "-----BEGIN PRIVATE KEY-----\n";
+  auto j = config_json(d.path);
+  j["http"] = {
+      {"tls", {{"certificate", "cert.pem"}, {"private_key", (d.path / "key.pem").string()}}}};
+  Config c = load_config({"--config", write_config(d.path, j), "--listen", "0.0.0.0:8443"});
+  EXPECT_TRUE(c.tls.enabled());
+  EXPECT_EQ(c.tls.certificate, (d.path / "cert.pem").string());  // relative to the file
+  EXPECT_EQ(c.tls.private_key, (d.path / "key.pem").string());
+  EXPECT_FALSE(c.allow_insecure);
+  EXPECT_FALSE(load(d.path, config_json(d.path)).tls.enabled());
+
+  auto no_key = j;
+  no_key["http"]["tls"].erase("private_key");
+  EXPECT_NE(error_of(d.path, no_key).find("/http/tls/private_key: is required"), std::string::npos)
+      << error_of(d.path, no_key);
+  auto no_cert = j;
+  no_cert["http"]["tls"].erase("certificate");
+  EXPECT_NE(error_of(d.path, no_cert).find("/http/tls/certificate: is required"),
+            std::string::npos);
+  auto missing = j;
+  missing["http"]["tls"]["certificate"] = "nope.pem";
+  EXPECT_NE(error_of(d.path, missing).find("/http/tls/certificate: no such file"),
+            std::string::npos)
+      << error_of(d.path, missing);
+  auto a_dir = j;
+  a_dir["http"]["tls"]["private_key"] = d.path.string();
+  EXPECT_NE(error_of(d.path, a_dir).find("/http/tls/private_key: no such file"), std::string::npos);
+  auto not_string = j;
+  not_string["http"]["tls"]["certificate"] = 3;
+  EXPECT_NE(error_of(d.path, not_string).find("/http/tls/certificate"), std::string::npos);
+  auto unknown = j;
+  unknown["http"]["tls"]["ciphers"] = "ALL";
+  EXPECT_NE(error_of(d.path, unknown).find("/http/tls/ciphers: unknown setting"),
+            std::string::npos);
+  auto not_object = j;
+  not_object["http"]["tls"] = true;
+  EXPECT_NE(error_of(d.path, not_object).find("/http/tls"), std::string::npos);
+  auto bad_bool = j;
+  bad_bool["http"]["allow_insecure"] = "yes";
+  EXPECT_NE(error_of(d.path, bad_bool).find("/http/allow_insecure: must be true or false"),
+            std::string::npos);
+}
+
+TEST(Config, HashedTokensAreReadAndMalformedOnesNamed) {
+  TempDir d;
+  auto j = config_json(d.path);
+  const std::string hashed = std::string(kSha256Prefix) + to_hex(sha256(kOperatorToken));
+  j["tokens"][0]["token"] = hashed;
+  Config c = load(d.path, j);
+  EXPECT_EQ(c.tokens[0].token, hashed);
+
+  auto short_hash = j;
+  short_hash["tokens"][1]["token"] = "sha256:abcdef";
+  const std::string e = error_of(d.path, short_hash);
+  EXPECT_NE(e.find("/tokens/1/token"), std::string::npos) << e;
+  EXPECT_NE(e.find("64 hex digits"), std::string::npos) << e;
+  EXPECT_NE(e.find("got 6 characters"), std::string::npos) << e;
+  auto not_hex = j;
+  not_hex["tokens"][1]["token"] = "sha256:" + std::string(64, 'z');
+  EXPECT_NE(error_of(d.path, not_hex).find("/tokens/1/token"), std::string::npos);
+  // The hash of a token configured in plain as well is the same token twice.
+  auto twice = j;
+  twice["tokens"][1]["token"] = kOperatorToken;
+  EXPECT_NE(error_of(d.path, twice).find("/tokens/1/token: duplicate token"), std::string::npos)
+      << error_of(d.path, twice);
 }
