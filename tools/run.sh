@@ -13,7 +13,8 @@ TARGETS="dockpilotd hmi" "$ROOT/tools/build.sh"
 
 node -e '
   const c = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
-  const url = "http://" + process.argv[2].replace(/^0\.0\.0\.0:/, "127.0.0.1:") + "/";
+  const scheme = c.http && c.http.tls ? "https://" : "http://";
+  const url = scheme + process.argv[2].replace(/^0\.0\.0\.0:/, "127.0.0.1:") + "/";
   console.log("\nDockPilot HMI: open " + url);
   for (const t of c.tokens) console.log("  " + t.role.padEnd(8) + " token: " + t.token + "  (" + t.name + ")");
   console.log("  truck: simulated (can.transport \"" + c.can.transport + "\"); stop with Ctrl-C\n");

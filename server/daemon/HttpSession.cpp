@@ -11,34 +11,42 @@ namespace dockpilot::server {
 static constexpr const char* kTelemetryPath = "/api/v1/telemetry";
 static constexpr const char* kPlainSubprotocol = "dockpilot.telemetry.v1";
 
-HttpSession::HttpSession(tcp::socket&& socket, ServerContext& ctx)
-    : stream_(std::move(socket)), ctx_(ctx) {
+template <class Stream>
+HttpSession<Stream>::HttpSession(Stream&& stream, ServerContext& ctx, beast::flat_buffer&& buffer)
+    : stream_(std::move(stream)), buffer_(std::move(buffer)), ctx_(ctx) {
   beast::error_code ec;
-  auto ep = stream_.socket().remote_endpoint(ec);
+  auto ep = beast::get_lowest_layer(stream_).socket().remote_endpoint(ec);
   if (!ec) remote_ = ep.address().to_string() + ":" + std::to_string(ep.port());
 }
 
-HttpSession::~HttpSession() {
+template <class Stream>
+HttpSession<Stream>::~HttpSession() {
   ctx_.open_connections.fetch_sub(1);
+}
+
+static std::chrono::milliseconds timeout_of(const ServerContext& ctx) {
+  return std::chrono::milliseconds(static_cast<long long>(ctx.timeout_s * 1000));
 }
 
 namespace {
 
-/// A connection beyond http/max_connections: answered 503 at once and closed, without parsing
-/// anything. What the client sent is read and dropped until it closes (or 2 s pass), so that the
-/// close does not reset the connection before the client has read the answer.
+/// A connection refused before any request is parsed: a connection beyond http/max_connections
+/// (503), plain HTTP to the TLS listener (400). The answer is written at once in plain text and
+/// the connection closed; what the client sent is read and dropped until it closes (or 2 s
+/// pass), so that the close does not reset the connection before the client has read the answer.
 class RefusedConnection : public std::enable_shared_from_this<RefusedConnection> {
  public:
-  RefusedConnection(tcp::socket&& socket, std::size_t max) : stream_(std::move(socket)) {
-    const std::string body = dump_json(
-        {{"status", 503},
-         {"error", "too_many_connections"},
-         {"message", "the daemon serves at most " + std::to_string(max) +
-                         " connections at once (http/max_connections); try again shortly"}});
-    response_ =
-        "HTTP/1.1 503 Service Unavailable\r\nServer: dockpilotd\r\nContent-Type: "
-        "application/json\r\nRetry-After: 1\r\nConnection: close\r\nContent-Length: " +
-        std::to_string(body.size()) + "\r\n\r\n" + body;
+  RefusedConnection(beast::tcp_stream&& stream, std::string response)
+      : stream_(std::move(stream)), response_(std::move(response)) {}
+  /// The full HTTP/1.1 response text of a refusal.
+  static std::string response(int status, const std::string& error, const std::string& message,
+                              const std::string& extra_headers = "") {
+    const std::string body =
+        dump_json({{"status", status}, {"error", error}, {"message", message}});
+    return "HTTP/1.1 " + std::to_string(status) + " " + reason_phrase(status) +
+           "\r\nServer: dockpilotd\r\nContent-Type: application/json\r\n" + extra_headers +
+           "Connection: close\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n" +
+           body;
   }
   void run() {
     stream_.expires_after(std::chrono::seconds(2));
@@ -63,20 +71,91 @@ class RefusedConnection : public std::enable_shared_from_this<RefusedConnection>
   char buf_[1024];
 };
 
+/// The first bytes of a connection to the TLS listener: a TLS ClientHello goes on to an HTTPS
+/// session (with the bytes read so far), anything else is answered 400 and closed, so that a
+/// token sent in plain text by mistake is never acted on. Holds the connection's place in
+/// ctx.open_connections until it hands the connection over.
+class TlsDetector : public std::enable_shared_from_this<TlsDetector> {
+ public:
+  TlsDetector(tcp::socket&& socket, ServerContext& ctx, ssl::context& tls)
+      : stream_(std::move(socket)), ctx_(ctx), tls_(tls) {}
+  ~TlsDetector() {
+    if (!handed_over_) ctx_.open_connections.fetch_sub(1);
+  }
+  void run() {
+    net::dispatch(stream_.get_executor(), [self = shared_from_this()] {
+      self->stream_.expires_after(timeout_of(self->ctx_));
+      beast::async_detect_ssl(self->stream_, self->buffer_,
+                              beast::bind_front_handler(&TlsDetector::on_detect, self));
+    });
+  }
+
+ private:
+  void on_detect(beast::error_code ec, bool is_tls) {
+    if (ec) return;  // closed or timed out before saying anything
+    if (is_tls) {
+      handed_over_ = true;
+      std::make_shared<HttpSession<TlsStream>>(TlsStream(std::move(stream_), tls_), ctx_,
+                                               std::move(buffer_))
+          ->run();
+      return;
+    }
+    ctx_.metrics->tls_plain_refused.fetch_add(1);
+    beast::error_code e;
+    auto ep = stream_.socket().remote_endpoint(e);
+    spdlog::info("{}: plain HTTP to the TLS listener: 400 https_required",
+                 e ? std::string("-") : ep.address().to_string() + ":" + std::to_string(ep.port()));
+    std::make_shared<RefusedConnection>(
+        std::move(stream_),
+        RefusedConnection::response(400, "https_required",
+                                    "this daemon serves HTTPS and WSS only (http/tls): use "
+                                    "https:// or wss://; the request was not read"))
+        ->run();
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  ServerContext& ctx_;
+  ssl::context& tls_;
+  bool handed_over_ = false;
+};
+
 }  // namespace
 
-void HttpSession::run() {
-  net::dispatch(stream_.get_executor(),
-                beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+template <class Stream>
+void HttpSession<Stream>::run() {
+  if constexpr (kTls) {
+    // On the connection's strand already (the TlsDetector's handler).
+    beast::get_lowest_layer(stream_).expires_after(timeout_of(ctx_));
+    stream_.async_handshake(
+        ssl::stream_base::server, buffer_.data(),
+        beast::bind_front_handler(&HttpSession::on_handshake, this->shared_from_this()));
+  } else {
+    net::dispatch(stream_.get_executor(),
+                  beast::bind_front_handler(&HttpSession::do_read, this->shared_from_this()));
+  }
 }
 
-void HttpSession::do_read() {
+template <class Stream>
+void HttpSession<Stream>::on_handshake(beast::error_code ec, std::size_t used) {
+  if (ec) {
+    // An untrusted certificate on the client's side, a scanner, a timeout: nothing was served.
+    ctx_.metrics->tls_handshake_failures.fetch_add(1);
+    spdlog::info("{}: TLS handshake failed: {}", remote_, log_safe(ec.message()));
+    return;
+  }
+  buffer_.consume(used);  // the ClientHello bytes the detection had read
+  do_read();
+}
+
+template <class Stream>
+void HttpSession<Stream>::do_read() {
   parser_.emplace();
   parser_->body_limit(ctx_.body_limit);
   parser_->header_limit(16 * 1024);
-  stream_.expires_after(std::chrono::milliseconds(static_cast<long long>(ctx_.timeout_s * 1000)));
+  beast::get_lowest_layer(stream_).expires_after(timeout_of(ctx_));
   http::async_read(stream_, buffer_, *parser_,
-                   beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+                   beast::bind_front_handler(&HttpSession::on_read, this->shared_from_this()));
 }
 
 Request to_request(http::request<http::string_body>& req, const std::string& remote) {
@@ -102,8 +181,9 @@ http::response<http::string_body> to_beast(const Response& r, unsigned version, 
   return res;
 }
 
-void HttpSession::log(const std::string& method, const std::string& target, int status,
-                      std::size_t bytes) {
+template <class Stream>
+void HttpSession<Stream>::log(const std::string& method, const std::string& target, int status,
+                              std::size_t bytes) {
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count();
   ctx_.metrics->http_seconds.observe(ms / 1000.0);
@@ -114,13 +194,21 @@ void HttpSession::log(const std::string& method, const std::string& target, int 
                log_safe(redact_target(target)), status, bytes, ms);
 }
 
-void HttpSession::on_read(beast::error_code ec, std::size_t) {
+template <class Stream>
+void HttpSession<Stream>::on_read(beast::error_code ec, std::size_t) {
   t0_ = std::chrono::steady_clock::now();
-  if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
-      ec == net::error::operation_aborted || ec == net::error::connection_reset ||
-      ec == net::error::eof) {
-    return do_close();
+  if (ec == http::error::end_of_stream) return do_close();
+  if (ec == beast::error::timeout || ec == net::error::operation_aborted ||
+      ec == net::error::connection_reset || ec == net::error::eof ||
+      ec == ssl::error::stream_truncated) {
+    // Gone or silent: a TLS shutdown would only wait for it; a plain one costs nothing.
+    if constexpr (!kTls) do_close();
+    return;
   }
+  // After these answers the client may still be sending the rest of its request: the close
+  // reads and drops it first (do_close), so that the unread bytes do not reset the connection
+  // before the client has read the answer.
+  if (ec) unread_ = true;
   if (ec == http::error::body_limit) {
     auto r = error_response(413, "payload_too_large",
                             "request body exceeds " + std::to_string(ctx_.body_limit) + " bytes");
@@ -145,7 +233,8 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   }
 }
 
-void HttpSession::handle_request(http::request<http::string_body>&& req) {
+template <class Stream>
+void HttpSession<Stream>::handle_request(http::request<http::string_body>&& req) {
   if (websocket::is_upgrade(req)) return upgrade(std::move(req));
 
   Request r = to_request(req, remote_);
@@ -162,7 +251,8 @@ void HttpSession::handle_request(http::request<http::string_body>&& req) {
   send(std::move(res), !keep);
 }
 
-void HttpSession::upgrade(http::request<http::string_body>&& req) {
+template <class Stream>
+void HttpSession<Stream>::upgrade(http::request<http::string_body>&& req) {
   Request r;
   r.method = "GET";
   r.target = std::string(req.target());
@@ -209,30 +299,61 @@ void HttpSession::upgrade(http::request<http::string_body>&& req) {
   else if (offers_subprotocol(protocols, kPlainSubprotocol))
     selected = kPlainSubprotocol;
   log("WS", r.target, 101, 0);
-  std::make_shared<WebSocketSession>(stream_.release_socket(), ctx_, selected)->run(std::move(req));
+  // The stream (TLS state included) moves to the WebSocket session; nothing here touches it again.
+  std::make_shared<WebSocketSession<Stream>>(std::move(stream_), ctx_, selected)
+      ->run(std::move(req));
 }
 
-void HttpSession::send(http::response<http::string_body>&& res, bool close) {
+template <class Stream>
+void HttpSession<Stream>::send(http::response<http::string_body>&& res, bool close) {
   res_ = std::make_shared<http::response<http::string_body>>(std::move(res));
-  stream_.expires_after(std::chrono::milliseconds(static_cast<long long>(ctx_.timeout_s * 1000)));
-  http::async_write(stream_, *res_,
-                    beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
+  beast::get_lowest_layer(stream_).expires_after(timeout_of(ctx_));
+  http::async_write(
+      stream_, *res_,
+      beast::bind_front_handler(&HttpSession::on_write, this->shared_from_this(), close));
 }
 
-void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
+template <class Stream>
+void HttpSession<Stream>::on_write(bool close, beast::error_code ec, std::size_t) {
   res_.reset();
-  if (ec) return do_close();
+  if (ec) {
+    if constexpr (!kTls) do_close();
+    return;
+  }
   if (close) return do_close();
   do_read();
 }
 
-void HttpSession::do_close() {
-  beast::error_code ec;
-  stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+template <class Stream>
+void HttpSession<Stream>::do_close() {
+  if constexpr (kTls) {
+    if (unread_) return drain();
+    // close_notify, bounded by the timeout; the socket closes with the session either way.
+    beast::get_lowest_layer(stream_).expires_after(timeout_of(ctx_));
+    stream_.async_shutdown([self = this->shared_from_this()](beast::error_code) {});
+  } else {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  }
 }
 
-Listener::Listener(net::io_context& ioc, const tcp::endpoint& endpoint, ServerContext& ctx)
-    : ioc_(ioc), acceptor_(net::make_strand(ioc)), ctx_(ctx) {
+template <class Stream>
+void HttpSession<Stream>::drain() {
+  // Until the client closes (having read the answer), at most 2 s; then the socket closes.
+  beast::get_lowest_layer(stream_).expires_after(std::chrono::seconds(2));
+  buffer_.clear();
+  stream_.async_read_some(buffer_.prepare(4096),
+                          [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
+                            if (!ec) self->drain();
+                          });
+}
+
+template class HttpSession<PlainStream>;
+template class HttpSession<TlsStream>;
+
+Listener::Listener(net::io_context& ioc, const tcp::endpoint& endpoint, ServerContext& ctx,
+                   ssl::context* tls)
+    : ioc_(ioc), acceptor_(net::make_strand(ioc)), ctx_(ctx), tls_(tls) {
   beast::error_code ec;
   auto fail = [&](const char* what) {
     throw std::runtime_error(std::string("listen on ") + endpoint.address().to_string() + ":" +
@@ -275,9 +396,21 @@ void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
   } else if (ctx_.open_connections.fetch_add(1) >= ctx_.max_connections) {
     ctx_.open_connections.fetch_sub(1);
     ctx_.metrics->refused_connections.fetch_add(1);
-    std::make_shared<RefusedConnection>(std::move(socket), ctx_.max_connections)->run();
+    // In plain text even on the TLS listener: a TLS client then sees a failed handshake.
+    std::make_shared<RefusedConnection>(
+        beast::tcp_stream(std::move(socket)),
+        RefusedConnection::response(503, "too_many_connections",
+                                    "the daemon serves at most " +
+                                        std::to_string(ctx_.max_connections) +
+                                        " connections at once (http/max_connections); try "
+                                        "again shortly",
+                                    "Retry-After: 1\r\n"))
+        ->run();
+  } else if (tls_) {
+    std::make_shared<TlsDetector>(std::move(socket), ctx_, *tls_)->run();  // takes over the place
   } else {
-    std::make_shared<HttpSession>(std::move(socket), ctx_)->run();  // takes over the place
+    std::make_shared<HttpSession<PlainStream>>(PlainStream(std::move(socket)), ctx_)
+        ->run();  // takes over the place
   }
   if (acceptor_.is_open()) do_accept();
 }

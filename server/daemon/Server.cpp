@@ -13,6 +13,7 @@
 
 #include "daemon/App.hpp"
 #include "daemon/HttpSession.hpp"
+#include "daemon/Tls.hpp"
 #include "daemon/Utf8.hpp"
 
 namespace dockpilot::server {
@@ -43,21 +44,32 @@ int run_daemon(const Config& config) {
   ctx.foxglove_advertise = app.foxglove_advertise();
   ctx.max_connections = config.max_connections;
   ctx.max_ws_clients = config.ws_max_clients;
+  // HTTPS and WSS (http/tls): loaded before anything listens, a bad file ends the start naming
+  // the setting. Declared before the io_context for the same reason as ctx.
+  std::unique_ptr<ssl::context> tls;
+  if (config.tls.enabled()) tls = make_tls_context(config.tls);
   net::io_context ioc{config.io_threads};
 
   boost::system::error_code ec;
   std::string host = config.listen_host == "localhost" ? "127.0.0.1" : config.listen_host;
   auto address = net::ip::make_address(host, ec);
   if (ec) throw std::runtime_error("--listen: '" + config.listen_host + "' is not an IP address");
-  auto listener = std::make_shared<Listener>(ioc, tcp::endpoint{address, config.listen_port}, ctx);
+  auto listener =
+      std::make_shared<Listener>(ioc, tcp::endpoint{address, config.listen_port}, ctx, tls.get());
   listener->run();
   const unsigned short port = listener->port();
   if (!config.port_file.empty()) write_port_file(config.port_file, port);
 
   app.start();
-  spdlog::info("dockpilotd listening on {}:{} (db {}, schema v{}, {} planner threads, truck: {})",
-               host, port, config.db_path, app.store().schema_version(), config.planner_threads,
-               config.can.transport);
+  if (!tls && !address.is_loopback())
+    spdlog::warn(
+        "plain HTTP on {} (http/allow_insecure): tokens and commands cross the network "
+        "unencrypted",
+        host);
+  spdlog::info(
+      "dockpilotd listening on {}://{}:{} (db {}, schema v{}, {} planner threads, truck: {})",
+      tls ? "https" : "http", host, port, config.db_path, app.store().schema_version(),
+      config.planner_threads, config.can.transport);
 
   // The telemetry timer and the signal handler share one strand: with several io threads the
   // handler that cancels the timer at a signal and the timer's handler that re-arms it would

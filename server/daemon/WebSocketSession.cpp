@@ -7,15 +7,17 @@
 
 namespace dockpilot::server {
 
-WebSocketSession::WebSocketSession(tcp::socket&& socket, ServerContext& ctx,
-                                   std::string subprotocol)
-    : ws_(std::move(socket)), ctx_(ctx), subprotocol_(std::move(subprotocol)) {
+template <class Stream>
+WebSocketSession<Stream>::WebSocketSession(Stream&& stream, ServerContext& ctx,
+                                           std::string subprotocol)
+    : ws_(std::move(stream)), ctx_(ctx), subprotocol_(std::move(subprotocol)) {
   foxglove_ = subprotocol_ == foxglove::kSubprotocol;
   id_ = ctx_.next_session.fetch_add(1);
   ctx_.open_connections.fetch_add(1);  // the HttpSession handing the socket over gives its own up
 }
 
-WebSocketSession::~WebSocketSession() {
+template <class Stream>
+WebSocketSession<Stream>::~WebSocketSession() {
   ctx_.open_connections.fetch_sub(1);
   ctx_.ws_sessions.fetch_sub(1);  // reserved by HttpSession::upgrade
   if (joined_) {
@@ -25,7 +27,8 @@ WebSocketSession::~WebSocketSession() {
   }
 }
 
-void WebSocketSession::run(http::request<http::string_body> req) {
+template <class Stream>
+void WebSocketSession<Stream>::run(http::request<http::string_body> req) {
   // The HTTP timeout no longer applies; the websocket stream has its own (ping-based) one.
   beast::get_lowest_layer(ws_).expires_never();
   if (ctx_.ws_send_buffer > 0) {
@@ -41,11 +44,12 @@ void WebSocketSession::run(http::request<http::string_body> req) {
         if (!proto.empty()) res.set(http::field::sec_websocket_protocol, proto);
       }));
   ws_.read_message_max(64 * 1024);
-  ws_.async_accept(req,
-                   beast::bind_front_handler(&WebSocketSession::on_accept, shared_from_this()));
+  ws_.async_accept(
+      req, beast::bind_front_handler(&WebSocketSession::on_accept, this->shared_from_this()));
 }
 
-void WebSocketSession::on_accept(beast::error_code ec) {
+template <class Stream>
+void WebSocketSession<Stream>::on_accept(beast::error_code ec) {
   if (ec) {
     spdlog::warn("ws {} accept failed: {}", id_, ec.message());
     return;
@@ -59,42 +63,47 @@ void WebSocketSession::on_accept(beast::error_code ec) {
              false});
     enqueue({std::make_shared<const std::string>(ctx_.foxglove_advertise), false});
   }
-  ctx_.hub->join(shared_from_this());
+  ctx_.hub->join(this->shared_from_this());
   do_read();
 }
 
-void WebSocketSession::do_read() {
+template <class Stream>
+void WebSocketSession<Stream>::do_read() {
   ws_.async_read(buffer_,
-                 beast::bind_front_handler(&WebSocketSession::on_read, shared_from_this()));
+                 beast::bind_front_handler(&WebSocketSession::on_read, this->shared_from_this()));
 }
 
-void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
+template <class Stream>
+void WebSocketSession<Stream>::on_read(beast::error_code ec, std::size_t) {
   if (ec) {
     // Closed or failed: the session ends when the last handler lets go.
     closed_ = true;
     return;
   }
   if (foxglove_) try {
-    if (!ws_.got_text()) {
-      enqueue({std::make_shared<const std::string>(
-                   foxglove::status_error("client publishing is not supported")),
-               false});
-    } else {
-      auto err =
-          foxglove::apply_client_message(beast::buffers_to_string(buffer_.data()), subscriptions_);
-      if (err) enqueue({std::make_shared<const std::string>(foxglove::status_error(*err)), false});
+      if (!ws_.got_text()) {
+        enqueue({std::make_shared<const std::string>(
+                     foxglove::status_error("client publishing is not supported")),
+                 false});
+      } else {
+        auto err = foxglove::apply_client_message(beast::buffers_to_string(buffer_.data()),
+                                                  subscriptions_);
+        if (err)
+          enqueue({std::make_shared<const std::string>(foxglove::status_error(*err)), false});
+      }
+    } catch (const std::exception& e) {
+      // A client message never ends the daemon; the client gets an error status.
+      spdlog::error("ws {}: client message failed: {}", id_, log_safe(e.what()));
+      enqueue(
+          {std::make_shared<const std::string>(foxglove::status_error("internal error")), false});
     }
-  } catch (const std::exception& e) {
-    // A client message never ends the daemon; the client gets an error status.
-    spdlog::error("ws {}: client message failed: {}", id_, log_safe(e.what()));
-    enqueue({std::make_shared<const std::string>(foxglove::status_error("internal error")), false});
-  }
   buffer_.consume(buffer_.size());
   do_read();
 }
 
-void WebSocketSession::deliver(const TelemetryItem& item) {
-  net::post(ws_.get_executor(), [self = shared_from_this(), item] {
+template <class Stream>
+void WebSocketSession<Stream>::deliver(const TelemetryItem& item) {
+  net::post(ws_.get_executor(), [self = this->shared_from_this(), item] {
     if (!self->foxglove_) {
       self->enqueue({item.text, false});
       return;
@@ -108,7 +117,8 @@ void WebSocketSession::deliver(const TelemetryItem& item) {
   });
 }
 
-void WebSocketSession::enqueue(Out out) {
+template <class Stream>
+void WebSocketSession<Stream>::enqueue(Out out) {
   if (closed_) return;
   // Waiting messages (not counting the one being written) are bounded.
   const std::size_t waiting = queue_.size() - (writing_ ? 1 : 0);
@@ -120,14 +130,16 @@ void WebSocketSession::enqueue(Out out) {
   if (!writing_) do_write();
 }
 
-void WebSocketSession::do_write() {
+template <class Stream>
+void WebSocketSession<Stream>::do_write() {
   writing_ = true;
   ws_.binary(queue_.front().binary);
   ws_.async_write(net::buffer(*queue_.front().data),
-                  beast::bind_front_handler(&WebSocketSession::on_write, shared_from_this()));
+                  beast::bind_front_handler(&WebSocketSession::on_write, this->shared_from_this()));
 }
 
-void WebSocketSession::on_write(beast::error_code ec, std::size_t) {
+template <class Stream>
+void WebSocketSession<Stream>::on_write(beast::error_code ec, std::size_t) {
   writing_ = false;
   if (ec) {
     closed_ = true;
@@ -138,5 +150,8 @@ void WebSocketSession::on_write(beast::error_code ec, std::size_t) {
   queue_.pop_front();
   if (!queue_.empty()) do_write();
 }
+
+template class WebSocketSession<PlainStream>;
+template class WebSocketSession<TlsStream>;
 
 }  // namespace dockpilot::server

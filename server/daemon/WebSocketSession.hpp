@@ -14,13 +14,16 @@ namespace dockpilot::server {
 /// One telemetry WebSocket client (chat-multi pattern): its own bounded send queue with exactly
 /// one async write in flight. When the queue is full the oldest waiting message is dropped and
 /// counted, so a slow client never slows the producer. Speaks the plain DockPilot protocol (JSON
-/// text messages) or, when negotiated, the Foxglove WebSocket protocol v1.
+/// text messages) or, when negotiated, the Foxglove WebSocket protocol v1. `Stream`: PlainStream
+/// (ws://) or TlsStream (wss://, the HTTPS session's stream after its handshake); instantiated
+/// for those two in WebSocketSession.cpp.
+template <class Stream>
 class WebSocketSession : public TelemetryClient,
-                         public std::enable_shared_from_this<WebSocketSession> {
+                         public std::enable_shared_from_this<WebSocketSession<Stream>> {
  public:
-  /// `subprotocol`: the one selected in the handshake ("" / "dockpilot.telemetry.v1" /
-  /// "foxglove.websocket.v1").
-  WebSocketSession(tcp::socket&& socket, ServerContext& ctx, std::string subprotocol);
+  /// `stream`: the upgraded HTTP session's. `subprotocol`: the one selected in the handshake
+  /// ("" / "dockpilot.telemetry.v1" / "foxglove.websocket.v1").
+  WebSocketSession(Stream&& stream, ServerContext& ctx, std::string subprotocol);
   ~WebSocketSession() override;
 
   void run(http::request<http::string_body> req);
@@ -38,7 +41,7 @@ class WebSocketSession : public TelemetryClient,
   void do_write();
   void on_write(beast::error_code ec, std::size_t n);
 
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<Stream> ws_;
   beast::flat_buffer buffer_;
   ServerContext& ctx_;
   std::string subprotocol_;

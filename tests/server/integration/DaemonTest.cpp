@@ -29,9 +29,18 @@ TEST(Daemon, StartupErrorsNameTheSetting) {
   EXPECT_NE(out2.find("/vehicle/gamma_max"), std::string::npos) << out2;
 }
 
-TEST(Daemon, HealthAuthAndKeepAlive) {
+// The API tests that run over both transports (issue 14 item 8): plain HTTP/WS and HTTPS/WSS
+// with a self-signed certificate (the Harness's clients speak TLS to a TLS daemon's port).
+class DaemonApi : public ::testing::TestWithParam<Transport> {
+ protected:
+  json config(const std::filesystem::path& dir) const { return test_config(dir, GetParam()); }
+};
+INSTANTIATE_TEST_SUITE_P(Transport, DaemonApi, ::testing::Values(Transport::Plain, Transport::Tls),
+                         [](const auto& info) { return std::string(transport_name(info.param)); });
+
+TEST_P(DaemonApi, HealthAuthAndKeepAlive) {
   TempDir d;
-  Daemon dm(d.path, test_config(d.path));
+  Daemon dm(d.path, config(d.path));
   auto h = http(dm.port(), "GET", "/api/v1/health", "", "");
   EXPECT_EQ(h.status, 200);
   EXPECT_EQ(h.json()["status"], "ok");
@@ -50,9 +59,9 @@ TEST(Daemon, HealthAuthAndKeepAlive) {
   EXPECT_NE(m.body.find("dockpilot_http_requests_total{code=\"4xx\"}"), std::string::npos);
 }
 
-TEST(Daemon, EveryErrorStatusAndNothingChanges) {
+TEST_P(DaemonApi, EveryErrorStatusAndNothingChanges) {
   TempDir d;
-  Daemon dm(d.path, test_config(d.path));
+  Daemon dm(d.path, config(d.path));
   const auto port = dm.port();
   auto created = http(port, "POST", "/api/v1/scenarios", dock_scenario(24).dump());
   ASSERT_EQ(created.status, 201);
@@ -90,9 +99,9 @@ TEST(Daemon, EveryErrorStatusAndNothingChanges) {
   EXPECT_EQ(stopped["status"], "stopped");
 }
 
-TEST(Daemon, ScenarioCrudRoundTrip) {
+TEST_P(DaemonApi, ScenarioCrudRoundTrip) {
   TempDir d;
-  Daemon dm(d.path, test_config(d.path));
+  Daemon dm(d.path, config(d.path));
   const auto port = dm.port();
   auto c = http(port, "POST", "/api/v1/scenarios", dock_scenario(24).dump());
   ASSERT_EQ(c.status, 201);
@@ -108,9 +117,9 @@ TEST(Daemon, ScenarioCrudRoundTrip) {
   EXPECT_EQ(http(port, "GET", "/api/v1/scenarios/" + id).status, 404);
 }
 
-TEST(Daemon, TelemetryWebSocketPlainAndFoxglove) {
+TEST_P(DaemonApi, TelemetryWebSocketPlainAndFoxglove) {
   TempDir d;
-  Daemon dm(d.path, test_config(d.path));
+  Daemon dm(d.path, config(d.path));
   const auto port = dm.port();
   EXPECT_EQ(ws_handshake_status(port, "/api/v1/telemetry"), 401);
   EXPECT_EQ(ws_handshake_status(port, "/api/v1/telemetry?token=wrong-wrong-wrong-wrong"), 401);
@@ -272,9 +281,9 @@ TEST(Daemon, SigtermStopsTheTruckAndExitsZero) {
 // destructors leave the hub and count in the metrics of the ServerContext; the context must
 // outlive the io_context. Under tools/sanitize.sh (ASan, TSan) a use after free or a race at
 // this shutdown is a report, and the exit status is no longer 0.
-TEST(Daemon, SigtermWithWebSocketClientsConnectedExitsZero) {
+TEST_P(DaemonApi, SigtermWithWebSocketClientsConnectedExitsZero) {
   TempDir d;
-  Daemon dm(d.path, test_config(d.path));
+  Daemon dm(d.path, config(d.path));
   const auto port = dm.port();
   WsClient plain(port, std::string("/api/v1/telemetry?token=") + kViewer);
   WsClient fox(port, "/api/v1/telemetry", "",
@@ -363,9 +372,9 @@ TEST(Daemon, VehicleSetThroughTheApiSurvivesARestart) {
 
 // Issue 14 item 7 over the socket: a known path with a method it does not serve is 405 with
 // Allow (HEAD and OPTIONS: RouterTest).
-TEST(Daemon, MethodsAPathDoesNotServeAre405WithAllow) {
+TEST_P(DaemonApi, MethodsAPathDoesNotServeAre405WithAllow) {
   TempDir d;
-  Daemon dm(d.path, test_config(d.path));
+  Daemon dm(d.path, config(d.path));
   const auto port = dm.port();
   struct Case {
     const char* method;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <mutex>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -16,9 +17,13 @@
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
+
+#include "../TestTls.hpp"
 
 namespace dockpilot::it {
 
@@ -26,8 +31,31 @@ namespace beast = boost::beast;
 namespace http_ns = boost::beast::http;
 namespace websocket = boost::beast::websocket;
 namespace net = boost::asio;
+namespace ssl = net::ssl;
 using tcp = net::ip::tcp;
 using nlohmann::json;
+
+// Ports of running TLS daemons -> the certificate their clients trust.
+static std::mutex tls_mutex;
+static std::map<unsigned short, std::string> tls_ports;
+
+static std::optional<std::string> tls_ca(unsigned short port) {
+  std::lock_guard lock(tls_mutex);
+  auto it = tls_ports.find(port);
+  if (it == tls_ports.end()) return std::nullopt;
+  return it->second;
+}
+
+json with_tls(json config, const std::filesystem::path& dir) {
+  const auto files = server::test::make_self_signed(dir);
+  config["http"]["tls"] = {{"certificate", files.certificate}, {"private_key", files.private_key}};
+  return config;
+}
+
+json test_config(const std::filesystem::path& dir, Transport t) {
+  json j = test_config(dir);
+  return t == Transport::Tls ? with_tls(j, dir) : j;
+}
 
 json test_config(const std::filesystem::path& dir) {
   json j = server::test::config_json(dir);
@@ -125,6 +153,11 @@ Daemon::Daemon(const std::filesystem::path& dir, const json& config) {
       in >> p;
       if (p > 0) {
         port_ = static_cast<unsigned short>(p);
+        const json cert = config.value(json::json_pointer("/http/tls/certificate"), json());
+        if (cert.is_string()) {
+          std::lock_guard lock(tls_mutex);
+          tls_ports[port_] = cert.get<std::string>();
+        }
         return;
       }
     }
@@ -139,6 +172,10 @@ Daemon::Daemon(const std::filesystem::path& dir, const json& config) {
 }
 
 Daemon::~Daemon() {
+  {
+    std::lock_guard lock(tls_mutex);
+    tls_ports.erase(port_);
+  }
   if (!reaped_ && pid_ > 0) {
     ::kill(pid_, SIGKILL);
     int status = 0;
@@ -184,6 +221,33 @@ static void set_timeout(tcp::socket& s, int ms) {
   setsockopt(s.native_handle(), SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
 }
 
+/// A client connection: TCP, with TLS on top for a TLS daemon's port (unless `plain`).
+struct Conn {
+  net::io_context ioc;
+  tcp::socket sock{ioc};
+  std::optional<ssl::context> ctx;
+  std::optional<ssl::stream<tcp::socket&>> tls;
+
+  Conn(unsigned short port, bool plain = false) {
+    sock.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+    set_timeout(sock, 10000);
+    if (auto ca = plain ? std::nullopt : tls_ca(port)) {
+      ctx.emplace(ssl::context::tls_client);
+      ctx->load_verify_file(*ca);
+      ctx->set_verify_mode(ssl::verify_peer);
+      tls.emplace(sock, *ctx);
+      tls->set_verify_callback(ssl::host_name_verification("127.0.0.1"));
+      tls->handshake(ssl::stream_base::client);
+    }
+  }
+  /// f(the stream to talk HTTP over).
+  template <class F>
+  decltype(auto) with(F&& f) {
+    if (tls) return f(*tls);
+    return f(sock);
+  }
+};
+
 static HttpResult to_result(http_ns::response<http_ns::string_body>& res) {
   HttpResult r;
   r.status = static_cast<int>(res.result_int());
@@ -192,12 +256,8 @@ static HttpResult to_result(http_ns::response<http_ns::string_body>& res) {
   return r;
 }
 
-HttpResult http(unsigned short port, const std::string& method, const std::string& target,
-                const std::string& body, const std::string& token) {
-  net::io_context ioc;
-  tcp::socket sock(ioc);
-  sock.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
-  set_timeout(sock, 10000);
+static HttpResult request_on(Conn& conn, const std::string& method, const std::string& target,
+                             const std::string& body, const std::string& token) {
   http_ns::request<http_ns::string_body> req{http_ns::string_to_verb(method), target, 11};
   req.set(http_ns::field::host, "127.0.0.1");
   if (!token.empty()) req.set(http_ns::field::authorization, "Bearer " + token);
@@ -205,24 +265,37 @@ HttpResult http(unsigned short port, const std::string& method, const std::strin
   req.body() = body;
   req.prepare_payload();
   req.keep_alive(false);
-  http_ns::write(sock, req);
-  beast::flat_buffer buf;
-  http_ns::response_parser<http_ns::string_body> parser;
-  parser.body_limit(64 * 1024 * 1024);
-  beast::error_code ec;
-  http_ns::read(sock, buf, parser, ec);
-  if (ec && ec != http_ns::error::end_of_stream)
-    throw std::runtime_error(method + " " + target + ": " + ec.message());
-  auto res = parser.release();
-  return to_result(res);
+  return conn.with([&](auto& stream) {
+    http_ns::write(stream, req);
+    beast::flat_buffer buf;
+    http_ns::response_parser<http_ns::string_body> parser;
+    parser.body_limit(64 * 1024 * 1024);
+    beast::error_code ec;
+    http_ns::read(stream, buf, parser, ec);
+    // A TLS server that closes without close_notify after the answer: the answer is complete.
+    if (ec && ec != http_ns::error::end_of_stream &&
+        !(ec == ssl::error::stream_truncated && parser.is_done()))
+      throw std::runtime_error(method + " " + target + ": " + ec.message());
+    auto res = parser.release();
+    return to_result(res);
+  });
+}
+
+HttpResult http(unsigned short port, const std::string& method, const std::string& target,
+                const std::string& body, const std::string& token) {
+  Conn conn(port);
+  return request_on(conn, method, target, body, token);
+}
+
+HttpResult http_plain(unsigned short port, const std::string& method, const std::string& target,
+                      const std::string& body, const std::string& token) {
+  Conn conn(port, true);
+  return request_on(conn, method, target, body, token);
 }
 
 std::vector<HttpResult> http_keep_alive(unsigned short port, const std::string& target, int n,
                                         const std::string& token) {
-  net::io_context ioc;
-  tcp::socket sock(ioc);
-  sock.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
-  set_timeout(sock, 10000);
+  Conn conn(port);
   std::vector<HttpResult> out;
   beast::flat_buffer buf;
   for (int i = 0; i < n; ++i) {
@@ -230,30 +303,44 @@ std::vector<HttpResult> http_keep_alive(unsigned short port, const std::string& 
     req.set(http_ns::field::host, "127.0.0.1");
     if (!token.empty()) req.set(http_ns::field::authorization, "Bearer " + token);
     req.keep_alive(true);
-    http_ns::write(sock, req);
-    http_ns::response<http_ns::string_body> res;
-    http_ns::read(sock, buf, res);
-    out.push_back(to_result(res));
+    conn.with([&](auto& stream) {
+      http_ns::write(stream, req);
+      http_ns::response<http_ns::string_body> res;
+      http_ns::read(stream, buf, res);
+      out.push_back(to_result(res));
+    });
   }
   return out;
 }
 
 struct WsClient::Impl {
   net::io_context ioc;
-  websocket::stream<tcp::socket> ws{ioc};
+  std::optional<ssl::context> ctx;
+  std::optional<websocket::stream<tcp::socket>> plain;
+  std::optional<websocket::stream<ssl::stream<tcp::socket>>> tls;
   std::string selected;
   beast::flat_buffer buf;
+  template <class F>
+  decltype(auto) with(F&& f) {
+    if (tls) return f(*tls);
+    return f(*plain);
+  }
 };
 
-static void ws_connect(websocket::stream<tcp::socket>& ws, unsigned short port,
-                       const std::string& target, const std::string& auth,
-                       const std::vector<std::string>& protos, std::string& selected,
-                       int receive_buffer_bytes) {
-  ws.next_layer().open(tcp::v4());
+template <class Ws>
+static void ws_connect(Ws& ws, unsigned short port, const std::string& target,
+                       const std::string& auth, const std::vector<std::string>& protos,
+                       std::string& selected, int receive_buffer_bytes) {
+  tcp::socket& sock = beast::get_lowest_layer(ws);
+  sock.open(tcp::v4());
   if (receive_buffer_bytes > 0)
-    ws.next_layer().set_option(net::socket_base::receive_buffer_size(receive_buffer_bytes));
-  ws.next_layer().connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
-  set_timeout(ws.next_layer(), 10000);
+    sock.set_option(net::socket_base::receive_buffer_size(receive_buffer_bytes));
+  sock.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+  set_timeout(sock, 10000);
+  if constexpr (!std::is_same_v<Ws, websocket::stream<tcp::socket>>) {
+    ws.next_layer().set_verify_callback(ssl::host_name_verification("127.0.0.1"));
+    ws.next_layer().handshake(ssl::stream_base::client);
+  }
   std::string joined;
   for (const auto& p : protos) joined += (joined.empty() ? "" : ", ") + p;
   ws.set_option(websocket::stream_base::decorator([auth, joined](websocket::request_type& req) {
@@ -270,13 +357,24 @@ static void ws_connect(websocket::stream<tcp::socket>& ws, unsigned short port,
 WsClient::WsClient(unsigned short port, const std::string& target, const std::string& auth_header,
                    const std::vector<std::string>& subprotocols, int receive_buffer_bytes)
     : impl_(std::make_unique<Impl>()) {
-  ws_connect(impl_->ws, port, target, auth_header, subprotocols, impl_->selected,
-             receive_buffer_bytes);
+  if (auto ca = tls_ca(port)) {
+    impl_->ctx.emplace(ssl::context::tls_client);
+    impl_->ctx->load_verify_file(*ca);
+    impl_->ctx->set_verify_mode(ssl::verify_peer);
+    impl_->tls.emplace(impl_->ioc, *impl_->ctx);
+  } else {
+    impl_->plain.emplace(impl_->ioc);
+  }
+  impl_->with([&](auto& ws) {
+    ws_connect(ws, port, target, auth_header, subprotocols, impl_->selected, receive_buffer_bytes);
+  });
 }
 
 WsClient::~WsClient() {
-  beast::error_code ec;
-  impl_->ws.next_layer().shutdown(tcp::socket::shutdown_both, ec);
+  impl_->with([](auto& ws) {
+    beast::error_code ec;
+    beast::get_lowest_layer(ws).shutdown(tcp::socket::shutdown_both, ec);
+  });
 }
 
 std::string WsClient::subprotocol() const {
@@ -284,29 +382,30 @@ std::string WsClient::subprotocol() const {
 }
 
 std::optional<WsClient::Message> WsClient::read(std::chrono::milliseconds timeout) {
-  set_timeout(impl_->ws.next_layer(), static_cast<int>(timeout.count()));
-  beast::error_code ec;
-  impl_->buf.clear();
-  impl_->ws.read(impl_->buf, ec);
-  if (ec) return std::nullopt;
-  Message m;
-  m.binary = impl_->ws.got_binary();
-  m.data = beast::buffers_to_string(impl_->buf.data());
-  return m;
+  return impl_->with([&](auto& ws) -> std::optional<Message> {
+    set_timeout(beast::get_lowest_layer(ws), static_cast<int>(timeout.count()));
+    beast::error_code ec;
+    impl_->buf.clear();
+    ws.read(impl_->buf, ec);
+    if (ec) return std::nullopt;
+    Message m;
+    m.binary = ws.got_binary();
+    m.data = beast::buffers_to_string(impl_->buf.data());
+    return m;
+  });
 }
 
 void WsClient::write_text(const std::string& text) {
-  impl_->ws.text(true);
-  impl_->ws.write(net::buffer(text));
+  impl_->with([&](auto& ws) {
+    ws.text(true);
+    ws.write(net::buffer(text));
+  });
 }
 
 int ws_handshake_status(unsigned short port, const std::string& target,
                         const std::string& auth_header) {
   // A plain HTTP upgrade request, so a refusal's status line is read as such.
-  net::io_context ioc;
-  tcp::socket sock(ioc);
-  sock.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
-  set_timeout(sock, 10000);
+  Conn conn(port);
   http_ns::request<http_ns::empty_body> req{http_ns::verb::get, target, 11};
   req.set(http_ns::field::host, "127.0.0.1");
   req.set(http_ns::field::connection, "Upgrade");
@@ -314,14 +413,16 @@ int ws_handshake_status(unsigned short port, const std::string& target,
   req.set(http_ns::field::sec_websocket_version, "13");
   req.set(http_ns::field::sec_websocket_key, "dGhlIHNhbXBsZSBub25jZQ==");
   if (!auth_header.empty()) req.set(http_ns::field::authorization, auth_header);
-  http_ns::write(sock, req);
-  beast::flat_buffer buf;
-  http_ns::response_parser<http_ns::string_body> parser;
-  parser.skip(false);
-  beast::error_code ec;
-  http_ns::read_header(sock, buf, parser, ec);
-  if (ec) throw std::runtime_error("upgrade " + target + ": " + ec.message());
-  return static_cast<int>(parser.get().result_int());
+  return conn.with([&](auto& stream) {
+    http_ns::write(stream, req);
+    beast::flat_buffer buf;
+    http_ns::response_parser<http_ns::string_body> parser;
+    parser.skip(false);
+    beast::error_code ec;
+    http_ns::read_header(stream, buf, parser, ec);
+    if (ec) throw std::runtime_error("upgrade " + target + ": " + ec.message());
+    return static_cast<int>(parser.get().result_int());
+  });
 }
 
 }  // namespace dockpilot::it

@@ -23,6 +23,20 @@ inline const char* kViewer = server::test::kViewerToken;
 using server::test::dock_scenario;
 using server::test::TempDir;
 
+/// How a test talks to the daemon: plain HTTP and WebSocket, or HTTPS and WSS.
+enum class Transport { Plain, Tls };
+inline const char* transport_name(Transport t) {
+  return t == Transport::Tls ? "tls" : "plain";
+}
+
+/// `config` with http/tls naming a fresh self-signed certificate and key (TestTls.hpp) written
+/// into `dir`. A Daemon started with such a configuration registers its port: every client
+/// function below then speaks HTTPS/WSS to it, trusting only that certificate and checking that
+/// it names 127.0.0.1.
+nlohmann::json with_tls(nlohmann::json config, const std::filesystem::path& dir);
+/// test_config(dir), with TLS when `t` is Transport::Tls.
+nlohmann::json test_config(const std::filesystem::path& dir, Transport t);
+
 /// The shared test configuration (DaemonTestConfig.hpp) for a real daemon: its own log level,
 /// HTTP limits, 20 Hz telemetry, reverse cruise 0.8 m/s and stop deceleration 0.8 m/s^2.
 nlohmann::json test_config(const std::filesystem::path& dir);
@@ -80,9 +94,13 @@ struct HttpResult {
   nlohmann::json json() const { return nlohmann::json::parse(body); }
 };
 
-/// One HTTP/1.1 request on a fresh connection. token "" = no Authorization header.
+/// One HTTP/1.1 request on a fresh connection (HTTPS to a TLS daemon's port). token "" = no
+/// Authorization header.
 HttpResult http(unsigned short port, const std::string& method, const std::string& target,
                 const std::string& body = "", const std::string& token = kOperator);
+/// The same request in plain HTTP whatever the port serves (a TLS daemon refuses it).
+HttpResult http_plain(unsigned short port, const std::string& method, const std::string& target,
+                      const std::string& body = "", const std::string& token = kOperator);
 /// Two requests on one keep-alive connection; returns both results.
 std::vector<HttpResult> http_keep_alive(unsigned short port, const std::string& target, int n,
                                         const std::string& token = kOperator);
