@@ -21,6 +21,8 @@ std::unique_ptr<ssl::context> make_tls_context(const TlsConfig& tls) {
                    ssl::context::no_compression);
   if (SSL_CTX_set_min_proto_version(ctx->native_handle(), TLS1_2_VERSION) != 1)
     throw std::runtime_error("/http/tls: cannot require TLS 1.2 or newer");
+  // No renegotiation (TLS 1.2): a client cannot make the daemon redo handshakes on one connection.
+  SSL_CTX_set_options(ctx->native_handle(), SSL_OP_NO_RENEGOTIATION);
   // An encrypted key would otherwise make OpenSSL ask for its passphrase on the terminal.
   ctx->set_password_callback([](std::size_t, ssl::context::password_purpose) { return ""; });
   boost::system::error_code ec;

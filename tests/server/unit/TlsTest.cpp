@@ -25,6 +25,7 @@ TEST(Tls, ASelfSignedCertificateAndItsKeyMakeAContext) {
   auto ctx = make_tls_context(TlsConfig{f.certificate, f.private_key});
   ASSERT_TRUE(ctx);
   EXPECT_EQ(SSL_CTX_get_min_proto_version(ctx->native_handle()), TLS1_2_VERSION);
+  EXPECT_NE(SSL_CTX_get_options(ctx->native_handle()) & SSL_OP_NO_RENEGOTIATION, 0u);
 }
 
 TEST(Tls, UnusableFilesNameTheSetting) {
