@@ -14,6 +14,9 @@ Direction opposite(Direction d) {
   return d == Direction::Forward ? Direction::Reverse : Direction::Forward;
 }
 
+// [m] longest guide handed to a branch simulation (see expand()).
+constexpr double kMaxGuideLength = 1000.0;
+
 // Length and curvature of the pure-pursuit arc from a pose (yaw = travel direction) through a
 // point: kappa = 2 sin(theta) / d, L = d theta / sin(theta) (4.3, the L_b heuristic).
 struct Arc {
@@ -396,7 +399,12 @@ int ClRrtSearch::expand() {
     Branch b;
     b.dir = dir;
     b.guide.start = from;
-    b.guide.pieces = {{a.curvature, a.length}};
+    // The arc to a sample nearly behind the node is almost a full circle of tiny curvature,
+    // d theta / sin(theta) long: up to hundreds of kilometres, sampled every 0.25 m into one
+    // polyline of tens of MB per branch (daemon RSS peaks of 240 MiB in the soak test). A
+    // branch drives at most max_branch_length of it; the cut keeps every guide shorter than
+    // 1 km as it was.
+    b.guide.pieces = {{a.curvature, std::min(a.length, kMaxGuideLength)}};
     b.max_time = t;
     BranchOutcome o = simulate(n.s, n.steering, dir, b.guide, t, true);
     if (o.end == BranchOutcome::End::Rejected || o.end == BranchOutcome::End::Jackknife ||

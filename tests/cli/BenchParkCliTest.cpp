@@ -35,7 +35,8 @@ class BenchParkCli : public ::testing::Test {
 
 // Everything but the wall-clock figures, which differ from run to run.
 nlohmann::json without_times(nlohmann::json row) {
-  for (const char* k : {"plan_ms", "post_ms", "e2e_ms", "first_drivable_ms"}) row.erase(k);
+  for (const char* k : {"plan_ms", "post_ms", "e2e_ms", "e2e_cpu_ms", "first_drivable_ms"})
+    row.erase(k);
   return row;
 }
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "PlanningTestScenes.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
 
@@ -60,6 +63,31 @@ TEST(ClRrtSearch, RemoveSubtreeTakesEveryDescendantAndKeepsTheRestConnected) {
           nodes[static_cast<std::size_t>(nodes[static_cast<std::size_t>(id)].parent)].alive);
     }
   }
+}
+
+}  // namespace
+}  // namespace dockpilot
+
+namespace dockpilot {
+namespace {
+
+// A sample nearly behind a node gives a pure-pursuit arc of tiny curvature and enormous length
+// (d theta / sin theta); the guide a branch is simulated along stays bounded (a branch drives
+// at most max_branch_length of it), not a polyline of millions of samples.
+TEST(ClRrtSearch, BranchGuidesStayShorterThanOneKilometre) {
+  const Scenario sc = testing_scenes::dock_scene();
+  const TwoLevelCollisionChecker chk(sc);
+  double longest = 0.0;
+  // Without the cut, seed 23 grows a branch along a 13.8 km guide.
+  for (std::uint64_t seed = 20; seed <= 25; ++seed) {
+    ClRrtSearch search(sc.vehicle, ClRrtParams{}, make_clrrt_problem(sc), chk, seed);
+    search.reset_tree();
+    for (int i = 0; i < 600; ++i) search.expand();
+    for (const ClRrtSearch::Branch& b : search.branches())
+      longest = std::max(longest, b.guide.length());
+  }
+  EXPECT_LE(longest, 1000.0);
+  EXPECT_GT(longest, ClRrtParams{}.max_branch_length);  // arcs longer than a branch do occur
 }
 
 }  // namespace
