@@ -1,4 +1,4 @@
-openapi: 3.0.3
+openapi: 3.1.0
 info:
   title: DockPilot daemon API (dockpilotd)
   version: 0.1.0
@@ -56,28 +56,69 @@ components:
   responses:
     BadRequest:
       description: malformed JSON or request
-      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     Unauthorized:
       description: missing or invalid bearer token
-      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     Forbidden:
       description: the token's role may not do this
-      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     NotFound:
       description: unknown id
-      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     Conflict:
       description: conflicts with the current state (a run is active, the plan is not solved, the emergency stop is latched, the scenario is in use, ...)
-      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     TooLarge:
       description: request body over the configured limit
-      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     Invalid:
       description: schema violation or non-finite number; `pointer` names the field
-      content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
   schemas:
+    Error:
+      $ref: 'schemas/error.schema.json'
     EmergencyStop:
       $ref: 'schemas/telemetry_state.schema.json#/definitions/emergency_stop'
+    TelemetrySample:
+      $ref: 'schemas/telemetry_state.schema.json#/properties/state'
+    Vehicle:
+      $ref: 'schemas/vehicle.schema.json'
+    Scenario:
+      $ref: 'schemas/scenario.schema.json'
+    TrailerState:
+      $ref: 'schemas/trailer_state.schema.json'
+    PlanListEntry:
+      type: object
+      required: [id, status, planner, created_at, scenario_id]
+      properties:
+        id: {type: string}
+        status: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
+        planner: {type: string}
+        created_at: {type: string}
+        scenario_id: {type: [string, 'null']}
+    TelemetryPage:
+      type: object
+      required: [run_id, samples, next_seq]
+      properties:
+        run_id: {type: string}
+        samples: {type: array, items: {$ref: '#/components/schemas/TelemetrySample'}}
+        next_seq: {type: [integer, 'null'], description: from_seq of the next page; null on the last page}
+    DynamicObjectsView:
+      type: object
+      required: [objects, updated_at]
+      properties:
+        objects: {$ref: 'schemas/dynamic_objects.schema.json#/properties/objects'}
+        updated_at: {type: [string, 'null'], description: when they were last pushed or one was removed}
+    Event:
+      type: object
+      required: [id, at, run_id, kind, message]
+      properties:
+        id: {type: integer}
+        at: {type: string}
+        run_id: {type: [string, 'null']}
+        kind: {type: string}
+        message: {type: string}
     ScenarioEntry:
       type: object
       required: [id, name, created_at, updated_at]
@@ -86,25 +127,27 @@ components:
         name: {type: string}
         created_at: {type: string, format: date-time}
         updated_at: {type: string, format: date-time}
-        scenario: {type: object, description: the scenario document (scenario.schema.json)}
+        scenario: {$ref: '#/components/schemas/Scenario', description: 'the scenario document: in GET /api/v1/scenarios/{id} and the answers of POST and PUT, not in the list'}
     PlanView:
       type: object
-      required: [id, status]
+      required: [id, status, planner, scenario_id, outcome, reason, stats, plan, created_at, finished_at]
       properties:
         id: {type: string}
         status: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
-        planner: {type: string, nullable: true}
-        scenario_id: {type: string, nullable: true}
-        outcome: {type: string, nullable: true, description: "the planner's own status word (solved, no_solution, start_in_collision, time_budget_spent, ...)"}
-        reason: {type: string, nullable: true, description: why no plan, in words}
-        stats: {type: object, nullable: true}
-        plan: {type: object, nullable: true, description: the plan (plan format of issue 4)}
-        tree: {type: object, nullable: true, description: "only with ?tree=true: {nodes, edges}"}
+        planner: {type: [string, 'null']}
+        scenario_id: {type: [string, 'null']}
+        outcome: {type: [string, 'null'], description: "the planner's own status word (solved, no_solution, start_in_collision, time_budget_spent, ...)"}
+        reason: {type: [string, 'null'], description: 'why no plan, in words'}
+        stats: {type: [object, 'null']}
+        plan:
+          description: the plan (plan.schema.json), null until the job succeeded
+          oneOf: [{$ref: 'schemas/plan.schema.json'}, {type: 'null'}]
+        tree: {type: [object, 'null'], description: "only with ?tree=true: {nodes, edges}"}
         created_at: {type: string}
-        finished_at: {type: string, nullable: true}
+        finished_at: {type: [string, 'null']}
     Run:
       type: object
-      required: [id, plan_id, status, started_at]
+      required: [id, plan_id, status, reason, metrics, started_at, ended_at, candump]
       properties:
         id: {type: string}
         plan_id: {type: string}
@@ -120,12 +163,12 @@ components:
             1.5 s ahead from the measured state would have entered a safety zone, an occupied cell
             or the workspace edge (reason says where and when); aborted: daemon shutdown, crash or
             an internal error (reason names it).
-        reason: {type: string, nullable: true}
-        candump: {type: string, nullable: true, description: "URL of the run's candump log (CAN trucks)"}
+        reason: {type: [string, 'null']}
+        candump: {type: [string, 'null'], description: "URL of the run's candump log (CAN trucks)"}
         metrics:
-          type: object
-          nullable: true
+          type: [object, 'null']
           description: metrics of thesis 5.1 when the run ended (core ExecutionMetrics, as `dockpilot run`)
+          required: [ef_lat_m, ef_beta_deg, ef_delta_deg, mo_lat_m, mae_lat_m, iae_lat, duration_s, success]
           properties:
             ef_lat_m: {type: number}
             ef_beta_deg: {type: number}
@@ -161,14 +204,14 @@ components:
               properties:
                 reason: {type: string}
                 fault_to_stop_ms: {type: number}
-            success: {type: boolean}
         started_at: {type: string}
-        ended_at: {type: string, nullable: true}
-        live: {type: object, nullable: true}
-        telemetry_samples: {type: integer}
+        ended_at: {type: [string, 'null']}
+        live: {type: [object, 'null'], description: 'only in GET /api/v1/runs/{id}'}
+        telemetry_samples: {type: integer, description: 'only in GET /api/v1/runs/{id}'}
 paths:
   /api/v1/health:
     get:
+      operationId: getHealth
       summary: Liveness and version, the truck's state and the emergency-stop latch
       security: []
       responses:
@@ -178,41 +221,55 @@ paths:
             application/json:
               schema:
                 type: object
+                required: [status, service, version, schema_version, uptime_s, active_run, truck, truck_state, emergency_stop]
                 properties:
-                  status: {type: string}
-                  active_run: {type: string, nullable: true}
+                  status: {type: string, const: ok}
+                  service: {type: string, const: dockpilotd}
+                  version: {type: string}
+                  schema_version: {type: integer, description: version of the daemon's database schema (migrations/)}
+                  uptime_s: {type: number}
+                  active_run: {type: [string, 'null']}
+                  truck: {type: string, description: "the truck's transport (configuration can.transport)"}
                   truck_state: {type: object}
                   emergency_stop: {$ref: '#/components/schemas/EmergencyStop'}
+        '400': {$ref: '#/components/responses/BadRequest'}
   /api/v1/whoami:
     get:
+      operationId: getWhoami
       summary: The name and role of the calling token (the HMI's sign-in check)
       responses:
         '200':
           description: the principal
           content: {application/json: {schema: {type: object, required: [name, role], properties: {name: {type: string}, role: {type: string, enum: [viewer, operator]}}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
   /metrics:
     get:
+      operationId: getMetrics
       summary: Prometheus metrics (text format 0.0.4)
       description: requests, planning jobs and times, control-loop period and deadline misses, WebSocket clients, dropped telemetry
       responses:
         '200':
           description: metrics
           content: {text/plain: {schema: {type: string}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
   /api/v1/scenarios:
     get:
+      operationId: listScenarios
       summary: List scenarios
       responses:
         '200':
           description: the scenarios (without bodies)
-          content: {application/json: {schema: {type: object, properties: {scenarios: {type: array, items: {$ref: '#/components/schemas/ScenarioEntry'}}}}}}
+          content: {application/json: {schema: {type: object, required: [scenarios], properties: {scenarios: {type: array, items: {$ref: '#/components/schemas/ScenarioEntry'}}}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
     post:
+      operationId: createScenario
       summary: Create a scenario (operator)
       requestBody:
         required: true
-        content: {application/json: {schema: {$ref: 'schemas/scenario.schema.json'}}}
+        content: {application/json: {schema: {$ref: '#/components/schemas/Scenario'}}}
       responses:
         '201':
           description: created
@@ -225,26 +282,33 @@ paths:
   /api/v1/scenarios/{id}:
     parameters: [{$ref: '#/components/parameters/id'}]
     get:
+      operationId: getScenario
       summary: Get a scenario
       responses:
         '200':
           description: the scenario
           content: {application/json: {schema: {$ref: '#/components/schemas/ScenarioEntry'}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
     put:
+      operationId: replaceScenario
       summary: Replace a scenario (operator)
       requestBody:
         required: true
-        content: {application/json: {schema: {$ref: 'schemas/scenario.schema.json'}}}
+        content: {application/json: {schema: {$ref: '#/components/schemas/Scenario'}}}
       responses:
         '200':
           description: replaced
           content: {application/json: {schema: {$ref: '#/components/schemas/ScenarioEntry'}}}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '404': {$ref: '#/components/responses/NotFound'}
+        '413': {$ref: '#/components/responses/TooLarge'}
         '422': {$ref: '#/components/responses/Invalid'}
     delete:
+      operationId: deleteScenario
       summary: Delete a scenario (operator) that no plan refers to
       description: |
         A scenario that plans refer to is not deleted: 409 `scenario_in_use` with `plans` and
@@ -253,37 +317,49 @@ paths:
         after planning stops the run), so plans keep no copy of their own and need it.
       responses:
         '204': {description: deleted}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
   /api/v1/vehicle:
     get:
+      operationId: getVehicle
       summary: The vehicle parameters in use
       responses:
         '200':
           description: vehicle
-          content: {application/json: {schema: {$ref: 'schemas/vehicle.schema.json'}}}
+          content: {application/json: {schema: {$ref: '#/components/schemas/Vehicle'}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
     put:
+      operationId: setVehicle
       summary: Set the vehicle parameters (operator; not while a run is active; stored, so a restart keeps them over the config file's)
       requestBody:
         required: true
-        content: {application/json: {schema: {$ref: 'schemas/vehicle.schema.json'}}}
+        content: {application/json: {schema: {$ref: '#/components/schemas/Vehicle'}}}
       responses:
         '200':
           description: the new parameters
-          content: {application/json: {schema: {$ref: 'schemas/vehicle.schema.json'}}}
+          content: {application/json: {schema: {$ref: '#/components/schemas/Vehicle'}}}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '409': {$ref: '#/components/responses/Conflict'}
+        '413': {$ref: '#/components/responses/TooLarge'}
         '422': {$ref: '#/components/responses/Invalid'}
   /api/v1/plans:
     get:
+      operationId: listPlans
       summary: List plans (newest first, at most 200)
       responses:
         '200':
           description: plans
-          content: {application/json: {schema: {type: object}}}
+          content: {application/json: {schema: {type: object, required: [plans], properties: {plans: {type: array, items: {$ref: '#/components/schemas/PlanListEntry'}}}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
     post:
+      operationId: createPlan
       summary: Submit a planning job (operator); answers at once, the job runs on the planner pool; a solved plan is smoothed (4.6) and speed-profiled (4.7)
       description: >-
         `from_truck: true` plans from the truck's measured pose now (trailer axle) instead of the
@@ -298,44 +374,57 @@ paths:
       responses:
         '202':
           description: accepted; poll GET /api/v1/plans/{id}
-          content: {application/json: {schema: {type: object, required: [id, status], properties: {id: {type: string}, status: {type: string}, planner: {type: string}, start: {$ref: 'schemas/trailer_state.schema.json'}}}}}
+          content: {application/json: {schema: {type: object, required: [id, status], properties: {id: {type: string}, status: {type: string}, planner: {type: string}, start: {$ref: '#/components/schemas/TrailerState'}}}}}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '422': {$ref: '#/components/responses/Invalid'}
         '503':
           description: the planning queue is full (`planner.max_queued` plans wait); nothing stored; retry after `Retry-After` seconds
           headers:
             Retry-After: {schema: {type: integer, minimum: 1, maximum: 60}}
-          content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}
-        '404': {$ref: '#/components/responses/NotFound'}
-        '413': {$ref: '#/components/responses/TooLarge'}
-        '422': {$ref: '#/components/responses/Invalid'}
+          content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
   /api/v1/plans/{id}:
     parameters:
       - {$ref: '#/components/parameters/id'}
       - {name: tree, in: query, required: false, schema: {type: boolean}, description: include the search tree}
     get:
+      operationId: getPlan
       summary: Status, plan, statistics and (on request) the search tree
       responses:
         '200':
           description: the plan job
           content: {application/json: {schema: {$ref: '#/components/schemas/PlanView'}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
     delete:
+      operationId: cancelPlan
       summary: Cancel a queued or running planning job (operator)
       responses:
         '202': {description: cancelling}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
   /api/v1/runs:
     get:
+      operationId: listRuns
       summary: List runs (newest first)
       parameters: [{$ref: '#/components/parameters/limit'}]
       responses:
         '200':
           description: runs
-          content: {application/json: {schema: {type: object, properties: {runs: {type: array, items: {$ref: '#/components/schemas/Run'}}}}}}
+          content: {application/json: {schema: {type: object, required: [runs], properties: {runs: {type: array, items: {$ref: '#/components/schemas/Run'}}}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '422': {$ref: '#/components/responses/Invalid'}
     post:
+      operationId: startRun
       summary: Start executing a solved plan (operator)
       description: 409 `emergency_stop_latched` (with the latch in `emergency_stop`) while the emergency stop is latched; nothing is stored then.
       requestBody:
@@ -346,18 +435,23 @@ paths:
           description: the run started
           content: {application/json: {schema: {$ref: '#/components/schemas/Run'}}}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
+        '413': {$ref: '#/components/responses/TooLarge'}
         '422': {$ref: '#/components/responses/Invalid'}
   /api/v1/runs/{id}:
     parameters: [{$ref: '#/components/parameters/id'}]
     get:
+      operationId: getRun
       summary: A run with its state and the metrics of 5.1
       responses:
         '200':
           description: the run
           content: {application/json: {schema: {$ref: '#/components/schemas/Run'}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
   /api/v1/runs/{id}/telemetry:
     parameters:
@@ -365,31 +459,41 @@ paths:
       - {name: from_seq, in: query, required: false, schema: {type: integer, minimum: 0}}
       - {name: limit, in: query, required: false, schema: {type: integer, minimum: 1, maximum: 10000}}
     get:
+      operationId: getRunTelemetry
       summary: Stored control-loop samples of a run (every period), paged by seq
       responses:
         '200':
           description: samples (fields of telemetry_state.schema.json#/properties/state)
-          content: {application/json: {schema: {type: object}}}
+          content: {application/json: {schema: {$ref: '#/components/schemas/TelemetryPage'}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
         '422': {$ref: '#/components/responses/Invalid'}
   /api/v1/runs/{id}/candump:
     parameters: [{$ref: '#/components/parameters/id'}]
     get:
+      operationId: getRunCandump
       summary: The run's CAN log (candump -l format, replayable with can-utils' canplayer)
       responses:
         '200': {description: every frame sent and received during the run, content: {text/plain: {schema: {type: string}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
   /api/v1/runs/{id}/stop:
     parameters: [{$ref: '#/components/parameters/id'}]
     post:
+      operationId: stopRun
       summary: Controlled stop of the active run (operator)
       responses:
         '202': {description: stopping}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/Conflict'}
   /api/v1/emergency-stop:
     post:
+      operationId: emergencyStop
       summary: Emergency stop (any valid token); sent onto the bus at once (CAN) and commanded every period until the truck stands still
       description: |
         The stop latches (ISO 13850): from then on `POST /api/v1/runs` (also a resume, which is
@@ -407,13 +511,16 @@ paths:
             application/json:
               schema:
                 type: object
+                required: [stopping, run_id, emergency_stop]
                 properties:
                   stopping: {type: boolean}
-                  run_id: {type: string, nullable: true}
+                  run_id: {type: [string, 'null']}
                   emergency_stop: {$ref: '#/components/schemas/EmergencyStop'}
+        '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
   /api/v1/emergency-stop/reset:
     post:
+      operationId: resetEmergencyStop
       summary: Reset the latched emergency stop (operator); does not start the truck
       description: |
         Refused with 409 and a reason while the condition that must be gone is not:
@@ -430,48 +537,75 @@ paths:
             application/json:
               schema:
                 type: object
+                required: [emergency_stop, was, reset_by]
                 properties:
                   emergency_stop: {$ref: '#/components/schemas/EmergencyStop'}
                   was: {$ref: '#/components/schemas/EmergencyStop'}
                   reset_by: {type: string}
+        '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '409': {$ref: '#/components/responses/Conflict'}
   /api/v1/dynamic-objects:
     get:
+      operationId: getDynamicObjects
       summary: The moving objects last pushed
       responses:
-        '200': {description: objects, content: {application/json: {schema: {type: object}}}}
+        '200': {description: objects, content: {application/json: {schema: {$ref: '#/components/schemas/DynamicObjectsView'}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
     post:
+      operationId: replaceDynamicObjects
       summary: Replace the moving objects with predicted trajectories (operator)
       requestBody:
         required: true
         content: {application/json: {schema: {$ref: 'schemas/dynamic_objects.schema.json'}}}
       responses:
-        '202': {description: accepted, content: {application/json: {schema: {type: object}}}}
+        '202':
+          description: accepted
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [accepted, replanner, run_id]
+                properties:
+                  accepted: {type: integer, description: how many objects were taken}
+                  replanner: {type: string, enum: [active, idle]}
+                  run_id: {type: [string, 'null']}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
-        '409': {description: "too_many_objects: more than dynamic_objects.max_objects; the objects pushed before stay", content: {application/json: {schema: {$ref: 'schemas/error.schema.json'}}}}
+        '409': {description: "too_many_objects: more than dynamic_objects.max_objects; the objects pushed before stay", content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}}
+        '413': {$ref: '#/components/responses/TooLarge'}
         '422': {$ref: '#/components/responses/Invalid'}
   /api/v1/dynamic-objects/{id}:
     delete:
+      operationId: deleteDynamicObject
       summary: Forget one moving object (operator); the others stay as pushed
       parameters: [{$ref: '#/components/parameters/id'}]
       responses:
         '204': {description: removed}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
         '404': {$ref: '#/components/responses/NotFound'}
   /api/v1/events:
     get:
+      operationId: listEvents
       summary: The event log, newest first
       parameters: [{$ref: '#/components/parameters/limit'}]
       responses:
-        '200': {description: events, content: {application/json: {schema: {type: object}}}}
+        '200': {description: events, content: {application/json: {schema: {type: object, required: [events], properties: {events: {type: array, items: {$ref: '#/components/schemas/Event'}}}}}}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '422': {$ref: '#/components/responses/Invalid'}
   /api/v1/telemetry:
     get:
+      operationId: openTelemetry
       summary: Live telemetry WebSocket (upgrade); see the description at the top
       parameters:
         - {name: token, in: query, required: false, schema: {type: string}, description: bearer token for browsers}
       responses:
         '101': {description: switching to WebSocket}
+        '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
