@@ -88,6 +88,12 @@ components:
       $ref: 'schemas/scenario.schema.json'
     TrailerState:
       $ref: 'schemas/trailer_state.schema.json'
+    PlanRequest:
+      $ref: 'schemas/plan_request.schema.json'
+    RunRequest:
+      $ref: 'schemas/run_request.schema.json'
+    DynamicObjects:
+      $ref: 'schemas/dynamic_objects.schema.json'
     PlanListEntry:
       type: object
       required: [id, status, planner, created_at, scenario_id]
@@ -108,7 +114,7 @@ components:
       type: object
       required: [objects, updated_at]
       properties:
-        objects: {$ref: 'schemas/dynamic_objects.schema.json#/properties/objects'}
+        objects: {$ref: '#/components/schemas/DynamicObjects/properties/objects'}
         updated_at: {type: [string, 'null'], description: when they were last pushed or one was removed}
     Event:
       type: object
@@ -128,6 +134,25 @@ components:
         created_at: {type: string, format: date-time}
         updated_at: {type: string, format: date-time}
         scenario: {$ref: '#/components/schemas/Scenario', description: 'the scenario document: in GET /api/v1/scenarios/{id} and the answers of POST and PUT, not in the list'}
+    SearchTree:
+      type: object
+      description: "the search tree of the CL-RRT; a planner without one answers {\"nodes\": [], \"edges\": []}"
+      required: [nodes, edges]
+      properties:
+        nodes:
+          description: how many nodes the tree has (an empty array from a planner without a tree)
+          oneOf: [{type: integer, minimum: 0}, {type: array, maxItems: 0}]
+        edges:
+          type: array
+          items:
+            type: object
+            required: [direction, truck]
+            properties:
+              direction: {type: string, enum: [forward, reverse]}
+              truck:
+                type: array
+                description: the truck's rear-axle points along the edge, [x, y] in m
+                items: {type: array, prefixItems: [{type: number}, {type: number}], minItems: 2, maxItems: 2}
     PlanView:
       type: object
       required: [id, status, planner, scenario_id, outcome, reason, stats, plan, created_at, finished_at]
@@ -138,11 +163,13 @@ components:
         scenario_id: {type: [string, 'null']}
         outcome: {type: [string, 'null'], description: "the planner's own status word (solved, no_solution, start_in_collision, time_budget_spent, ...)"}
         reason: {type: [string, 'null'], description: 'why no plan, in words'}
-        stats: {type: [object, 'null']}
+        stats: {type: [object, 'null'], additionalProperties: true, description: "the planner's statistics (plan.schema.json#/properties/stats and `outcome`), null until the job finished"}
         plan:
           description: the plan (plan.schema.json), null until the job succeeded
           oneOf: [{$ref: 'schemas/plan.schema.json'}, {type: 'null'}]
-        tree: {type: [object, 'null'], description: "only with ?tree=true: {nodes, edges}"}
+        tree:
+          description: only with ?tree=true; null until the job finished
+          oneOf: [{$ref: '#/components/schemas/SearchTree'}, {type: 'null'}]
         created_at: {type: string}
         finished_at: {type: [string, 'null']}
     Run:
@@ -370,7 +397,7 @@ paths:
         stands: the simulated truck is not moved to the plan's start.
       requestBody:
         required: true
-        content: {application/json: {schema: {$ref: 'schemas/plan_request.schema.json'}}}
+        content: {application/json: {schema: {$ref: '#/components/schemas/PlanRequest'}}}
       responses:
         '202':
           description: accepted; poll GET /api/v1/plans/{id}
@@ -429,7 +456,7 @@ paths:
       description: 409 `emergency_stop_latched` (with the latch in `emergency_stop`) while the emergency stop is latched; nothing is stored then.
       requestBody:
         required: true
-        content: {application/json: {schema: {$ref: 'schemas/run_request.schema.json'}}}
+        content: {application/json: {schema: {$ref: '#/components/schemas/RunRequest'}}}
       responses:
         '201':
           description: the run started
@@ -559,7 +586,7 @@ paths:
       summary: Replace the moving objects with predicted trajectories (operator)
       requestBody:
         required: true
-        content: {application/json: {schema: {$ref: 'schemas/dynamic_objects.schema.json'}}}
+        content: {application/json: {schema: {$ref: '#/components/schemas/DynamicObjects'}}}
       responses:
         '202':
           description: accepted

@@ -16,6 +16,7 @@ import type {
   DynamicObstacle,
   EmergencyStopLatch,
   ObstacleType,
+  PlanRequest,
   PlanView,
   Run,
   RunMetrics,
@@ -208,14 +209,14 @@ class App {
     this.telemetry.onEvent = (m) => this.onEvent(m);
     this.telemetry.connect();
     await this.guarded('scene-list-error', async () => {
-      this.vehicle = await this.api!.get<Vehicle>('/api/v1/vehicle');
+      this.vehicle = await this.api!.get('/api/v1/vehicle');
       this.yard.baseVehicle = this.vehicle;
       this.yard.invalidate();
     });
     // A run active at sign-in (a reload or a late sign-in): its scene and plan, not the first
     // stored scene (refreshScenes autoloads only when no scene is shown yet).
     try {
-      const health = await this.api!.get<{ active_run?: string | null }>('/api/v1/health');
+      const health = await this.api!.get('/api/v1/health');
       if (health.active_run) {
         await this.refreshScenes(false);
         await this.followRun(health.active_run);
@@ -238,7 +239,7 @@ class App {
   /** The moving objects fleet systems pushed, converted to the scene's dynamic-obstacle shape. */
   async refreshDynamicObjects() {
     try {
-      const r = await this.api!.get<{ objects: any[] }>('/api/v1/dynamic-objects');
+      const r = await this.api!.get('/api/v1/dynamic-objects');
       this.yard.liveObjects = r.objects.map((o) => ({
         id: `${o.id} (live)`,
         type: o.type,
@@ -357,7 +358,7 @@ class App {
   // ---- scenes ----------------------------------------------------------------------------
   async refreshScenes(autoload = false) {
     await this.guarded('scene-list-error', async () => {
-      const r = await this.api!.get<{ scenarios: ScenarioEntry[] }>('/api/v1/scenarios');
+      const r = await this.api!.get('/api/v1/scenarios');
       this.scenes = r.scenarios.sort((a, b) => a.name.localeCompare(b.name, 'en') || a.id.localeCompare(b.id));
       const sel = $('scene-list') as HTMLSelectElement;
       sel.innerHTML = '';
@@ -377,7 +378,7 @@ class App {
    *  keeps the active run's plan (a plan on an inline scene has no stored scene to show). */
   async loadScene(id: string, opts: { autoload?: boolean } = {}) {
     await this.guarded('scene-list-error', async () => {
-      const e = await this.api!.get<ScenarioEntry>(`/api/v1/scenarios/${encodeURIComponent(id)}`);
+      const e = await this.api!.get('/api/v1/scenarios/{id}', { path: { id } });
       if (opts.autoload && (this.scene || this.following)) return;
       this.setScene(e.scenario!, e.id);
       const runsPlan = this.runActive && !!this.plan && this.plan.id === this.run?.plan_id;
@@ -606,8 +607,8 @@ class App {
       const doc = this.sceneDoc();
       const e =
         this.sceneId && !asNew
-          ? await this.api!.put<ScenarioEntry>(`/api/v1/scenarios/${encodeURIComponent(this.sceneId)}`, doc)
-          : await this.api!.post<ScenarioEntry>('/api/v1/scenarios', doc);
+          ? await this.api!.put('/api/v1/scenarios/{id}', { path: { id: this.sceneId }, body: doc })
+          : await this.api!.post('/api/v1/scenarios', { body: doc });
       this.scene!.name = doc.name;
       this.sceneId = e.id;
       this.sceneDirty = false;
@@ -622,7 +623,7 @@ class App {
     const name = this.scenes.find((x) => x.id === id)?.name ?? 'this scene';
     if (!window.confirm(`Delete the stored scene "${name}"?\n\nIt is removed from the store for every operator; this cannot be undone.`)) return;
     await this.guarded('scene-error', async () => {
-      await this.api!.del(`/api/v1/scenarios/${encodeURIComponent(id)}`);
+      await this.api!.del('/api/v1/scenarios/{id}', { path: { id } });
       if (id === this.sceneId) {
         this.sceneId = null;
         this.sceneDirty = true;
@@ -646,8 +647,8 @@ class App {
     if (!s) return null;
     const budget = parseFloat(($('budget') as HTMLInputElement).value);
     const wantTree = ($('want-tree') as HTMLInputElement).checked;
-    const body: Record<string, unknown> = {
-      planner: ($('planner') as HTMLSelectElement).value,
+    const body: PlanRequest = {
+      planner: ($('planner') as HTMLSelectElement).value as PlanRequest['planner'],
       tree: wantTree,
     };
     if (Number.isFinite(budget)) body.budget_s = budget;
@@ -669,11 +670,11 @@ class App {
     this.setPlan(null);
     const t0 = performance.now();
     try {
-      const job = await this.api!.post<{ id: string; status: string }>('/api/v1/plans', body);
+      const job = await this.api!.post('/api/v1/plans', { body });
       this.plan = { id: job.id, status: 'queued' } as PlanView;
       let view: PlanView;
       for (;;) {
-        view = await this.api!.get<PlanView>(`/api/v1/plans/${job.id}${wantTree ? '?tree=true' : ''}`);
+        view = await this.api!.get('/api/v1/plans/{id}', { path: { id: job.id }, query: { tree: wantTree || undefined } });
         const el = (performance.now() - t0) / 1000;
         progress.value = Math.min(1, el / (Number.isFinite(budget) ? budget : 5));
         $('plan-status').textContent = `planning... ${el.toFixed(1)} s`;
@@ -695,7 +696,7 @@ class App {
   /** Recent plans (newest first), to pick one to show and drive (6.4: select a path). */
   async refreshPlans() {
     await this.guarded('plan-list-error', async () => {
-      const r = await this.api!.get<{ plans: { id: string; status: string; planner: string; created_at: string; scenario_id: string | null }[] }>('/api/v1/plans');
+      const r = await this.api!.get('/api/v1/plans');
       const sel = $('plan-list') as HTMLSelectElement;
       sel.innerHTML = '';
       sel.add(new Option(`(recent plans: ${r.plans.length})`, ''));
@@ -708,7 +709,7 @@ class App {
 
   async selectPlan(id: string) {
     await this.guarded('plan-list-error', async () => {
-      const view = await this.api!.get<PlanView>(`/api/v1/plans/${encodeURIComponent(id)}?tree=true`);
+      const view = await this.api!.get('/api/v1/plans/{id}', { path: { id }, query: { tree: true } });
       if (view.scenario_id && view.scenario_id !== this.sceneId && this.scenes.some((x) => x.id === view.scenario_id)) await this.loadScene(view.scenario_id);
       this.setPlan(view, view.tree && Array.isArray(view.tree.edges) ? view.tree.edges : null);
       $('plan-status').textContent = `${planWords(view.status)} (from the list)`;
@@ -718,7 +719,7 @@ class App {
   async cancelPlan() {
     if (!this.plan) return;
     await this.guarded('plan-error', async () => {
-      await this.api!.del(`/api/v1/plans/${this.plan!.id}`);
+      await this.api!.del('/api/v1/plans/{id}', { path: { id: this.plan!.id } });
     });
   }
 
@@ -790,7 +791,7 @@ class App {
   async startRun(planId?: string) {
     const id = planId ?? this.plan?.id;
     if (!id) return;
-    const run = await this.api!.post<Run>('/api/v1/runs', { plan_id: id });
+    const run = await this.api!.post('/api/v1/runs', { body: { plan_id: id } });
     this.run = run;
     this.runActive = true;
     this.stopRequested = false;
@@ -812,11 +813,11 @@ class App {
     if (this.following?.id === id) return this.following.done;
     const done = (async () => {
       try {
-        const r = await this.api!.get<Run>(`/api/v1/runs/${encodeURIComponent(id)}`);
+        const r = await this.api!.get('/api/v1/runs/{id}', { path: { id } });
         this.run = r;
         this.runActive = r.status === 'active';
         if (!this.plan || this.plan.id !== r.plan_id) {
-          const p = await this.api!.get<PlanView>(`/api/v1/plans/${encodeURIComponent(r.plan_id)}`);
+          const p = await this.api!.get('/api/v1/plans/{id}', { path: { id: r.plan_id } });
           if (p.scenario_id && p.scenario_id !== this.sceneId) await this.loadScene(p.scenario_id);
           this.setPlan(p);
           $('plan-status').textContent = "the active run's plan";
@@ -838,7 +839,7 @@ class App {
 
   async refreshRun() {
     if (!this.run) return;
-    const r = await this.api!.get<Run>(`/api/v1/runs/${this.run.id}`);
+    const r = await this.api!.get('/api/v1/runs/{id}', { path: { id: this.run.id } });
     this.run = r;
     this.runActive = r.status === 'active';
     if (!this.runActive) {
@@ -875,7 +876,7 @@ class App {
 
   async stopRun() {
     if (!this.run) return;
-    await this.api!.post(`/api/v1/runs/${this.run.id}/stop`);
+    await this.api!.post('/api/v1/runs/{id}/stop', { path: { id: this.run.id } });
     this.stopRequested = true;
     $('run-status').textContent = 'Stopping';
   }
@@ -893,7 +894,7 @@ class App {
     if (!this.api) return;
     $('estop-msg').textContent = 'sending emergency stop...';
     try {
-      const r = await this.api.post<{ stopping: boolean; run_id: string | null; emergency_stop?: EmergencyStopLatch }>('/api/v1/emergency-stop');
+      const r = await this.api.post('/api/v1/emergency-stop');
       this.estopAlarm.clear();
       $('estop-msg').textContent = r.run_id ? 'Emergency stop: the truck stops' : 'Emergency stop sent (no run was active)';
       if (r.emergency_stop) this.setLatch(r.emergency_stop);
@@ -921,7 +922,7 @@ class App {
     if (!window.confirm(`Reset the emergency stop?\n\nLatched ${l?.at ?? ''} (${l?.source ?? '?'}): ${l?.reason ?? ''}\n\n` +
                         'The truck does not start by itself; start the next run afterwards.')) return;
     try {
-      const r = await this.api!.post<{ emergency_stop: EmergencyStopLatch }>('/api/v1/emergency-stop/reset');
+      const r = await this.api!.post('/api/v1/emergency-stop/reset');
       $('estop-msg').textContent = 'Emergency stop reset';
       this.setLatch(r.emergency_stop);
     } catch (e) {
@@ -961,7 +962,7 @@ class App {
   // ---- history ---------------------------------------------------------------------------
   async refreshHistory() {
     await this.guarded('history-error', async () => {
-      const r = await this.api!.get<{ runs: Run[] }>('/api/v1/runs?limit=100');
+      const r = await this.api!.get('/api/v1/runs', { query: { limit: 100 } });
       this.history = r.runs;
       const body = ($('runs') as HTMLTableElement).tBodies[0];
       body.innerHTML = '';
@@ -1002,12 +1003,12 @@ class App {
     const samples: Sample[] = [];
     let from = 0;
     for (;;) {
-      const page = await this.api!.get<{ samples: Sample[]; next_seq: number | null }>(`/api/v1/runs/${run.id}/telemetry?from_seq=${from}&limit=10000`);
+      const page = await this.api!.get('/api/v1/runs/{id}/telemetry', { path: { id: run.id }, query: { from_seq: from, limit: 10000 } });
       samples.push(...page.samples);
       if (page.next_seq === null) break;
       from = page.next_seq;
     }
-    const plan = await this.api!.get<PlanView>(`/api/v1/plans/${run.plan_id}`);
+    const plan = await this.api!.get('/api/v1/plans/{id}', { path: { id: run.plan_id } });
     if (plan.scenario_id && plan.scenario_id !== this.sceneId) {
       try {
         await this.loadScene(plan.scenario_id);
