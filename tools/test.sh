@@ -3,6 +3,9 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$ROOT/tools/bootstrap.sh"
+# The API description (docs/api.md): strict lint with no finding, and the committed client types
+# of the HMI equal to what is generated from it. Before the build, which regenerates the types.
+"$ROOT/tools/api_check.sh"
 "$ROOT/tools/build.sh"
 cd "${BUILD_DIR:-$ROOT/build}"
 ctest --output-on-failure -j"$(nproc)" --timeout 1200

@@ -6,11 +6,15 @@ if(NOT DOCKPILOT_NPM)
   return()
 endif()
 file(GLOB_RECURSE DOCKPILOT_HMI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*)
+# The build regenerates src/generated/openapi.ts from the API description first (npm run build),
+# so it reruns when the description or a schema it references changes.
+file(GLOB DOCKPILOT_HMI_API_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/api/schemas/*.schema.json)
+list(APPEND DOCKPILOT_HMI_API_SOURCES ${PROJECT_SOURCE_DIR}/api/openapi.yaml)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_SOURCE_DIR}/dist/index.html
   COMMAND ${PROJECT_SOURCE_DIR}/tools/build_hmi.sh
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  DEPENDS ${DOCKPILOT_HMI_SOURCES} index.html package.json package-lock.json vite.config.ts
+  DEPENDS ${DOCKPILOT_HMI_SOURCES} ${DOCKPILOT_HMI_API_SOURCES} index.html package.json package-lock.json vite.config.ts
           tsconfig.json ${PROJECT_SOURCE_DIR}/tools/build_hmi.sh
   COMMENT "Building the HMI (web/dist)"
   VERBATIM)
