@@ -428,11 +428,14 @@ paths:
         '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
+        '422': {$ref: '#/components/responses/Invalid'}
     delete:
       operationId: cancelPlan
       summary: Cancel a queued or running planning job (operator)
       responses:
-        '202': {description: cancelling}
+        '202':
+          description: cancelling
+          content: {application/json: {schema: {type: object, required: [id, status], properties: {id: {type: string}, status: {type: string, const: cancelling}}}}}
         '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
@@ -512,7 +515,9 @@ paths:
       operationId: stopRun
       summary: Controlled stop of the active run (operator)
       responses:
-        '202': {description: stopping}
+        '202':
+          description: stopping
+          content: {application/json: {schema: {type: object, required: [id, status], properties: {id: {type: string}, status: {type: string, const: stopping}}}}}
         '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
