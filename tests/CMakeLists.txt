@@ -77,6 +77,12 @@ if(DOCKPILOT_NODE AND TARGET hmi)
   # nor measure frames per second while the other renders.
   set_tests_properties(hmi_e2e hmi_e2e_operator hmi_fps PROPERTIES ENVIRONMENT "${_hmi_env}"
                        TIMEOUT ${DOCKPILOT_T900} RUN_SERIAL TRUE LABELS hmi)
+  # The real daemon's answers against api/openapi.yaml (docs/api.md): no browser, drives the
+  # simulated truck briefly.
+  add_test(NAME api_conformance COMMAND ${DOCKPILOT_NODE} --test --test-reporter=spec
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/web/api_conformance.test.mjs)
+  set_tests_properties(api_conformance PROPERTIES ENVIRONMENT "${_hmi_env}" TIMEOUT ${DOCKPILOT_T900}
+                       LABELS "api;integration")
 else()
   message(WARNING "node or the hmi target missing: the HMI end-to-end tests are not registered")
 endif()
