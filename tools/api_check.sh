@@ -7,6 +7,11 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 python3 "$ROOT/tools/api_check.py"
+# @redocly/cli 2 needs Node >= 20.19 (Debian 12's nodejs is 18; the HMI build itself runs on 18).
+if ! node -e 'const [a, b] = process.versions.node.split(".").map(Number); process.exit(a > 20 || (a === 20 && b >= 19) ? 0 : 1)'; then
+  echo "api_check: Node $(node --version) is too old for @redocly/cli 2 (needs >= 20.19)" >&2
+  exit 1
+fi
 "$ROOT/tools/build_hmi.sh" --deps
 cd "$ROOT/web"
 if ! npm run --silent api:check; then

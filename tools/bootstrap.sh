@@ -16,7 +16,8 @@ PACKAGES=(
   clang libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh, docs/fuzzing.md)
 )
 # The HMI's build tools come from npm; Debian's nodejs/npm only when no npm is installed yet (a
-# newer Node from elsewhere is kept). Node 18 (Debian 12) is enough for web/package.json.
+# newer Node from elsewhere is kept). Node 18 (Debian 12) is enough to build the HMI; the API lint
+# (tools/api_check.sh, @redocly/cli 2) needs Node >= 20.19.
 if ! command -v npm >/dev/null; then PACKAGES+=(nodejs npm); fi
 
 missing=()
