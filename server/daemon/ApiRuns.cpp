@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "daemon/App.hpp"
 #include "daemon/JsonUtil.hpp"
@@ -124,6 +125,17 @@ void App::register_run_routes() {
                          "/plan_id"};
         if (control_->active_run())
           throw ApiError{409, "run_active", "run " + *control_->active_run() + " is active", ""};
+        // Feedback errors latched while no run was active (a frame lost, or a truck whose ECU
+        // restarted and counts its alive counters anew) are forgotten first, as the run's first
+        // period forgets them anyway; the truck's state of the next period decides. Without this
+        // the start was refused on the stale error for good: only a run start forgot it.
+        // Then three feedback periods (100 Hz): an error that persists (a truck sending bad
+        // checksums or a frozen counter) latches again and the start is refused as before,
+        // instead of a run that starts and stops at once.
+        if (control_->transport() != "sim") {
+          control_->truck_state_after_clearing_faults(std::chrono::milliseconds(500));
+          std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        }
         bool profiled = false;
         Plan exec = executable_plan(json::parse(plan->result), control_->vehicle(),
                                     config_.forward_speed, config_.reverse_speed, profiled);
@@ -168,6 +180,7 @@ void App::register_run_routes() {
           store_->add_event(row.id, "speed_profile",
                             "plan " + plan_id + " had no speed profile: core's profile applied");
         store_->add_event(row.id, "run_started", "plan " + plan_id + " by " + who.name);
+        audit(who, req, "run_started", row.id, "plan " + plan_id);
         Response r = json_response(201, run_json(row));
         r.headers.emplace_back("Location", "/api/v1/runs/" + row.id);
         return r;
@@ -245,7 +258,7 @@ void App::register_run_routes() {
       });
 
   router_.add("POST", "/api/v1/runs/{id}/stop", Role::Operator,
-              [this](const Request&, const PathParams& p, const Principal& who) {
+              [this](const Request& req, const PathParams& p, const Principal& who) {
                 auto row = store_->get_run(p.at("id"));
                 if (!row) throw ApiError{404, "not_found", "no run " + p.at("id"), ""};
                 auto active = control_->active_run();
@@ -253,6 +266,7 @@ void App::register_run_routes() {
                   throw ApiError{409, "not_active",
                                  "run " + row->id + " is " + row->status + ", not active", ""};
                 control_->stop_run("stopped by " + who.name);
+                audit(who, req, "run_stopped", row->id, "");
                 return json_response(202, {{"id", row->id}, {"status", "stopping"}});
               });
 }

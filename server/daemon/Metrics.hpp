@@ -43,6 +43,13 @@ struct Metrics {
 
   // Control loop
   std::atomic<std::uint64_t> control_ticks{0}, control_deadline_misses{0};
+  /// The misses split by what took the time: the thread woke up late (it was not given a CPU:
+  /// the scheduler or the machine; its SCHED_FIFO priority is above every thread that serves the
+  /// API) or the period's own work ran long (which includes waiting for a lock another thread
+  /// holds). Each miss is counted in exactly one of them.
+  std::atomic<std::uint64_t> control_misses_late_wakeup{0}, control_misses_overrun{0};
+  /// Largest wake-up lateness of a period [ns] (start vs. its scheduled time).
+  std::atomic<std::uint64_t> control_max_wakeup_late_ns{0};
   /// Periods whose tick threw (the truck was stopped by the last-resort guard).
   std::atomic<std::uint64_t> control_internal_errors{0};
   /// Unexpected exceptions caught by the last-resort guard of the other daemon threads.
@@ -58,6 +65,12 @@ struct Metrics {
   std::atomic<std::uint64_t> refused_connections{0}, refused_ws_clients{0}, refused_plans{0},
       refused_objects{0};
   std::atomic<std::uint64_t> ws_messages_sent{0}, ws_messages_dropped{0};
+
+  // Security (issue 14 item 8)
+  std::atomic<std::uint64_t> audit_failures{0};  ///< audit rows the store refused (logged)
+  /// Connections refused before any request was routed: a failed TLS handshake, or plain HTTP
+  /// to a TLS listener.
+  std::atomic<std::uint64_t> tls_handshake_failures{0}, tls_plain_refused{0};
 
   /// Extra gauges rendered by whoever owns the value (e.g. store writer counters).
   std::vector<std::function<void(std::string&)>> extra;

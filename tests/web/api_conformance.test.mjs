@@ -99,6 +99,8 @@ test('a plan, its run and their telemetry answer as described', async () => {
   await conforms('GET', '/api/v1/runs/{id}/telemetry', { params: { id: run.id }, query: '?from_seq=0&limit=50', status: 200 });
   await conforms('GET', '/api/v1/runs', { query: '?limit=100', status: 200 });
   await conforms('GET', '/api/v1/events', { query: '?limit=50', status: 200 });
+  const audit = await conforms('GET', '/api/v1/audit', { query: '?limit=50', status: 200 });
+  assert.ok(audit.entries.length > 0);
 });
 
 test('the emergency stop and its reset answer as described', async () => {
@@ -116,6 +118,7 @@ test('the emergency stop and its reset answer as described', async () => {
 
 test('error answers carry the described error body', async () => {
   await conforms('GET', '/api/v1/whoami', { token: '', status: 401 });
+  await conforms('GET', '/api/v1/audit', { token: VIEWER, status: 403 });
   await conforms('GET', '/api/v1/scenarios/{id}', { params: { id: 'no-such-scenario' }, status: 404 });
   await conforms('POST', '/api/v1/scenarios', { body: { name: 'x' }, token: VIEWER, status: 403 });
   await conforms('POST', '/api/v1/scenarios', { body: { name: 'x' }, status: 422 });

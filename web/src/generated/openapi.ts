@@ -370,6 +370,23 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/v1/audit": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** The audit trail, newest first (operators only) */
+        get: operations["listAudit"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/v1/telemetry": {
         parameters: {
             query?: never;
@@ -425,6 +442,27 @@ export interface components {
             run_id: string | null;
             kind: string;
             message: string;
+        };
+        AuditEntry: {
+            /** @description increasing with time */
+            id: number;
+            /**
+             * Format: date-time
+             * @description UTC, e.g. 2026-12-18T10:00:00.000Z
+             */
+            at: string;
+            /** @description the token's name from the configuration (never the token) */
+            actor: string;
+            /** @enum {string} */
+            role: "viewer" | "operator";
+            /** @enum {string} */
+            action: "scenario_created" | "scenario_replaced" | "scenario_deleted" | "plan_submitted" | "plan_cancelled" | "run_started" | "run_stopped" | "emergency_stop" | "emergency_stop_reset" | "vehicle_changed";
+            /** @description id of the scenario, plan or run acted on (the run of an emergency stop; null when none) */
+            target: string | null;
+            /** @description short detail, at most 200 bytes (e.g. "plan pl-...", "changed L1, trailer") */
+            detail: string;
+            /** @description the client's address:port */
+            remote: string | null;
         };
         ScenarioEntry: {
             id: string;
@@ -1763,6 +1801,36 @@ export interface operations {
             };
             400: components["responses"]["BadRequest"];
             401: components["responses"]["Unauthorized"];
+            422: components["responses"]["Invalid"];
+        };
+    };
+    listAudit: {
+        parameters: {
+            query?: {
+                limit?: components["parameters"]["limit"];
+                /** @description only entries at or after this UTC time (YYYY-MM-DDTHH:MM:SS[.fff]Z) */
+                since?: string;
+            };
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description entries (at most limit, default 100) */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": {
+                        entries: components["schemas"]["AuditEntry"][];
+                    };
+                };
+            };
+            400: components["responses"]["BadRequest"];
+            401: components["responses"]["Unauthorized"];
+            403: components["responses"]["Forbidden"];
             422: components["responses"]["Invalid"];
         };
     };
