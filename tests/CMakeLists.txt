@@ -79,10 +79,18 @@ if(DOCKPILOT_NODE AND TARGET hmi)
                        TIMEOUT ${DOCKPILOT_T900} RUN_SERIAL TRUE LABELS hmi)
   # The real daemon's answers against api/openapi.yaml (docs/api.md): no browser, drives the
   # simulated truck briefly.
-  add_test(NAME api_conformance COMMAND ${DOCKPILOT_NODE} --test --test-reporter=spec
-                                        ${CMAKE_CURRENT_SOURCE_DIR}/web/api_conformance.test.mjs)
-  set_tests_properties(api_conformance PROPERTIES ENVIRONMENT "${_hmi_env}" TIMEOUT ${DOCKPILOT_T900}
-                       LABELS "api;integration")
+  # It reads the description through @redocly/cli 2, which needs Node >= 20.19.
+  execute_process(COMMAND ${DOCKPILOT_NODE} --version OUTPUT_VARIABLE _node_version
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REGEX REPLACE "^v" "" _node_version "${_node_version}")
+  if(_node_version VERSION_GREATER_EQUAL 20.19)
+    add_test(NAME api_conformance COMMAND ${DOCKPILOT_NODE} --test --test-reporter=spec
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/web/api_conformance.test.mjs)
+    set_tests_properties(api_conformance PROPERTIES ENVIRONMENT "${_hmi_env}"
+                         TIMEOUT ${DOCKPILOT_T900} LABELS "api;integration")
+  else()
+    message(WARNING "node ${_node_version} < 20.19 (@redocly/cli 2): api_conformance not registered")
+  endif()
 else()
   message(WARNING "node or the hmi target missing: the HMI end-to-end tests are not registered")
 endif()
