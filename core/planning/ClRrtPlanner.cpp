@@ -86,8 +86,11 @@ ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleP
     if (!best) best = res;
     if (should_stop && should_stop()) break;
   }
+  // The best one's costs with the effort of every solution offered.
   best->accepted = false;
-  best->stats = res.stats;  // the effort of every solution offered
+  best->stats.shortcuts = res.stats.shortcuts;
+  best->stats.simulations = res.stats.simulations;
+  best->stats.collision_checks = res.stats.collision_checks;
   return std::move(*best);
 }
 

@@ -236,6 +236,7 @@ TEST(ClRrtPlanner, RejectedSolutionsAreFollowedByTheTreesFurtherOnes) {
     EXPECT_FALSE(none.accepted);
     EXPECT_EQ(none.solution_rank, 0);  // the best comes back when every one is rejected
     EXPECT_EQ(none.maneuvers.front().states.front().x, a.maneuvers.front().states.front().x);
+    EXPECT_EQ(none.stats.cost, a.stats.cost);  // the best one's cost, not the last offered
     EXPECT_EQ(static_cast<int>(costs.size()), std::min(a.stats.solutions, 1 + with.max_alternatives));
     for (std::size_t k = 1; k < costs.size(); ++k) EXPECT_LE(costs[k - 1], costs[k]);
     offered_more += costs.size() > 1;
