@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace dockpilot {
@@ -67,6 +68,18 @@ bool TwoLevelCollisionChecker::dynamic_collides(const TruckAxleState& s, double 
   return !finite(s) || !std::isfinite(t) || obstacles_.dynamic_collides(footprint_.pose(s), t);
 }
 
+double TwoLevelCollisionChecker::static_displacement(const TruckAxleState& a,
+                                                    const TruckAxleState& b) const {
+  const double half = 0.5 * params_.motion_resolution;
+  const double d_axle = std::hypot(b.x - a.x, b.y - a.y);
+  const double d_beta = std::abs(wrap_angle(b.beta - a.beta));
+  const double d_delta = std::abs(wrap_angle(b.delta - a.delta));
+  const double truck = d_axle + d_beta * (truck_reach_ + half);
+  const double trailer =
+      d_axle + std::abs(footprint_.params().H) * d_beta + d_delta * (trailer_reach_ + half);
+  return std::max(truck, trailer);
+}
+
 std::int64_t TwoLevelCollisionChecker::motion_steps(const TruckAxleState& a, double ta,
                                                     const TruckAxleState& b, double tb) const {
   if (!finite(a) || !finite(b) || !std::isfinite(ta) || !std::isfinite(tb))
@@ -75,14 +88,7 @@ std::int64_t TwoLevelCollisionChecker::motion_steps(const TruckAxleState& a, dou
   // Along the interpolation, a truck point axle + R(beta) q moves at most |d axle| + |d beta| |q|;
   // a trailer point axle + H u(beta) + R(delta) (q - L1 e_x) at most
   // |d axle| + |H| |d beta| + |d delta| |q - L1 e_x|. Inflation by d/2 adds d/2 to each lever.
-  const double half = 0.5 * params_.motion_resolution;
-  const double d_axle = std::hypot(b.x - a.x, b.y - a.y);
-  const double d_beta = std::abs(wrap_angle(b.beta - a.beta));
-  const double d_delta = std::abs(wrap_angle(b.delta - a.delta));
-  const double truck = d_axle + d_beta * (truck_reach_ + half);
-  const double trailer =
-      d_axle + std::abs(footprint_.params().H) * d_beta + d_delta * (trailer_reach_ + half);
-  const double relative = std::max(truck, trailer) + obstacles_.max_dynamic_speed() * (tb - ta);
+  const double relative = static_displacement(a, b) + obstacles_.max_dynamic_speed() * (tb - ta);
   const double n = std::ceil(relative / params_.motion_resolution);
   if (!(n <= static_cast<double>(params_.max_motion_steps)))
     throw std::invalid_argument("is_motion_valid: motion needs more than max_motion_steps steps");
@@ -92,6 +98,27 @@ std::int64_t TwoLevelCollisionChecker::motion_steps(const TruckAxleState& a, dou
 bool TwoLevelCollisionChecker::is_motion_valid(const TruckAxleState& a, double ta,
                                                const TruckAxleState& b, double tb) const {
   const std::int64_t n = motion_steps(a, ta, b, tb);
+  const bool with_dynamic = obstacles_.dynamic_count() > 0;
+  // One check of the middle pose, grown by half of the motion's largest point displacement
+  // plus the sub-steps' own growth (with a sqrt 2 allowance for the square corners of a grown
+  // rectangle turning with the body), contains every sub-step's grown footprint: when it is
+  // free, so is every sub-step, and the stepwise answer is the same. The planners' steps
+  // (0.28 m, 6-10 sub-steps) are mostly in free space, where this saves most of the checks.
+  if (!with_dynamic && n >= 3) {
+    const double half = 0.5 * params_.motion_resolution;
+    const TruckAxleState mid{a.beta + 0.5 * wrap_angle(b.beta - a.beta),
+                             a.delta + 0.5 * wrap_angle(b.delta - a.delta), a.x + 0.5 * (b.x - a.x),
+                             a.y + 0.5 * (b.y - a.y)};
+    const double grown = 0.5 * static_displacement(a, b) + std::numbers::sqrt2 * half;
+    if (!pose_collides(footprint_.pose(mid), false, 0.0, grown)) return true;
+  }
+  return is_motion_valid_stepwise(a, ta, b, tb, n);
+}
+
+bool TwoLevelCollisionChecker::is_motion_valid_stepwise(const TruckAxleState& a, double ta,
+                                                        const TruckAxleState& b, double tb,
+                                                        std::int64_t n) const {
+  if (n < 1) n = motion_steps(a, ta, b, tb);
   const double half = 0.5 * params_.motion_resolution;
   const double d_beta = wrap_angle(b.beta - a.beta);
   const double d_delta = wrap_angle(b.delta - a.delta);

@@ -53,6 +53,11 @@ class TwoLevelCollisionChecker : public StateValidityChecker {
   bool is_motion_valid(const TruckAxleState& a, double ta, const TruckAxleState& b,
                        double tb) const override;
 
+  /// The same answer computed sub-step by sub-step only (is_motion_valid first tries one grown
+  /// check of the middle pose); n < 1: motion_steps. For tests and benchmarks.
+  bool is_motion_valid_stepwise(const TruckAxleState& a, double ta, const TruckAxleState& b,
+                                double tb, std::int64_t n = 0) const;
+
   /// Number of steps n the swept check cuts the motion into (>= 1).
   std::int64_t motion_steps(const TruckAxleState& a, double ta, const TruckAxleState& b,
                             double tb) const;
@@ -73,6 +78,9 @@ class TwoLevelCollisionChecker : public StateValidityChecker {
 
  private:
   bool pose_collides(const BodyRects& b, bool with_dynamic, double t, double inflation) const;
+  /// [m] bound on the displacement of any point of a footprint grown by motion_resolution / 2
+  /// along the interpolated motion from a to b (static scene).
+  double static_displacement(const TruckAxleState& a, const TruckAxleState& b) const;
 
   TwoLevelCollisionCheckerParams params_;
   VehicleFootprint footprint_;

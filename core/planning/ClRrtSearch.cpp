@@ -142,6 +142,13 @@ void ClRrtSearch::reset_tree(bool with_straight) {
   base_ = attach(0, std::move(straight), true);
 }
 
+Pose2 ClRrtSearch::node_guidance(const Node& n, Direction dir) {
+  // guidance_pose from the stored trailer axle: the same value without recomputing it per
+  // candidate (the nearest-node query scores every node of the neighbouring cells).
+  if (dir == Direction::Forward) return {n.s.x, n.s.y, n.s.beta};
+  return {n.trailer.x, n.trailer.y, wrap_angle(n.s.delta + std::numbers::pi)};
+}
+
 Point2 ClRrtSearch::trailer_point(const TruckAxleState& s) const {
   const TrailerAxleState t = to_trailer_axle(s, vp_);
   return {t.x, t.y};
@@ -382,7 +389,7 @@ int ClRrtSearch::expand() {
   const double kappa_max = dir == Direction::Forward ? kappa_fwd_ : kappa_rev_;
   auto score = [&](int id) {
     const Node& n = nodes_[id];
-    const Arc a = pure_pursuit_arc(guidance_pose(n.s, vp_, dir), sx, sy);
+    const Arc a = pure_pursuit_arc(node_guidance(n, dir), sx, sy);
     if (std::abs(a.curvature) > kappa_max) return kInf;
     return use_lp ? a.length + n.path_len : a.length;
   };
@@ -390,7 +397,7 @@ int ClRrtSearch::expand() {
   idx.best(sx, sy, p_.node_candidates, score, cand_);
   for (const auto& [sc, id] : cand_) {
     const Node& n = nodes_[id];
-    const Pose2 from = guidance_pose(n.s, vp_, dir);
+    const Pose2 from = node_guidance(n, dir);
     const Arc a = pure_pursuit_arc(from, sx, sy);
     if (!arc_free(from, a.length, a.curvature))
       continue;  // cheap pre-check failed: next lowest-cost node

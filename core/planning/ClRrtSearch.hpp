@@ -107,6 +107,8 @@ class ClRrtSearch {
 
  private:
   Point2 trailer_point(const TruckAxleState& s) const;
+  /// guidance_pose(n.s, dir), from the stored trailer axle.
+  static Pose2 node_guidance(const Node& n, Direction dir);
   int add_node(const Node& n, bool index);
   int attach(int parent, Branch&& b, bool index);
   void build_sampling_cells();

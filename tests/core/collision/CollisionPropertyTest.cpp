@@ -95,5 +95,38 @@ TEST(CollisionProperty, NoFalseNegativesAndFewLevel1FalsePositivesOver100kPoses)
   EXPECT_LT(fp_rate, 0.04);
 }
 
+
+// is_motion_valid's one grown check of the middle pose answers only when it is free, and then
+// every sub-step is free: over random short motions (the planners' steps and longer) in random
+// static scenes the answer equals the sub-step by sub-step one, and both branches are taken.
+TEST(CollisionProperty, MotionCheckEqualsTheStepwiseCheckOver100kMotions) {
+  long motions = 0, valid = 0, mismatches = 0, colliding = 0;
+  for (int k = 0; k < 20; ++k) {
+    const Scenario sc = testing::random_scene(2000 + k, 14, 0);
+    const TwoLevelCollisionChecker checker(sc);
+    std::mt19937_64 rng(500 + k);
+    std::uniform_real_distribution<double> step(-1.5, 1.5), turn(-0.12, 0.12);
+    for (int i = 0; i < 5000; ++i) {
+      // Motions from free poses, as the planners' are.
+      TruckAxleState a = testing::random_pose(rng, sc);
+      for (int tries = 0; tries < 50 && !checker.is_valid(a); ++tries)
+        a = testing::random_pose(rng, sc);
+      const TruckAxleState b{a.beta + turn(rng), a.delta + turn(rng), a.x + step(rng),
+                             a.y + step(rng)};
+      const bool fast = checker.is_motion_valid(a, 0.0, b, 0.0);
+      const bool stepwise = checker.is_motion_valid_stepwise(a, 0.0, b, 0.0);
+      ++motions;
+      valid += stepwise;
+      colliding += !stepwise;
+      mismatches += fast != stepwise;
+    }
+  }
+  std::printf("motions %ld: valid %ld, colliding %ld, mismatches %ld\n", motions, valid, colliding,
+              mismatches);
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(valid, motions / 10);
+  EXPECT_GT(colliding, motions / 10);
+}
+
 }  // namespace
 }  // namespace dockpilot
