@@ -18,9 +18,15 @@ TrailerAxleRates KinematicModel::rates(const TrailerAxleState& s, double v, doub
   return r;
 }
 
+namespace {
+// (3.1) hitch-angle rate for the truck-axle curvature K = tan(alpha) / L2.
+inline double gamma_rate_k(double gamma, double v, double K, const VehicleParams& p) {
+  return v * (K - std::sin(gamma) / p.L1 - K * p.H * std::cos(gamma) / p.L1);
+}
+}  // namespace
+
 double KinematicModel::gamma_rate(double gamma, double v, double alpha) const {
-  const double K = std::tan(alpha) / params_.L2;
-  return v * (K - std::sin(gamma) / params_.L1 - K * params_.H * std::cos(gamma) / params_.L1);
+  return gamma_rate_k(gamma, v, std::tan(alpha) / params_.L2, params_);
 }
 
 TruckAxleState KinematicModel::step(const TruckAxleState& s, double v, double alpha, double dt,
@@ -42,10 +48,10 @@ TruckAxleState KinematicModel::step(const TruckAxleState& s, double v, double al
   const double h = dt / n;
   double g = s.beta - s.delta;
   for (int i = 0; i < n; ++i) {
-    const double k1 = gamma_rate(g, v, alpha);
-    const double k2 = gamma_rate(g + 0.5 * h * k1, v, alpha);
-    const double k3 = gamma_rate(g + 0.5 * h * k2, v, alpha);
-    const double k4 = gamma_rate(g + h * k3, v, alpha);
+    const double k1 = gamma_rate_k(g, v, K, params_);
+    const double k2 = gamma_rate_k(g + 0.5 * h * k1, v, K, params_);
+    const double k3 = gamma_rate_k(g + 0.5 * h * k2, v, K, params_);
+    const double k4 = gamma_rate_k(g + h * k3, v, K, params_);
     g += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   out.delta = out.beta - g;

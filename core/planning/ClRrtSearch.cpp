@@ -387,14 +387,20 @@ int ClRrtSearch::expand() {
   draw_sample(dir, sx, sy);
   const bool use_lp = !rng_.bernoulli(p_.mu_b);
   const double kappa_max = dir == Direction::Forward ? kappa_fwd_ : kappa_rev_;
-  auto score = [&](int id) {
+  auto score = [&](int id, double cutoff) {
     const Node& n = nodes_[id];
-    const Arc a = pure_pursuit_arc(node_guidance(n, dir), sx, sy);
+    const Pose2 g = node_guidance(n, dir);
+    // The arc is never shorter than the chord: a node whose chord (with a rounding margin)
+    // already exceeds the k-th best score cannot enter the candidates.
+    const double cx = sx - g.x, cy = sy - g.y;
+    const double chord = std::sqrt(cx * cx + cy * cy) * (1.0 - 1e-9);
+    if (chord + (use_lp ? n.path_len : 0.0) > cutoff) return kInf;
+    const Arc a = pure_pursuit_arc(g, sx, sy);
     if (std::abs(a.curvature) > kappa_max) return kInf;
     return use_lp ? a.length + n.path_len : a.length;
   };
   NodeGridIndex& idx = dir == Direction::Forward ? idx_fwd_ : idx_rev_;
-  idx.best(sx, sy, p_.node_candidates, score, cand_);
+  idx.best(sx, sy, p_.node_candidates, std::function<double(int, double)>(score), cand_);
   for (const auto& [sc, id] : cand_) {
     const Node& n = nodes_[id];
     const Pose2 from = node_guidance(n, dir);

@@ -27,6 +27,14 @@ void NodeGridIndex::erase(int id, double x, double y) {
 
 int NodeGridIndex::best(double x, double y, int k, const std::function<double(int)>& score,
                         std::vector<std::pair<double, int>>& out) const {
+  return best(x, y, k, std::function<double(int, double)>([&](int id, double) { return score(id); }),
+              out);
+}
+
+int NodeGridIndex::best(double x, double y, int k,
+                        const std::function<double(int, double)>& score,
+                        std::vector<std::pair<double, int>>& out) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   out.clear();
   if (count_ == 0 || k <= 0) return 0;
   const std::int64_t cx = coord(x), cy = coord(y);
@@ -39,7 +47,7 @@ int NodeGridIndex::best(double x, double y, int k, const std::function<double(in
     if (it == cells_.end()) return;
     for (int id : it->second) {
       ++scored;
-      const double sc = score(id);
+      const double sc = score(id, static_cast<int>(out.size()) < k ? kInf : out.back().first);
       if (!std::isfinite(sc)) continue;
       const std::pair<double, int> item{sc, id};
       if (static_cast<int>(out.size()) < k) {

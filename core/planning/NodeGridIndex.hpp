@@ -31,6 +31,11 @@ class NodeGridIndex {
   /// >= the distance from (x, y) to the node's point. Returns how many nodes were scored.
   int best(double x, double y, int k, const std::function<double(int)>& score,
            std::vector<std::pair<double, int>>& out) const;
+  /// The same with score(id, cutoff): once k nodes are held, cutoff is the k-th lowest score,
+  /// and score may return +infinity for a node it can show scores above it (a cheap lower
+  /// bound first); the result is the same as with the exact score.
+  int best(double x, double y, int k, const std::function<double(int, double)>& score,
+           std::vector<std::pair<double, int>>& out) const;
 
  private:
   static std::int64_t key(std::int64_t ix, std::int64_t iy) {
