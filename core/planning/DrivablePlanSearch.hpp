@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,9 +53,14 @@ struct DrivablePlanResult {
 /// Deterministic for a given request seed.
 class DrivablePlanSearch {
  public:
+  /// `threads` 2: while an attempt runs, the one that follows it when it fails runs beside it
+  /// on a second thread (cancelled when not needed), so a search of several attempts takes
+  /// about half the wall time. The result is the same as with 1 (attempts are concluded in the
+  /// same order; only the budget's clock can differ), at the cost of the CPU time of the
+  /// cancelled attempts.
   explicit DrivablePlanSearch(std::vector<DrivableAttempt> attempts,
                               PlanPostProcessor post_processor = PlanPostProcessor(),
-                              int max_rounds = 8);
+                              int max_rounds = 8, int threads = 1);
 
   /// Plans `request` and post-processes from `vehicle_pose` (trailer-axle form; usually
   /// request.start). With `with_margin` (a checker of the same scene whose vehicle footprint is
@@ -66,13 +73,36 @@ class DrivablePlanSearch {
   static constexpr int kFallbackAttempts = 3;
 
   const PlanPostProcessor& post_processor() const { return post_processor_; }
+  int threads() const { return threads_; }
 
  private:
+  /// What one planner call gave, before the search draws conclusions from it.
+  struct Candidate {
+    PostProcessed pp;                   ///< against with_margin (or the request's checker)
+    std::optional<PostProcessed> plain; ///< against the request's checker, when pp collided
+    Plan plan;                          ///< the candidate, kept when plain is drivable
+  };
+  struct Outcome {
+    Plan raw;
+    std::vector<Candidate> candidates;  ///< in the order the planner offered them
+  };
+  struct Step {
+    std::size_t attempt = 0;
+    int round = 0;
+  };
+  Outcome run_attempt(std::size_t i, const PlanningRequest& request, std::uint64_t seed,
+                      const TrailerAxleState& vehicle_pose,
+                      const StateValidityChecker* with_margin, bool need_plain,
+                      const std::function<bool()>& cancelled) const;
+  /// The attempt run after `from` given `exhausted`; nullopt when the rounds are spent.
+  std::optional<Step> next_step(Step from, const std::vector<bool>& exhausted) const;
+  std::optional<Step> scan(std::size_t i, int round, const std::vector<bool>& exhausted) const;
   bool skipped(std::size_t i, int round, const std::vector<bool>& exhausted) const;
 
   std::vector<DrivableAttempt> attempts_;
   PlanPostProcessor post_processor_;
   int max_rounds_;
+  int threads_;
 };
 
 }  // namespace dockpilot

@@ -107,6 +107,7 @@ App::App(const Config& config)
   std::map<std::string, std::shared_ptr<Planner>> planners;
   planners["direct"] = std::make_shared<DirectPlanner>();
   io::PlannerOptions core_options;
+  core_options.search_threads = config_.planner_search_threads;
   try {  // read once: a bad selector file is a start-up error, not a per-plan one
     core_options.selector =
         std::make_shared<const SelectorModel>(io::load_selector_file(io::default_selector_path()));

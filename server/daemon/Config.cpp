@@ -172,8 +172,13 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
   }
   if (j.contains("planner")) {
     const json& p = get_object(j, "planner", "");
-    check_keys(p, "/planner", {"threads", "default_budget_s", "max_budget_s", "max_queued"});
+    check_keys(p, "/planner",
+               {"threads", "search_threads", "default_budget_s", "max_budget_s", "max_queued"});
     c.planner_threads = static_cast<int>(count(p, "/planner", "threads", c.planner_threads, 0));
+    c.planner_search_threads =
+        static_cast<int>(count(p, "/planner", "search_threads", c.planner_search_threads, 1));
+    if (c.planner_search_threads > 2)
+      throw_invalid("/planner/search_threads", "must be 1 or 2");
     c.planner_default_budget_s =
         positive(p, "/planner", "default_budget_s", c.planner_default_budget_s);
     c.planner_max_budget_s = positive(p, "/planner", "max_budget_s", c.planner_max_budget_s);

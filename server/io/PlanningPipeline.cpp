@@ -76,7 +76,8 @@ DrivablePlanning make_drivable_planning(const std::string& name, const VehiclePa
       attempts.push_back({out.instances.back().planner.get(), true, hitch < first_bound ? 0 : -1});
     }
   }
-  out.search = std::make_unique<DrivablePlanSearch>(std::move(attempts));
+  out.search = std::make_unique<DrivablePlanSearch>(std::move(attempts), PlanPostProcessor(), 8,
+                                                    options.search_threads);
   return out;
 }
 

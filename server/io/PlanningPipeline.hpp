@@ -34,6 +34,9 @@ struct PlannerOptions {
   std::shared_ptr<const SelectorModel> selector;
   /// The CL-RRT keeps its last search tree (PlannerInstance::clrrt->last_result().tree).
   bool record_tree = false;
+  /// DrivablePlanSearch threads: 2 runs the attempt that follows a failing one beside it (about
+  /// half the wall time of a search of several attempts, same result), 1 one after the other.
+  int search_threads = 1;
 };
 
 struct PlannerInstance {

@@ -90,5 +90,51 @@ TEST(PlanningPipeline, PostProcessedPlanIsSmoothedAndSpeedProfiled) {
   EXPECT_EQ(np.plan.sample_count(), raw.sample_count());
 }
 
+// DrivablePlanSearch with a second thread (the attempt after a failing one started beside it)
+// concludes the attempts in the same order: the same plan, failures and seeds as one thread,
+// on cases of the standard set that need 5-7 attempts (no budget, so no clock decides).
+TEST(PlanningPipeline, TwoSearchThreadsGiveTheSamePlanAsOne) {
+  struct Case {
+    const char* stem;
+    std::uint64_t seed;
+  };
+  for (const Case& c : {Case{"docking_s1_p4_e08_c3", 3}, Case{"maze_s1_p3_e01_c1", 3},
+                        Case{"docking_s1_p4_e02_c3", 2}}) {
+    SCOPED_TRACE(c.stem);
+    const Scenario sc = load_scenario_file(std::string(DOCKPILOT_SOURCE_DIR) +
+                                           "/tests/data/scenarios/standard/" + c.stem + ".json");
+    const TwoLevelCollisionChecker chk(sc);
+    const TwoLevelCollisionChecker margin(io::with_tracking_margin(sc, io::kTrackingMargin));
+    DrivablePlanResult r[2];
+    for (int threads : {1, 2}) {
+      io::PlannerOptions o;
+      o.search_threads = threads;
+      io::DrivablePlanning planning = io::make_drivable_planning("cascade", sc.vehicle, o);
+      ASSERT_EQ(planning.search->threads(), threads);
+      PlanningRequest req(sc, chk);
+      req.seed = c.seed;
+      r[threads - 1] = planning.search->search(req, sc.initial, &margin);
+    }
+    EXPECT_EQ(r[0].attempts, r[1].attempts);
+    EXPECT_EQ(r[0].failures, r[1].failures);
+    EXPECT_EQ(r[0].accepted_attempt, r[1].accepted_attempt);
+    EXPECT_EQ(r[0].accepted_seed, r[1].accepted_seed);
+    EXPECT_EQ(r[0].found(), r[1].found());
+    const Plan& a = r[0].processed.plan;
+    const Plan& b = r[1].processed.plan;
+    ASSERT_EQ(a.maneuvers.size(), b.maneuvers.size());
+    for (std::size_t m = 0; m < a.maneuvers.size(); ++m) {
+      ASSERT_EQ(a.maneuvers[m].samples.size(), b.maneuvers[m].samples.size());
+      for (std::size_t k = 0; k < a.maneuvers[m].samples.size(); ++k) {
+        EXPECT_EQ(a.maneuvers[m].samples[k].x_trailer, b.maneuvers[m].samples[k].x_trailer);
+        EXPECT_EQ(a.maneuvers[m].samples[k].y_trailer, b.maneuvers[m].samples[k].y_trailer);
+        EXPECT_EQ(a.maneuvers[m].samples[k].t, b.maneuvers[m].samples[k].t);
+      }
+    }
+    // The cases need several attempts, so the second thread had work.
+    EXPECT_GE(r[0].attempts, 2);
+  }
+}
+
 }  // namespace
 }  // namespace dockpilot

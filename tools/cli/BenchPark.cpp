@@ -58,7 +58,8 @@ void park_usage() {
   std::fprintf(
       stderr,
       "usage: dockpilot bench park [--planners LIST] [--scenes DIR] [--cases A,B,...]\n"
-      "         [--runs N] [--seed S] [--budget-ms MS] [--plant lagged|kinematic]\n"
+      "         [--runs N] [--seed S] [--budget-ms MS] [--search-threads 1|2]\n"
+      "         [--plant lagged|kinematic]\n"
       "         [--shard K/N] [--json PATH] [--markdown PATH]\n"
       "       dockpilot bench park --merge A.json B.json ... --json OUT.json [--markdown PATH]\n"
       "  For every planner (LIST of cascade, iam, clrrt; default cascade), case (the JSON\n"
@@ -68,7 +69,9 @@ void park_usage() {
       "  reference, drives it on the plant (default lagged) and checks the driven footprints.\n"
       "  Parked = 5.1 met, no driven contact, trailer axle within 0.10 m and 3 deg of the\n"
       "  slot pose. --shard K/N runs the cases with index %% N == K (sorted by name);\n"
-      "  --merge joins shard outputs (same config) and recomputes the summary.\n");
+      "  --merge joins shard outputs (same config) and recomputes the summary.\n"
+      "  --search-threads (default 2) runs the search's next attempt beside the current one;\n"
+      "  use 1 when shards share the cores.\n");
 }
 
 struct BenchConfig {
@@ -78,6 +81,7 @@ struct BenchConfig {
   int runs = 3;
   std::uint64_t seed = 1;
   double budget_ms = 2000.0;
+  int search_threads = 2;
   std::string plant = "lagged";
 };
 
@@ -324,11 +328,12 @@ const ParkingSlot* find_slot(const Scenario& sc) {
   return nullptr;
 }
 
-// CPU time of the calling thread [ms]: the planning work, unaffected by other processes sharing
-// the cores (the planners run on the calling thread).
+// CPU time of the process [ms]: the planning work of every thread (the search's second thread
+// included, also the attempts it cancels), unaffected by other processes sharing the cores. The
+// bench runs one case at a time, so nothing else of the process runs while it plans.
 double thread_cpu_ms() {
   timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
@@ -340,6 +345,7 @@ json run_attempt(const BenchConfig& cfg, const std::string& planner, const std::
   o.planner = planner;
   o.seed = seed;
   o.budget_ms = cfg.budget_ms;
+  o.search_threads = cfg.search_threads;
   json row = {{"planner", planner}, {"case", case_name}, {"seed", seed}};
   const auto t0 = clock::now();
   const double cpu0 = thread_cpu_ms();
@@ -773,6 +779,8 @@ int run_bench_park(const std::vector<std::string>& args) {
         cfg.seed = c.unsigned_value();
       else if (c.is("--budget-ms"))
         cfg.budget_ms = c.positive_value();
+      else if (c.is("--search-threads"))
+        cfg.search_threads = c.int_value(1, 2);
       else if (c.is("--plant")) {
         cfg.plant = c.value();
         if (cfg.plant != "lagged" && cfg.plant != "kinematic")
@@ -832,6 +840,7 @@ int run_bench_park(const std::vector<std::string>& args) {
                    {"runs", cfg.runs},
                    {"seed", cfg.seed},
                    {"budget_ms", cfg.budget_ms},
+                   {"search_threads", cfg.search_threads},
                    {"plant", cfg.plant}};
     Progress progress(cfg.planners.size() * stems.size() * static_cast<std::size_t>(cfg.runs));
     json rows = json::array();

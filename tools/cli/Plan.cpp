@@ -18,7 +18,7 @@ namespace {
 void plan_usage() {
   std::fprintf(stderr,
                "usage: dockpilot plan SCENARIO.json [--planner cascade|iam|clrrt] [--seed N]\n"
-               "                      [--budget-ms MS] [--raw] [--out PATH]\n"
+               "                      [--budget-ms MS] [--search-threads 1|2] [--raw] [--out PATH]\n"
                "  writes the plan as JSON (api/schemas/plan.schema.json) to PATH or stdout.\n"
                "  Default: cascade, smoothed (4.6) and speed-profiled (4.7); --raw skips both.\n"
                "  Exit 0 when solved, 1 when the planner found no plan (the JSON says why).\n");

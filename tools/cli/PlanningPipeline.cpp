@@ -21,6 +21,8 @@ bool take_plan_option(ArgCursor& c, PlanOptions& o) {
     o.seed = c.unsigned_value();
   else if (c.is("--budget-ms"))
     o.budget_ms = c.positive_value();
+  else if (c.is("--search-threads"))
+    o.search_threads = c.int_value(1, 2);
   else if (!c.is_option() && o.scenario.empty())
     o.scenario = c.arg();
   else
@@ -40,7 +42,9 @@ DrivableTimedPlan plan_drivable(const PlanOptions& o, const Scenario& sc,
     throw std::invalid_argument("--planner: unknown planner '" + o.planner +
                                 "' (expected iam, cascade or clrrt)");
   using clock = std::chrono::steady_clock;
-  io::DrivablePlanning planning = io::make_drivable_planning(o.planner, sc.vehicle);
+  io::PlannerOptions popts;
+  popts.search_threads = o.search_threads;
+  io::DrivablePlanning planning = io::make_drivable_planning(o.planner, sc.vehicle, popts);
   const auto t0 = clock::now();
   const auto deadline = t0 + std::chrono::microseconds(static_cast<long long>(o.budget_ms * 1000));
   PlanningRequest req(sc, chk);

@@ -24,7 +24,8 @@ void run_usage() {
   std::fprintf(
       stderr,
       "usage: dockpilot run SCENARIO.json [--planner cascade|iam|clrrt] [--seed N]\n"
-      "                     [--budget-ms MS] [--start-offset DX,DY,DYAW] [--out PATH]\n"
+      "                     [--budget-ms MS] [--search-threads 1|2]\n"
+      "                     [--start-offset DX,DY,DYAW] [--out PATH]\n"
       "                     [--svg PATH]\n"
       "  Plans from the scenario's start; the truck is driven from that start displaced\n"
       "  by --start-offset (metres in the truck frame at the rear axle, x forward, y left;\n"

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <thread>
+
 #include "PlanningTestScenes.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "trajectory/SpeedProfile.hpp"
@@ -183,6 +186,63 @@ TEST(DrivablePlanSearch, ASearchThatFoundNothingIsNotRepeatedNorItsTighterVarian
 
   // pointless_after must name an earlier attempt.
   EXPECT_THROW(DrivablePlanSearch({{&loose, true, 0}}), std::invalid_argument);
+}
+
+
+// Spins until the request's should_stop fires (the budget or the search's cancel).
+class UntilStopped : public Planner {
+ public:
+  std::string name() const override { return "until-stopped"; }
+  Plan plan(const PlanningRequest& req) override {
+    ++calls;
+    while (!req.stop_requested()) std::this_thread::yield();
+    Plan p;
+    p.status = PlanStatus::TimeBudgetSpent;
+    return p;
+  }
+  std::atomic<int> calls{0};
+};
+
+// threads 2: the attempt after the running one runs beside it. The search concludes attempts
+// in the same order (same result, failures and seeds as one thread), and an attempt started
+// beside one that is accepted is cancelled through its should_stop, not waited for.
+TEST(DrivablePlanSearch, ASecondThreadChangesNothingButTheWallTime) {
+  const Scenario s = yard();
+  const TwoLevelCollisionChecker chk(s);
+  const TwoLevelCollisionChecker margin(s);
+  PlanningRequest req(s, chk);
+  req.seed = 11;
+  DrivablePlanResult r[2];
+  for (int threads : {1, 2}) {
+    StraightReverse loose(0.0, PlanStatus::NoSolution);
+    StraightReverse tight(0.0, PlanStatus::NoSolution);
+    StraightReverse off(6.0);
+    StraightReverse good(0.0);
+    good.alternative_offsets = {3.0};
+    r[threads - 1] = DrivablePlanSearch({{&loose, true}, {&tight, true, 0}, {&off, true},
+                                         {&good, true}},
+                                        PlanPostProcessor(), 3, threads)
+                         .search(req, s.initial, &margin);
+  }
+  EXPECT_EQ(r[0].found(), r[1].found());
+  EXPECT_EQ(r[0].attempts, r[1].attempts);
+  EXPECT_EQ(r[0].failures, r[1].failures);
+  EXPECT_EQ(r[0].accepted_attempt, r[1].accepted_attempt);
+  EXPECT_EQ(r[0].accepted_seed, r[1].accepted_seed);
+  EXPECT_EQ(r[1].accepted_attempt, 3);
+
+  StraightReverse first(0.0);
+  UntilStopped spinner;
+  const DrivablePlanResult c =
+      DrivablePlanSearch({{&first, true}, {&spinner, true}}, PlanPostProcessor(), 8, 2)
+          .search(req, s.initial);
+  ASSERT_TRUE(c.found());
+  EXPECT_EQ(c.accepted_attempt, 0);
+  EXPECT_EQ(c.attempts, 1);
+  EXPECT_LE(spinner.calls.load(), 1);  // started beside `first` at most, then cancelled
+
+  EXPECT_THROW(DrivablePlanSearch({{&first, true}}, PlanPostProcessor(), 8, 3),
+               std::invalid_argument);
 }
 
 }  // namespace
