@@ -200,6 +200,25 @@ components:
           oneOf: [{$ref: '#/components/schemas/SearchTree'}, {type: 'null'}]
         created_at: {type: string}
         finished_at: {type: [string, 'null']}
+        alternatives:
+          type: array
+          description: "only for a request with `alternatives` > 1 that succeeded: the drivable plans to choose from, this one first (rank 1); each is a plan of its own (GET /api/v1/plans/{id}, POST /api/v1/runs with its id)"
+          items: {$ref: '#/components/schemas/PlanAlternative'}
+        alternative_of: {type: string, description: "only on a further alternative: the id of the plan whose request asked for alternatives (it lists this one)"}
+    PlanAlternative:
+      type: object
+      description: one drivable plan of a request with alternatives, with the figures an operator compares
+      required: [id, rank, planner, length_m, reverse_m, direction_changes, duration_s, clearance_m, cost]
+      properties:
+        id: {type: string, description: the plan's id}
+        rank: {type: integer, minimum: 1, description: "1: the search's own plan; then in the order found"}
+        planner: {type: string, description: the planner that made it (iam, clrrt, or the requested one for rank 1)}
+        length_m: {type: number, description: "[m] truck rear-axle path length"}
+        reverse_m: {type: number, description: "[m] of it driven in reverse"}
+        direction_changes: {type: integer, minimum: 0}
+        duration_s: {type: number, description: "[s] planned duration (speed profile)"}
+        clearance_m: {type: [number, 'null'], description: "[m] smallest distance of the truck or trailer footprint to a static obstacle's shape (not its safety zone) along the plan; null in a scene without static obstacles"}
+        cost: {type: number, description: the planner's path cost (arc length plus direction-change penalty)}
     Run:
       type: object
       required: [id, plan_id, status, reason, metrics, started_at, ended_at, candump]

@@ -25,6 +25,44 @@ void App::on_plan_done(const PlanJob& job) {
   json stats = snap.outcome.stats;
   stats["elapsed_ms"] = snap.elapsed_ms;
   stats["outcome"] = snap.outcome.status;
+  // Alternatives (request alternatives > 1): each further plan is a plan of its own (its id is
+  // what POST /runs takes), stored before this one finishes so that a client that sees this
+  // plan succeeded finds them all; this plan lists them, itself first.
+  if (snap.outcome.solved && job.request.alternatives > 1) {
+    const auto mine = store_->get_plan(job.id);
+    json list = json::array();
+    json first = stats.value("figures", json::object());
+    first["id"] = job.id;
+    first["rank"] = 1;
+    first["planner"] = job.request.planner;
+    list.push_back(first);
+    int rank = 1;
+    for (const PlanOutcome& alt : snap.outcome.alternatives) {
+      PlanRow a;
+      a.id = new_id("pl-");
+      a.scenario_id = mine ? mine->scenario_id : "";
+      a.request = mine ? mine->request : "";
+      a.status = "succeeded";
+      a.planner = alt.stats.value("alternative_planner", job.request.planner);
+      a.created_at = mine ? mine->created_at : Store::now_iso();
+      json as = alt.stats;
+      as["outcome"] = alt.status;
+      as["elapsed_ms"] = snap.elapsed_ms;
+      as["alternative_of"] = job.id;
+      as["rank"] = ++rank;
+      a.stats = dump_json(as);
+      a.result = dump_json(alt.plan);
+      store_->insert_plan(a);
+      a.finished_at = Store::now_iso();
+      store_->update_plan(a);
+      json entry = alt.stats.value("figures", json::object());
+      entry["id"] = a.id;
+      entry["rank"] = rank;
+      entry["planner"] = a.planner;
+      list.push_back(entry);
+    }
+    stats["alternatives"] = list;
+  }
   row.stats = dump_json(stats);
   row.reason = snap.outcome.reason;
   if (snap.outcome.solved) row.result = dump_json(snap.outcome.plan);
@@ -66,6 +104,15 @@ json App::plan_view(const std::string& id, bool with_tree) {
   json stats = parse_or_null(row->stats);
   j["outcome"] = stats.is_object() && stats.contains("outcome") ? stats["outcome"] : json(nullptr);
   j["reason"] = row->reason.empty() ? json(nullptr) : json(row->reason);
+  // The alternatives of one request (issue 15) live in the stats row; the API names them.
+  if (stats.is_object() && stats.contains("alternatives")) {
+    j["alternatives"] = stats["alternatives"];
+    stats.erase("alternatives");
+  }
+  if (stats.is_object() && stats.contains("alternative_of")) {
+    j["alternative_of"] = stats["alternative_of"];
+    stats.erase("alternative_of");
+  }
   j["stats"] = stats;
   j["plan"] = parse_or_null(row->result);
   if (with_tree) j["tree"] = parse_or_null(row->tree);
@@ -144,6 +191,7 @@ void App::register_plan_routes() {
                         "must be <= " + std::to_string(config_.planner_max_budget_s) + " s");
         pr.seed = body.value("seed", std::uint64_t{1});
         pr.want_tree = body.value("tree", false);
+        pr.alternatives = body.value("alternatives", 1);
         pr.forward_speed = config_.forward_speed;
         pr.reverse_speed = config_.reverse_speed;
         if (!planners_->knows(pr.planner)) throw_invalid("/planner", "unknown planner");

@@ -1,8 +1,12 @@
 #include "daemon/CorePlannerAdapter.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
+#include "collision/ExactCollisionReference.hpp"
 #include "collision/TwoLevelCollisionChecker.hpp"
 #include "io/PlanJson.hpp"
 
@@ -45,6 +49,93 @@ static json tree_to_json(const ClRrtResult& r) {
   }
   return {{"nodes", r.stats.nodes}, {"edges", edges}};
 }
+
+
+namespace {
+
+std::vector<Point2> shape_polygon(const Shape& shape) {
+  if (const auto* box = std::get_if<OrientedBox>(&shape)) {
+    const double c = std::cos(box->center.yaw), s = std::sin(box->center.yaw);
+    const double hl = 0.5 * box->length, hw = 0.5 * box->width;
+    std::vector<Point2> v;
+    for (const auto& [lx, ly] : {std::pair{hl, hw}, {-hl, hw}, {-hl, -hw}, {hl, -hw}})
+      v.push_back({box->center.x + c * lx - s * ly, box->center.y + s * lx + c * ly});
+    return v;
+  }
+  return std::get<Polygon>(shape).vertices;
+}
+
+std::vector<Point2> body(double ax, double ay, double yaw, const Footprint& f) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const double back = -f.rear_overhang, front = f.length - f.rear_overhang, hw = 0.5 * f.width;
+  std::vector<Point2> r;
+  for (const auto& [lx, ly] : {std::pair{back, -hw}, {front, -hw}, {front, hw}, {back, hw}})
+    r.push_back({ax + c * lx - s * ly, ay + s * lx + c * ly});
+  return r;
+}
+
+}  // namespace
+
+json plan_figures(const Plan& plan, const Scenario& scene, double cost) {
+  double length = 0.0, reverse = 0.0;
+  int changes = 0;
+  for (std::size_t i = 0; i < plan.maneuvers.size(); ++i) {
+    const Maneuver& m = plan.maneuvers[i];
+    length += m.length();
+    if (m.direction == Direction::Reverse) reverse += m.length();
+    if (i > 0 && m.direction != plan.maneuvers[i - 1].direction) ++changes;
+  }
+  const double duration = plan.maneuvers.empty() || plan.maneuvers.back().samples.empty()
+                              ? 0.0
+                              : plan.maneuvers.back().samples.back().t;
+  // Clearance: the smallest distance of the truck or trailer footprint to a static obstacle's
+  // own shape (not its safety zone) along the plan, sampled every 0.25 m of arc length.
+  std::vector<std::vector<Point2>> obstacles;
+  for (const StaticObstacle& o : scene.obstacles) obstacles.push_back(shape_polygon(o.shape));
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const Maneuver& m : plan.maneuvers) {
+    double last_s = -1.0;
+    for (std::size_t k = 0; k < m.samples.size(); ++k) {
+      const PlanSample& p = m.samples[k];
+      if (k + 1 < m.samples.size() && last_s >= 0.0 && p.s - last_s < 0.25) continue;
+      last_s = p.s;
+      const auto truck = body(p.x_truck, p.y_truck, p.beta, scene.vehicle.truck);
+      const auto trailer = body(p.x_trailer, p.y_trailer, p.delta, scene.vehicle.trailer);
+      for (const auto& o : obstacles)
+        clearance = std::min({clearance, ExactCollisionReference::polygon_distance(truck, o),
+                              ExactCollisionReference::polygon_distance(trailer, o)});
+    }
+  }
+  return {{"length_m", length},
+          {"reverse_m", reverse},
+          {"direction_changes", changes},
+          {"duration_s", duration},
+          {"clearance_m", std::isfinite(clearance) ? json(clearance) : json(nullptr)},
+          {"cost", cost}};
+}
+
+namespace {
+
+// Two plans are the same path for the operator when they drive the same directions and the
+// truck's rear axle is nowhere more than 0.5 m apart at equal fractions of the plan's length.
+bool same_path(const Plan& a, const Plan& b) {
+  if (a.maneuvers.size() != b.maneuvers.size()) return false;
+  for (std::size_t i = 0; i < a.maneuvers.size(); ++i) {
+    const Maneuver& ma = a.maneuvers[i];
+    const Maneuver& mb = b.maneuvers[i];
+    if (ma.direction != mb.direction) return false;
+    if (ma.samples.empty() || mb.samples.empty()) continue;
+    if (std::abs(ma.length() - mb.length()) > 1.0) return false;
+    for (int k = 0; k <= 20; ++k) {
+      const auto& pa = ma.samples[(ma.samples.size() - 1) * k / 20];
+      const auto& pb = mb.samples[(mb.samples.size() - 1) * k / 20];
+      if (std::hypot(pa.x_truck - pb.x_truck, pa.y_truck - pb.y_truck) > 0.5) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
 
 PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& should_stop) {
   using clock = std::chrono::steady_clock;
@@ -115,7 +206,69 @@ PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& shou
                               ? 0.0
                               : pp.plan.maneuvers.back().samples.back().t;
   o.plan = io::plan_to_json(pp.plan);
+  if (r.alternatives > 1) {
+    o.stats["figures"] = plan_figures(pp.plan, scene, raw.stats.cost);
+    add_alternatives(r, should_stop, scene, checker, margin, found, o);
+  }
   return o;
+}
+
+void CorePlannerAdapter::add_alternatives(const PlanRequest& r, const StopCheck& should_stop,
+                                          const Scenario& scene,
+                                          const StateValidityChecker& checker,
+                                          const StateValidityChecker& margin,
+                                          const DrivablePlanResult& first, PlanOutcome& o) const {
+  using clock = std::chrono::steady_clock;
+  std::vector<Plan> taken{first.processed.plan};
+  // Which searches: IAM (deterministic, another kind of path) unless it made the first plan,
+  // then the CL-RRT with further seeds (a cascade with another seed mostly selects the same
+  // planner again). Each gets at most twice the first search's time (at least 0.5 s), all of
+  // them within the request's own budget (should_stop).
+  std::vector<std::pair<std::string, std::uint64_t>> tries;
+  if (name_ != "iam") tries.emplace_back("iam", r.seed);
+  for (std::uint64_t k = 1; k <= static_cast<std::uint64_t>(2 * r.alternatives); ++k)
+    tries.emplace_back("clrrt", r.seed + 104729u * k);
+  const double first_ms = first.raw.stats.planning_ms;
+  const auto each = std::chrono::duration_cast<clock::duration>(
+      std::chrono::duration<double, std::milli>(std::max(500.0, 2.0 * first_ms)));
+  for (const auto& [planner, seed] : tries) {
+    if (static_cast<int>(taken.size()) >= r.alternatives || should_stop()) break;
+    io::PlannerOptions opts = options_;
+    opts.record_tree = false;
+    io::DrivablePlanning planning = io::make_drivable_planning(planner, r.vehicle, opts);
+    PlanningRequest req(scene, checker);
+    req.start = r.start;
+    req.target_slot = r.slot.id;
+    req.seed = seed;
+    const auto until = clock::now() + each;
+    req.should_stop = [&should_stop, until] { return should_stop() || clock::now() >= until; };
+    const auto t0 = clock::now();
+    DrivablePlanResult found = planning.search->search(req, r.start, &margin);
+    if (!found.processed.drivable) continue;
+    const Plan& plan = found.processed.plan;
+    if (std::any_of(taken.begin(), taken.end(),
+                    [&](const Plan& p) { return same_path(p, plan); }))
+      continue;
+    taken.push_back(plan);
+    PlanOutcome alt;
+    alt.solved = true;
+    alt.status = to_string(PlanStatus::Solved);
+    const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    alt.stats = {{"iterations", found.raw.stats.iterations},
+                 {"nodes", found.raw.stats.nodes},
+                 {"cost", found.raw.stats.cost},
+                 {"planning_ms", ms},
+                 {"maneuvers", plan.maneuvers.size()},
+                 {"attempts", found.attempts},
+                 {"keeps_tracking_margin", found.keeps_margin},
+                 {"alternative_planner", planner},
+                 {"alternative_seed", seed}};
+    alt.stats["figures"] = plan_figures(plan, scene, found.raw.stats.cost);
+    alt.stats["length_m"] = alt.stats["figures"]["length_m"];
+    alt.stats["duration_s"] = alt.stats["figures"]["duration_s"];
+    alt.plan = io::plan_to_json(plan);
+    o.alternatives.push_back(std::move(alt));
+  }
 }
 
 }  // namespace dockpilot::server

@@ -15,6 +15,11 @@ namespace dockpilot::server {
 /// with re-check, speed profile (4.7)), so every sample carries t and a signed v. A plan whose
 /// connection collides or jackknifes is not solved (status "not_drivable"). The plan is written in the plan format (PlanJson); the
 /// CL-RRT's search tree is kept when the request asks for it.
+/// The operator's figures of a plan (issue 15): length_m, reverse_m, direction_changes,
+/// duration_s, clearance_m (smallest distance of the truck or trailer footprint to a static
+/// obstacle's shape along the plan, null without obstacles) and cost (the planner's path cost).
+nlohmann::json plan_figures(const Plan& plan, const Scenario& scene, double cost);
+
 class CorePlannerAdapter : public Planner {
  public:
   /// `name`: "iam", "cascade" or "clrrt" (throws std::invalid_argument otherwise). `options`
@@ -23,6 +28,11 @@ class CorePlannerAdapter : public Planner {
   PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) override;
 
  private:
+  /// request.alternatives > 1: further drivable plans, different from `first`, into o.alternatives.
+  void add_alternatives(const PlanRequest& r, const StopCheck& should_stop, const Scenario& scene,
+                        const StateValidityChecker& checker, const StateValidityChecker& margin,
+                        const DrivablePlanResult& first, PlanOutcome& o) const;
+
   std::string name_;
   io::PlannerOptions options_;
 };

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,11 @@ struct PlanRequest {
   bool want_tree = false;      ///< keep the search tree for display
   double forward_speed = 1.0;  ///< [m/s] cruise speed used for the samples' v and t
   double reverse_speed = 0.6;  ///< [m/s] magnitude
+  /// How many drivable plans to return (issue 15: the operator picks one). 1 (the default):
+  /// the one plan of the search, exactly as before. > 1: once that one is found, further
+  /// searches within the same budget (IAM when it was not the planner, the same planner with
+  /// other seeds) add drivable plans that differ from those found (PlanOutcome::alternatives).
+  int alternatives = 1;
 };
 
 /// A planner's answer. `status` is the planner's own outcome word ("solved", "no_plan",
@@ -38,6 +44,9 @@ struct PlanOutcome {
   nlohmann::json plan;
   nlohmann::json stats = nlohmann::json::object();
   nlohmann::json tree;  ///< {"nodes": [...], "edges": [...]} or null
+  /// The further drivable plans of a request with alternatives > 1 (solved, each with its
+  /// plan and stats, figures included; no tree), best first after this one. Empty otherwise.
+  std::vector<PlanOutcome> alternatives;
 };
 
 /// Polled by a planner between iterations: true once the job is cancelled or its budget spent.

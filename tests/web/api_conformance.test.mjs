@@ -71,6 +71,25 @@ test('read operations answer as described', async () => {
   await conforms('GET', '/api/v1/dynamic-objects', { status: 200 });
 });
 
+test('a plan request with alternatives answers as described (issue 15)', async () => {
+  const { scenarios } = await conforms('GET', '/api/v1/scenarios', { status: 200 });
+  const job = await conforms('POST', '/api/v1/plans', {
+    body: { scenario_id: scenarios[0].id, planner: 'clrrt', alternatives: 3, budget_s: 20 }, status: 202 });
+  let view;
+  for (let i = 0; i < 600; ++i) {
+    view = await conforms('GET', '/api/v1/plans/{id}', { params: { id: job.id }, status: 200 });
+    if (view.finished_at) break;
+    await sleep(100);
+  }
+  assert.equal(view.status, 'succeeded', JSON.stringify(view).slice(0, 300));
+  assert.ok(view.alternatives.length >= 1 && view.alternatives[0].id === job.id, JSON.stringify(view.alternatives));
+  for (const a of view.alternatives.slice(1)) {
+    const alt = await conforms('GET', '/api/v1/plans/{id}', { params: { id: a.id }, status: 200 });
+    assert.equal(alt.alternative_of, job.id);
+  }
+  await conforms('POST', '/api/v1/plans', { body: { scenario_id: scenarios[0].id, alternatives: 6 }, status: 422 });
+});
+
 test('a plan, its run and their telemetry answer as described', async () => {
   const { scenarios } = await conforms('GET', '/api/v1/scenarios', { status: 200 });
   const job = await conforms('POST', '/api/v1/plans', {

@@ -508,6 +508,30 @@ export interface components {
             tree?: components["schemas"]["SearchTree"] | null;
             created_at: string;
             finished_at: string | null;
+            /** @description only for a request with `alternatives` > 1 that succeeded: the drivable plans to choose from, this one first (rank 1); each is a plan of its own (GET /api/v1/plans/{id}, POST /api/v1/runs with its id) */
+            alternatives?: components["schemas"]["PlanAlternative"][];
+            /** @description only on a further alternative: the id of the plan whose request asked for alternatives (it lists this one) */
+            alternative_of?: string;
+        };
+        /** @description one drivable plan of a request with alternatives, with the figures an operator compares */
+        PlanAlternative: {
+            /** @description the plan's id */
+            id: string;
+            /** @description 1: the search's own plan; then in the order found */
+            rank: number;
+            /** @description the planner that made it (iam */
+            planner: string;
+            /** @description [m] truck rear-axle path length */
+            length_m: number;
+            /** @description [m] of it driven in reverse */
+            reverse_m: number;
+            direction_changes: number;
+            /** @description [s] planned duration (speed profile) */
+            duration_s: number;
+            /** @description [m] smallest distance of the truck or trailer footprint to a static obstacle's shape (not its safety zone) along the plan; null in a scene without static obstacles */
+            clearance_m: number | null;
+            /** @description the planner's path cost (arc length plus direction-change penalty) */
+            cost: number;
         };
         Run: {
             id: string;
@@ -804,6 +828,11 @@ export interface components {
             seed?: number;
             /** @description keep the search tree for GET /plans/{id}?tree=true */
             tree?: boolean;
+            /**
+             * @description how many drivable plans to return for the operator to choose from (issue 15). 1: the one plan of the search, as before. More: once that plan is found, further searches within the same budget (IAM when it was not the planner, the CL-RRT with other seeds) add drivable plans that differ from those found; each is stored as a plan of its own (its id is what POST /api/v1/runs takes) and GET /api/v1/plans/{id} of this plan lists them all in `alternatives`, this one first. Fewer come back when the budget ends or no further different plan is found.
+             * @default 1
+             */
+            alternatives?: number;
         } & (unknown | unknown);
         "plan.schema_definitions-footprint": {
             /** @description [m] bumper to bumper */
