@@ -217,6 +217,20 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
     if (s.contains("initial"))
       c.sim_initial = trailer_state_from_json(s.at("initial"), "/sim/initial", c.vehicle);
   }
+  // Without sim/initial the simulated truck stands where the first seed scene starts (inside
+  // its yard), not at the world origin (a corner of the yard, the rig half outside it).
+  const bool sim_initial_given = j.contains("sim") && j.at("sim").contains("initial");
+  if (!sim_initial_given && !c.seed_scenarios.empty()) {
+    std::ifstream in(c.seed_scenarios.front());
+    const json scene = json::parse(in, nullptr, false);
+    if (!scene.is_discarded() && scene.is_object() && scene.contains("initial")) {
+      try {
+        c.sim_initial = trailer_state_from_json(scene.at("initial"), "/sim/initial", c.vehicle);
+      } catch (const std::exception&) {
+        // A seed scene with an invalid start is reported when it is stored; the origin stays.
+      }
+    }
+  }
   c.plant.dt = c.control_period_s;
 
   if (!j.contains("tokens")) throw_invalid("/tokens", "is required (no token is built in)");

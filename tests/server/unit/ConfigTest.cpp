@@ -129,6 +129,28 @@ TEST(Config, CanTruckSettingsAreValidatedAndNamed) {
   EXPECT_NE(error_of(d.path, brake).find("/control/safety_decel"), std::string::npos);
 }
 
+// Issue 15: the simulated truck starts inside the yard of the first seed scene (its start pose)
+// unless sim/initial says where; the example configuration relies on it.
+TEST(Config, SimTruckStartsAtTheFirstSeedSceneUnlessSimInitialIsGiven) {
+  TempDir d;
+  const std::string scene = std::string(DOCKPILOT_SOURCE_DIR) + "/data/scenes/docking_station.json";
+  nlohmann::json j = config_json(d.path);
+  j["seed_scenarios"] = {scene};
+  j.erase("sim");
+  Config c = load(d.path, j);
+  EXPECT_DOUBLE_EQ(c.sim_initial.x, 27.0);
+  EXPECT_DOUBLE_EQ(c.sim_initial.y, 22.0);
+  EXPECT_DOUBLE_EQ(c.sim_initial.beta, -1.4);
+  j["sim"] = {{"initial", {{"beta", 0.0}, {"delta", 0.0}, {"x", 5.0}, {"y", 6.0}}}};
+  c = load(d.path, j);
+  EXPECT_DOUBLE_EQ(c.sim_initial.x, 5.0);
+  EXPECT_DOUBLE_EQ(c.sim_initial.y, 6.0);
+  const Config shipped =
+      load_config({"--config", std::string(DOCKPILOT_SOURCE_DIR) + "/config/dockpilotd.example.json"});
+  EXPECT_DOUBLE_EQ(shipped.sim_initial.x, 27.0);
+  EXPECT_DOUBLE_EQ(shipped.sim_initial.y, 22.0);
+}
+
 TEST(Config, ShippedExampleConfigurationsLoad) {
   for (const char* name : {"dockpilotd.example.json", "dockpilotd.trucksim.example.json"}) {
     const std::string path = std::string(DOCKPILOT_SOURCE_DIR) + "/config/" + name;
