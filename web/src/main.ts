@@ -16,6 +16,7 @@ import type {
   DynamicObstacle,
   EmergencyStopLatch,
   ObstacleType,
+  PlanAlternative,
   PlanRequest,
   PlanView,
   Run,
@@ -101,6 +102,9 @@ class App {
   sceneDirty = false;
 
   plan: PlanView | null = null;
+  /** The alternatives of the last request that asked for several (issue 15), rank order, each
+   *  with its plan once fetched; `plan` is the chosen one (what Start run drives). */
+  alternatives: { entry: PlanAlternative; view: PlanView | null }[] = [];
   planning = false;
   run: Run | null = null;
   runActive = false;
@@ -121,6 +125,8 @@ class App {
   events: TelemetryEvent[] = [];
   history: Run[] = [];
   replay: { run: Run; samples: Sample[]; playing: boolean } | null = null;
+  /** The sample the replay shows (the slider's position). */
+  replayAt: Sample | null = null;
   /** The one explicit run state shown in the top bar (runstate.ts). */
   runState: RunStateName = 'idle';
   /** The operator's stop was accepted: the run is stopping until it ends. */
@@ -318,9 +324,9 @@ class App {
     if (m.emergency_stop && m.emergency_stop.latched !== this.estop?.latched) this.setLatch(m.emergency_stop);
     const s = m.state;
     $('truck-state').textContent = `truck ${PHASE_WORDS[s.state] ?? s.state.replace(/_/g, ' ')} ${s.v.toFixed(2)} m/s`;
-    if (this.replay?.playing) return;
     const mine = m.run_id !== null && m.run_id === this.run?.id;
-    this.yard.setLive(s, mine ? s.maneuver : -1);
+    // While a replay is open (playing or paused) the map shows the replayed truck only.
+    if (!this.replay) this.yard.setLive(s, mine ? s.maneuver : -1);
     if (mine) {
       this.runTelemetry++;
       this.plots.push([s]);
@@ -638,8 +644,42 @@ class App {
     this.plan = p;
     this.yard.setPlan(p?.plan ?? null);
     this.yard.setTree(tree);
+    // A plan with alternatives brings them (fetched below); any other plan ends the choice.
+    this.alternatives = p?.alternatives && p.alternatives.length > 1 ? p.alternatives.map((entry) => ({ entry, view: entry.id === p.id ? p : null })) : [];
+    this.yard.setAlternatives([], null);
     this.renderPlanResult();
     this.updateButtons();
+    if (this.alternatives.length) void this.loadAlternatives(p!.id);
+  }
+
+  /** Fetches the plans of the alternatives (each a plan of its own) and draws them all. */
+  async loadAlternatives(groupId: string) {
+    await this.guarded('plan-error', async () => {
+      for (const a of this.alternatives)
+        if (!a.view) a.view = await this.api!.get('/api/v1/plans/{id}', { path: { id: a.entry.id } });
+      if (!this.alternatives.some((a) => a.entry.id === groupId)) return;
+      this.drawAlternatives();
+      this.renderPlanResult();
+    });
+  }
+
+  drawAlternatives() {
+    const list = this.alternatives.filter((a) => a.view?.plan).map((a) => ({ id: a.entry.id, rank: a.entry.rank, plan: a.view!.plan! }));
+    this.yard.setAlternatives(list, this.plan?.id ?? null);
+  }
+
+  /** The operator picks alternative `id`: it becomes the plan on the map and the one Start run drives. */
+  chooseAlternative(id: string) {
+    const a = this.alternatives.find((x) => x.entry.id === id);
+    if (!a?.view || this.runActive || this.planning) return;
+    this.plan = a.view;
+    this.yard.setPlan(a.view.plan ?? null);
+    // The search tree belongs to the first plan's search only.
+    this.yard.setTree(null);
+    this.drawAlternatives();
+    this.renderPlanResult();
+    this.updateButtons();
+    $('plan-status').textContent = `Alternative ${a.entry.rank} chosen`;
   }
 
   async planNow(start?: { beta: number; delta: number; x: number; y: number }) {
@@ -652,6 +692,9 @@ class App {
       tree: wantTree,
     };
     if (Number.isFinite(budget)) body.budget_s = budget;
+    const alternatives = parseInt(($('alternatives') as HTMLInputElement).value, 10);
+    // Resume (an explicit start) drives on at once: the one plan, no choice to wait for.
+    if (!start && Number.isFinite(alternatives) && alternatives > 1) body.alternatives = alternatives;
     // The stored scene when what is on screen is stored; else the scene on screen, inline.
     if (this.sceneId && !this.sceneDirty) body.scenario_id = this.sceneId;
     else body.scenario = this.sceneDoc();
@@ -768,6 +811,70 @@ class App {
     dl.querySelectorAll('dd')[0].id = 'plan-start';
     dl.querySelectorAll('dd')[4].id = 'plan-maneuvers';
     el.append(dl);
+    if (this.alternatives.length) el.append(this.alternativesTable());
+  }
+
+  /** The alternatives side by side: their figures, the colour they have on the map, the chosen
+   *  one marked; a click on a row (or its radio) chooses it. */
+  alternativesTable() {
+    const wrap = document.createElement('div');
+    wrap.className = 'table-wrap';
+    const t = document.createElement('table');
+    t.id = 'plan-alternatives';
+    t.setAttribute('aria-label', 'alternative plans');
+    const head = document.createElement('tr');
+    const cols: [string, string][] = [
+      ['', 'choose the plan to drive'],
+      ['plan', 'number on the map, planner'],
+      ['length m', 'path length [m]'],
+      ['reverse m', 'of it in reverse [m]'],
+      ['changes', 'direction changes'],
+      ['time s', 'planned duration [s]'],
+      ['clear. m', "clearance to the nearest obstacle [m] (its shape, not its safety zone)"],
+      ['cost', "the planner's path cost"],
+    ];
+    for (const [c, title] of cols) {
+      const th = h('th', c);
+      th.title = title;
+      head.append(th);
+    }
+    const thead = document.createElement('thead');
+    thead.append(head);
+    t.append(thead);
+    const body = document.createElement('tbody');
+    const f = (x: number | null | undefined, d = 1) => (x === null || x === undefined ? '-' : Number(x).toFixed(d));
+    for (const a of this.alternatives) {
+      const e = a.entry;
+      const tr = document.createElement('tr');
+      const chosen = e.id === this.plan?.id;
+      tr.dataset.planId = e.id;
+      tr.dataset.rank = String(e.rank);
+      tr.className = chosen ? 'chosen' : '';
+      tr.setAttribute('aria-selected', String(chosen));
+      const pick = document.createElement('td');
+      const radio = document.createElement('input');
+      radio.type = 'radio';
+      radio.name = 'plan-alternative';
+      radio.checked = chosen;
+      radio.disabled = !a.view || this.runActive || this.planning || !this.operator;
+      radio.setAttribute('aria-label', `drive alternative ${e.rank}`);
+      radio.onchange = () => this.chooseAlternative(e.id);
+      pick.append(radio);
+      const name = document.createElement('td');
+      const sw = document.createElement('span');
+      sw.className = 'swatch';
+      sw.style.background = this.yard.alternativeColor(e.rank);
+      name.append(sw, document.createTextNode(` ${e.rank} ${plannerName(e.planner)}`));
+      if (chosen) name.append(document.createElement('br'), h('small', '(chosen)'));
+      tr.append(pick, name, h('td', f(e.length_m)), h('td', f(e.reverse_m)), h('td', String(e.direction_changes)), h('td', f(e.duration_s)), h('td', f(e.clearance_m, 2)), h('td', f(e.cost)));
+      tr.onclick = (ev) => {
+        if (ev.target !== radio && !radio.disabled) this.chooseAlternative(e.id);
+      };
+      body.append(tr);
+    }
+    t.append(body);
+    wrap.append(t);
+    return wrap;
   }
 
   // ---- runs ------------------------------------------------------------------------------
@@ -792,6 +899,7 @@ class App {
     const id = planId ?? this.plan?.id;
     if (!id) return;
     const run = await this.api!.post('/api/v1/runs', { body: { plan_id: id } });
+    this.closeReplay();
     this.run = run;
     this.runActive = true;
     this.stopRequested = false;
@@ -994,7 +1102,7 @@ class App {
         tr.append(td);
         body.append(tr);
       }
-      $('history-status').textContent = `${r.runs.length} runs`;
+      this.filterHistory();
     });
   }
 
@@ -1016,8 +1124,10 @@ class App {
         /* the scene may have been deleted: replay on the current map */
       }
     }
+    this.closeReplay(false);
     this.setPlan(plan);
     $('replay').hidden = false;
+    $('replay-play').textContent = 'Play';
     this.replayPlots ??= new Plots($('replay-plots'), 200000);
     this.replayPlots.set(samples);
     this.replay = { run, samples, playing: false };
@@ -1026,9 +1136,47 @@ class App {
     pos.max = String(tEnd);
     pos.step = '0.05';
     pos.value = '0';
-    this.yard.clearTrail();
     this.showReplayAt(0);
+    $('legend-truck').textContent = 'truck (replay)';
     $('replay-status').textContent = `${outcomeShort(run)}, ${samples.length} samples, ${tEnd.toFixed(1)} s`;
+    $('replay-title').textContent = `Replay of the run of ${run.started_at.replace('T', ' ').replace(/\..*$/, '')} UTC`;
+    $('replay').scrollIntoView({ block: 'nearest' });
+  }
+
+  /** Ends the replay: the map shows the live truck again (its trace starts afresh). */
+  closeReplay(showLive = true) {
+    if (!this.replay) return;
+    this.replay.playing = false;
+    this.replay = null;
+    $('replay').hidden = true;
+    $('legend-truck').textContent = 'truck (live)';
+    this.yard.setReplay(null);
+    this.yard.clearTrail();
+    if (showLive && this.lastState) {
+      const mine = this.lastState.run_id !== null && this.lastState.run_id === this.run?.id;
+      this.yard.setLive(this.lastState.state, mine ? this.lastState.state.maneuver : -1);
+    }
+  }
+
+  /** The history rows the filter lets through (outcome), the rest hidden. */
+  filterHistory() {
+    const want = ($('history-filter') as HTMLSelectElement).value;
+    const groups: Record<string, string[]> = {
+      parked: ['parked'],
+      missed: ['failed'],
+      stopped: ['stopped'],
+      estop: ['emergency_stopped'],
+      fault: ['safety_stopped', 'contact_stopped', 'aborted'],
+      active: ['active'],
+    };
+    let shown = 0;
+    const rows = [...($('runs') as HTMLTableElement).tBodies[0].rows];
+    for (const tr of rows) {
+      const ok = !want || (groups[want] ?? []).includes(tr.dataset.status ?? '');
+      tr.hidden = !ok;
+      if (ok) shown++;
+    }
+    $('history-status').textContent = want ? `${shown} of ${rows.length} runs` : `${rows.length} runs`;
   }
 
   showReplayAt(t: number) {
@@ -1043,7 +1191,15 @@ class App {
       else hi = mid - 1;
     }
     const s = r.samples[lo];
-    this.yard.setLive(s, s.maneuver);
+    // The trace the run drove up to this sample, from the stored samples only.
+    const trail: { x: number; y: number }[] = [];
+    for (let i = 0; i <= lo; i++) {
+      const q = r.samples[i];
+      const last = trail[trail.length - 1];
+      if (!last || Math.hypot(last.x - q.x_trailer, last.y - q.y_trailer) > 0.1) trail.push({ x: q.x_trailer, y: q.y_trailer });
+    }
+    this.yard.setReplay(s, trail);
+    this.replayAt = s;
     this.replayPlots?.mark(s.t);
   }
 
@@ -1142,7 +1298,7 @@ class App {
     };
 
     $('plan-btn').onclick = () => {
-      if (this.fieldsValid('plan-error', ['budget'])) void this.guarded('plan-error', async () => void (await this.planNow()));
+      if (this.fieldsValid('plan-error', ['budget', 'alternatives'])) void this.guarded('plan-error', async () => void (await this.planNow()));
     };
     $('plan-cancel').onclick = () => void this.cancelPlan();
     $('plan-list-refresh').onclick = () => void this.refreshPlans();
@@ -1155,6 +1311,8 @@ class App {
     $('run-resume').onclick = () => void this.guarded('run-error', () => this.resume());
     $('history-refresh').onclick = () => void this.refreshHistory();
     $('replay-play').onclick = () => this.playReplay();
+    $('replay-close').onclick = () => this.closeReplay();
+    $('history-filter').onchange = () => this.filterHistory();
     $('replay-pos').oninput = () => this.showReplayAt(parseFloat(($('replay-pos') as HTMLInputElement).value));
   }
 }
@@ -1216,6 +1374,10 @@ const app = new App();
       planStatus: app.plan?.status ?? null,
       planOutcome: app.plan?.outcome ?? null,
       maneuversDrawn: app.yard.plan?.maneuvers.length ?? 0,
+      alternatives: app.alternatives.map((a) => a.entry.id),
+      alternativesDrawn: app.yard.alternatives.map((a) => a.id),
+      selectedAlternative: app.yard.selectedAlternative,
+      obstacleLabels: { drawn: app.yard.labelsDrawn, skipped: app.yard.labelsSkipped, boxes: app.yard.labelBoxes },
       startGhost: app.yard.startIsGhost,
       treeEdgesDrawn: app.yard.tree?.length ?? 0,
       runId: app.run?.id ?? null,
@@ -1234,6 +1396,11 @@ const app = new App();
       link: app.link.kind,
       historyIds: app.history.map((r) => r.id),
       replaySamples: app.replay?.samples.length ?? 0,
+      replaying: app.yard.replaying,
+      replayAt: app.replay && app.replayAt ? { t: app.replayAt.t, x: app.replayAt.x_trailer, y: app.replayAt.y_trailer } : null,
+      drawnTruck: app.yard.live ? { x: app.yard.live.x_trailer, y: app.yard.live.y_trailer, t: app.yard.live.t } : null,
+      trailPoints: app.yard.trailLength,
+      liveObjectsDrawn: app.yard.replaying ? 0 : app.yard.liveObjects.length,
       fps: app.yard.fps,
       frames: app.yard.frames,
       lastDrawMs: app.yard.lastDrawMs,

@@ -22,6 +22,7 @@ export type Footprint = Vehicle['truck'];
 export type InlineGrid = Extract<NonNullable<Scenario['occupancy']>, { origin: unknown }>;
 export type ScenarioEntry = S['ScenarioEntry'];
 export type PlanView = S['PlanView'];
+export type PlanAlternative = S['PlanAlternative'];
 export type PlanDoc = NonNullable<PlanView['plan']>;
 export type Maneuver = PlanDoc['maneuvers'][number];
 export type PlanSample = Maneuver['samples'][number];

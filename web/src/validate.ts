@@ -78,6 +78,8 @@ export function editorRules(ws: { x_min: number; y_min: number; x_max: number; y
     'sel-length': { name: 'obstacle length', unit: 'm', min: 0, minExclusive: true },
     'sel-width': { name: 'obstacle width', unit: 'm', min: 0, minExclusive: true },
     budget: { name: 'planning budget', unit: 's', min: 0, max: maxBudget, minExclusive: true },
+    // plan_request.schema.json: alternatives 1..5.
+    alternatives: { name: 'alternatives', unit: '', min: 1, max: 5, integer: true },
     'gen-seed': { name: 'seed', unit: '', min: 0, integer: true },
     'gen-count': { name: 'count', unit: '', min: 1, max: 30, integer: true },
   };

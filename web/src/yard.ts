@@ -36,6 +36,8 @@ export const COLORS = {
   reverseSwept: 'rgba(232,89,12,0.13)',
   treeForward: 'rgba(40,140,90,0.45)',
   treeReverse: 'rgba(150,80,170,0.45)',
+  /** One colour per alternative plan (issue 15), by rank: the map and the table use the same. */
+  alternatives: ['#0b7285', '#c2255c', '#5f3dc4', '#2b8a3e', '#e67700'],
   obstacle: {
     pedestrian: '#d6336c',
     bicycle: '#ae3ec9',
@@ -160,6 +162,54 @@ export class Yard {
     if (fit) this.fit();
     this.invalidate();
   }
+  /** The alternatives of one request (issue 15), each in its colour; the selected one bold, the
+   *  others thin. The selected one is also the plan (setPlan) with its maneuvers and swept area. */
+  alternatives: { id: string; rank: number; plan: PlanDoc; path: Path2D; mid: Point }[] = [];
+  selectedAlternative: string | null = null;
+  /** Obstacle labels drawn / left out for overlapping another label (the e2e test reads them). */
+  labelsDrawn = 0;
+  labelsSkipped = 0;
+  labelBoxes: { x0: number; x1: number; y0: number; y1: number }[] = [];
+  setAlternatives(list: { id: string; rank: number; plan: PlanDoc }[], selected: string | null) {
+    const placed: Point[] = [];
+    this.alternatives = list.map((a) => {
+      const path = new Path2D();
+      let first = true;
+      const pts: Point[] = [];
+      for (const m of a.plan.maneuvers)
+        for (const q of m.samples) {
+          first ? path.moveTo(q.x_truck, q.y_truck) : path.lineTo(q.x_truck, q.y_truck);
+          first = false;
+          pts.push({ x: q.x_truck, y: q.y_truck });
+        }
+      // The number where this path is farthest from the others' paths, and at least 3 m from
+      // the numbers already placed (similar paths share most of their way), away from both ends.
+      let mid = pts[Math.floor(pts.length / 2)] ?? { x: 0, y: 0 };
+      let best = -Infinity;
+      // Not where the truck stands at the start nor in the slot: from 35 % to 90 % of the way.
+      for (let i = Math.floor(pts.length * 0.35); i < Math.floor(pts.length * 0.9); i += Math.max(1, Math.floor(pts.length / 60))) {
+        let d = 1e9;
+        for (const b of list)
+          if (b.id !== a.id)
+            for (const m of b.plan.maneuvers)
+              for (let k = 0; k < m.samples.length; k += 4) d = Math.min(d, Math.hypot(m.samples[k].x_truck - pts[i].x, m.samples[k].y_truck - pts[i].y));
+        const free = Math.min(3, ...placed.map((q) => Math.hypot(q.x - pts[i].x, q.y - pts[i].y)));
+        const score = free * 100 + Math.min(d, 5);
+        if (score > best) {
+          best = score;
+          mid = pts[i];
+        }
+      }
+      placed.push(mid);
+      return { id: a.id, rank: a.rank, plan: a.plan, path, mid };
+    });
+    this.selectedAlternative = selected;
+    this.invalidate();
+  }
+  alternativeColor(rank: number) {
+    return COLORS.alternatives[(rank - 1) % COLORS.alternatives.length];
+  }
+
   setPlan(p: PlanDoc | null) {
     this.plan = p;
     this.treeBitmap = null;
@@ -192,8 +242,25 @@ export class Yard {
     }
     this.frameDirty = true;
   }
+  get trailLength() {
+    return this.trail.length;
+  }
   clearTrail() {
+    if (this.replaying) return; // the replay's trace is the stored run's, set by setReplay
     this.trail = [];
+    this.frameDirty = true;
+  }
+  /** Replay (issue 15): the truck at the slider's sample and the trace the stored run drove up to
+   *  it, nothing live (no live truck, no pushed moving objects). null ends the replay; the live
+   *  truck comes back with the next telemetry message. */
+  replaying = false;
+  setReplay(s: Sample | null, trail: Point[] = []) {
+    const was = this.replaying;
+    this.replaying = !!s;
+    this.live = s;
+    this.activeManeuver = s ? s.maneuver : -1;
+    this.trail = trail;
+    if (was !== this.replaying) this.invalidate();
     this.frameDirty = true;
   }
 
@@ -361,7 +428,7 @@ export class Yard {
     const obstacles: { o: StaticObstacle; poly: Point[]; dyn: boolean }[] = [];
     (s.static_obstacles ?? []).forEach((o) => obstacles.push({ o, poly: obstaclePoly(o), dyn: false }));
     (s.dynamic_obstacles ?? []).forEach((o) => obstacles.push({ o, poly: dynamicPoly(o), dyn: true }));
-    this.liveObjects.forEach((o) => obstacles.push({ o, poly: dynamicPoly(o), dyn: true }));
+    if (!this.replaying) this.liveObjects.forEach((o) => obstacles.push({ o, poly: dynamicPoly(o), dyn: true }));
     // Safety zones: the obstacle grown by its margin = the shape stroked with a round pen of
     // twice the margin (a Minkowski sum with a disc).
     for (const { o, poly, dyn } of obstacles) {
@@ -399,6 +466,15 @@ export class Yard {
 
     if ((this.showTree && this.treePath) || (this.showSwept && this.planPaths.length)) this.drawBitmapLayer(c);
     c.lineCap = 'round';
+    // Alternatives: the others thin in their colours, the selected one bold under its maneuvers.
+    for (const a of this.alternatives) {
+      const sel = a.id === this.selectedAlternative;
+      c.strokeStyle = this.alternativeColor(a.rank);
+      c.globalAlpha = sel ? 0.55 : 0.9;
+      c.lineWidth = this.px(sel ? 9 : 2);
+      c.stroke(a.path);
+    }
+    c.globalAlpha = 1;
     for (const p of this.planPaths) {
       const col = p.dir === 'reverse' ? COLORS.reverse : COLORS.forward;
       c.strokeStyle = col;
@@ -419,11 +495,33 @@ export class Yard {
       const p = this.toScreen(sl.pose);
       c.fillText(sl.id + (sl.id === s.target_slot ? ' (target)' : ''), p.x, p.y);
     }
-    if (this.scale > 4)
+    // Obstacle names where they fit: a label that would overlap one already drawn (a slot's, or
+    // another obstacle's) is left out rather than written over it.
+    if (this.scale > 4) {
+      const taken: { x0: number; x1: number; y0: number; y1: number }[] = s.slots.map((sl) => {
+        const p = this.toScreen(sl.pose);
+        const w = c.measureText(sl.id + (sl.id === s.target_slot ? ' (target)' : '')).width;
+        return { x0: p.x - w / 2, x1: p.x + w / 2, y0: p.y - 12, y1: p.y + 3 };
+      });
+      this.labelsDrawn = 0;
+      this.labelsSkipped = 0;
+      this.labelBoxes = taken;
       for (const { o, poly } of obstacles) {
         const p = this.toScreen(centroid(poly));
-        c.fillText(o.id, p.x, p.y - 4);
+        // The id in words ("parked trailer D2", not "parked_trailer_D2").
+        const name = o.id.replace(/_/g, ' ');
+        const w = c.measureText(name).width;
+        const r = { x0: p.x - w / 2 - 2, x1: p.x + w / 2 + 2, y0: p.y - 17, y1: p.y - 1 };
+        if (taken.some((t) => r.x0 < t.x1 && t.x0 < r.x1 && r.y0 < t.y1 && t.y0 < r.y1)) {
+          this.labelsSkipped++;
+          continue;
+        }
+        taken.push(r);
+        this.labelsDrawn++;
+        c.fillText(name, p.x, p.y - 4);
       }
+    }
+
     this.drawScaleBar(c);
   }
 
@@ -576,6 +674,28 @@ export class Yard {
       this.drawRig(c, q.x_truck, q.y_truck, q.beta, q.x_trailer, q.y_trailer, q.delta, 'live');
     }
     if (this.editable && s) this.drawHandles(c);
+    // The alternatives' numbers above everything (the truck stands on their common start).
+    if (this.alternatives.length) {
+      c.save();
+      this.screenTransform(c);
+      c.textAlign = 'center';
+      c.textBaseline = 'middle';
+      for (const a of this.alternatives) {
+        const p = this.toScreen(a.mid);
+        const sel = a.id === this.selectedAlternative;
+        c.beginPath();
+        c.arc(p.x, p.y, sel ? 11 : 9, 0, 2 * Math.PI);
+        c.fillStyle = this.alternativeColor(a.rank);
+        c.fill();
+        c.strokeStyle = '#fff';
+        c.lineWidth = 1.5;
+        c.stroke();
+        c.fillStyle = '#fff';
+        c.font = `${sel ? 'bold ' : ''}12px system-ui, sans-serif`;
+        c.fillText(String(a.rank), p.x, p.y);
+      }
+      c.restore();
+    }
   }
 
   // ---- editor ------------------------------------------------------------------------------
