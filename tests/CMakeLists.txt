@@ -72,10 +72,12 @@ if(DOCKPILOT_NODE AND TARGET hmi)
                                 ${CMAKE_CURRENT_SOURCE_DIR}/web/hmi.e2e.test.mjs)
   add_test(NAME hmi_e2e_operator COMMAND ${DOCKPILOT_NODE} --test --test-reporter=spec
                                          ${CMAKE_CURRENT_SOURCE_DIR}/web/hmi_operator.e2e.test.mjs)
+  add_test(NAME hmi_e2e_choice COMMAND ${DOCKPILOT_NODE} --test --test-reporter=spec
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/web/hmi_choice.e2e.test.mjs)
   add_test(NAME hmi_fps COMMAND ${DOCKPILOT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/hmi_fps.mjs)
   # Both drive the truck and a browser: serial, so they neither share the cores with each other
   # nor measure frames per second while the other renders.
-  set_tests_properties(hmi_e2e hmi_e2e_operator hmi_fps PROPERTIES ENVIRONMENT "${_hmi_env}"
+  set_tests_properties(hmi_e2e hmi_e2e_operator hmi_e2e_choice hmi_fps PROPERTIES ENVIRONMENT "${_hmi_env}"
                        TIMEOUT ${DOCKPILOT_T900} RUN_SERIAL TRUE LABELS hmi)
   # The real daemon's answers against api/openapi.yaml (docs/api.md): no browser, drives the
   # simulated truck briefly.
