@@ -212,7 +212,7 @@ components:
       properties:
         id: {type: string, description: the plan's id}
         rank: {type: integer, minimum: 1, description: "1: the search's own plan; then in the order found"}
-        planner: {type: string, description: the planner that made it (iam, clrrt, or the requested one for rank 1)}
+        planner: {type: string, description: "the planner that made it (iam, clrrt, or the requested one for rank 1)"}
         length_m: {type: number, description: "[m] truck rear-axle path length"}
         reverse_m: {type: number, description: "[m] of it driven in reverse"}
         direction_changes: {type: integer, minimum: 0}

@@ -519,7 +519,7 @@ export interface components {
             id: string;
             /** @description 1: the search's own plan; then in the order found */
             rank: number;
-            /** @description the planner that made it (iam */
+            /** @description the planner that made it (iam, clrrt, or the requested one for rank 1) */
             planner: string;
             /** @description [m] truck rear-axle path length */
             length_m: number;
