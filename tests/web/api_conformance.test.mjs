@@ -102,6 +102,8 @@ test('a plan, its run and their telemetry answer as described', async () => {
     await sleep(100);
   }
   assert.equal(view.status, 'succeeded', JSON.stringify(view).slice(0, 300));
+  assert.ok(!('alternatives' in view) && !('alternative_of' in view), 'no alternatives unless asked for');
+  assert.ok(!('figures' in view.stats), 'the stats of a plain request as before');
   await conforms('GET', '/api/v1/plans', { status: 200 });
   await conforms('DELETE', '/api/v1/plans/{id}', { params: { id: job.id }, status: 409 });
   const run = await conforms('POST', '/api/v1/runs', { body: { plan_id: job.id }, status: 201 });

@@ -130,6 +130,13 @@ describe('depot HMI: alternatives, replay, layout', { concurrency: false }, () =
     assert.equal(s.maneuversDrawn, secondPlan.maneuvers.length, 'the second plan drawn with its maneuvers');
     await screenshot(page, '43-second-alternative-chosen');
 
+    // Picked again from the plans list, an alternative brings the whole choice back.
+    await page.selectOption('#plan-list', s.alternatives[2] ?? group);
+    s = await waitState(page, (x) => x.planId === (x.alternatives[2] ?? group) && x.alternativesDrawn.length === x.alternatives.length, 'picked from the list');
+    assert.ok(s.alternatives.length >= 2, 'the choice is back');
+    await page.check(`#plan-alternatives tr[data-plan-id="${second}"] input[type=radio]`);
+    s = await waitState(page, (x) => x.planId === second && x.selectedAlternative === second, 'second chosen again');
+
     await page.click('#run-start');
     s = await waitState(page, (x) => x.runId, 'run started');
     const run = (await api(daemon, 'GET', `/api/v1/runs/${s.runId}`)).json;

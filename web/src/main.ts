@@ -754,7 +754,15 @@ class App {
     await this.guarded('plan-list-error', async () => {
       const view = await this.api!.get('/api/v1/plans/{id}', { path: { id }, query: { tree: true } });
       if (view.scenario_id && view.scenario_id !== this.sceneId && this.scenes.some((x) => x.id === view.scenario_id)) await this.loadScene(view.scenario_id);
-      this.setPlan(view, view.tree && Array.isArray(view.tree.edges) ? view.tree.edges : null);
+      if (view.alternative_of) {
+        // One of several alternatives: the whole choice again, this one chosen.
+        const group = await this.api!.get('/api/v1/plans/{id}', { path: { id: view.alternative_of }, query: { tree: true } });
+        this.setPlan(group, group.tree && Array.isArray(group.tree.edges) ? group.tree.edges : null);
+        await this.loadAlternatives(group.id);
+        this.chooseAlternative(view.id);
+      } else {
+        this.setPlan(view, view.tree && Array.isArray(view.tree.edges) ? view.tree.edges : null);
+      }
       $('plan-status').textContent = `${planWords(view.status)} (from the list)`;
     });
   }
