@@ -54,10 +54,10 @@ struct DrivablePlanResult {
 class DrivablePlanSearch {
  public:
   /// `threads` 2: while an attempt runs, the one that follows it when it fails runs beside it
-  /// on a second thread (cancelled when not needed), so a search of several attempts takes
-  /// about half the wall time. The result is the same as with 1 (attempts are concluded in the
-  /// same order; only the budget's clock can differ), at the cost of the CPU time of the
-  /// cancelled attempts.
+  /// on a second thread (cancelled when not needed): on an idle core a search of several
+  /// attempts takes less wall time. The result is the same as with 1 (attempts are concluded in
+  /// the same order; only the budget's clock can differ), at the cost of the CPU time of the
+  /// attempts started in vain - on a loaded machine that CPU is taken from the search itself.
   explicit DrivablePlanSearch(std::vector<DrivableAttempt> attempts,
                               PlanPostProcessor post_processor = PlanPostProcessor(),
                               int max_rounds = 8, int threads = 1);

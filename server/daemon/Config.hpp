@@ -85,8 +85,9 @@ struct Config {
   // Planner ("planner").
   int planner_threads = 0;                ///< 0: the core count
   /// Threads of one plan's DrivablePlanSearch (planner.search_threads, 1 or 2): 2 runs the
-  /// attempt after a failing one beside it, same result in about half the wall time.
-  int planner_search_threads = 2;
+  /// attempt after a failing one beside it (same result, less wall time on idle cores, more
+  /// CPU; the planner pool's threads already share the cores).
+  int planner_search_threads = 1;
   double planner_default_budget_s = 5.0;  ///< [s] budget when a request names none
   double planner_max_budget_s = 60.0;     ///< [s] largest accepted budget
   /// Plans waiting for a planner thread; beyond it POST /api/v1/plans answers 503 with

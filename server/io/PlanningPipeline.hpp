@@ -34,8 +34,8 @@ struct PlannerOptions {
   std::shared_ptr<const SelectorModel> selector;
   /// The CL-RRT keeps its last search tree (PlannerInstance::clrrt->last_result().tree).
   bool record_tree = false;
-  /// DrivablePlanSearch threads: 2 runs the attempt that follows a failing one beside it (about
-  /// half the wall time of a search of several attempts, same result), 1 one after the other.
+  /// DrivablePlanSearch threads: 2 runs the attempt that follows a failing one beside it (same
+  /// result, less wall time on idle cores, more CPU time), 1 one after the other.
   int search_threads = 1;
 };
 

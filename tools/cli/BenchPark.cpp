@@ -70,8 +70,8 @@ void park_usage() {
       "  Parked = 5.1 met, no driven contact, trailer axle within 0.10 m and 3 deg of the\n"
       "  slot pose. --shard K/N runs the cases with index %% N == K (sorted by name);\n"
       "  --merge joins shard outputs (same config) and recomputes the summary.\n"
-      "  --search-threads (default 2) runs the search's next attempt beside the current one;\n"
-      "  use 1 when shards share the cores.\n");
+      "  --search-threads 2 runs the search's next attempt beside the current one (less wall\n"
+      "  time on idle cores, more CPU time; default 1).\n");
 }
 
 struct BenchConfig {
@@ -81,7 +81,7 @@ struct BenchConfig {
   int runs = 3;
   std::uint64_t seed = 1;
   double budget_ms = 2000.0;
-  int search_threads = 2;
+  int search_threads = 1;
   std::string plant = "lagged";
 };
 

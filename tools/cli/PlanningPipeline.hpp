@@ -39,7 +39,7 @@ struct PlanOptions {
   std::string planner = "cascade";  ///< --planner iam|cascade|clrrt
   std::uint64_t seed = 1;           ///< --seed
   double budget_ms = 2000.0;        ///< --budget-ms [ms] of wall-clock time
-  int search_threads = 2;           ///< --search-threads 1|2 (DrivablePlanSearch)
+  int search_threads = 1;           ///< --search-threads 1|2 (DrivablePlanSearch)
 };
 /// Takes the current argument when it belongs to PlanOptions; false when it does not.
 bool take_plan_option(ArgCursor& c, PlanOptions& o);
