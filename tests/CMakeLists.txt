@@ -42,6 +42,7 @@ if(TARGET dockpilot_can)
   # The trucksim process helper shared by can_tests and daemon_integration_tests (tests/support).
   add_library(dockpilot_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/TruckSimProcess.cpp)
   target_include_directories(dockpilot_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(dockpilot_test_support PUBLIC GTest::gtest)  # Eventually.hpp
   target_compile_options(dockpilot_test_support PRIVATE ${DOCKPILOT_WARNINGS})
   target_compile_definitions(dockpilot_test_support
                              PRIVATE DOCKPILOT_TRUCKSIM="$<TARGET_FILE:dockpilot-trucksim>")

@@ -17,6 +17,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
 
+#include "Eventually.hpp"
 #include "TestSupport.hpp"
 #include "can/FrameCodec.hpp"
 
@@ -25,7 +26,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using test::TempDir;
-using test::wait_until;
+using dockpilot::test::eventually;
 
 // An io_context running on its own thread plus a transport that records what it receives.
 struct Endpoint {
@@ -157,7 +158,7 @@ TEST(DatagramTransport, TwoEndpointsExchangeFramesAsynchronouslyWithExactBytes) 
         if (r.ok()) break;
         ASSERT_TRUE(r.status == CanStatus::WouldBlock || r.status == CanStatus::PeerAbsent)
             << r.error;
-        std::this_thread::sleep_for(100us);
+        std::this_thread::sleep_for(100us);  // a sender's back-off while the socket is full
       }
     }
   };
@@ -165,8 +166,8 @@ TEST(DatagramTransport, TwoEndpointsExchangeFramesAsynchronouslyWithExactBytes) 
   std::thread tb([&] { pump(*b.bus, b_to_a); });
   ta.join();
   tb.join();
-  ASSERT_TRUE(wait_until([&] { return b.frame_count() == a_to_b.size(); }, 5s));
-  ASSERT_TRUE(wait_until([&] { return a.frame_count() == b_to_a.size(); }, 5s));
+  ASSERT_TRUE(eventually([&] { return b.frame_count() == a_to_b.size(); }, 5s));
+  ASSERT_TRUE(eventually([&] { return a.frame_count() == b_to_a.size(); }, 5s));
   std::lock_guard la(a.mutex), lb(b.mutex);
   for (std::size_t i = 0; i < a_to_b.size(); ++i) {
     EXPECT_EQ(to_wire(b.frames[i]), to_wire(a_to_b[i])) << "frame " << i;
@@ -212,7 +213,7 @@ TEST(DatagramTransport, TheSocketCarriesStructCanFrameBytes) {
   to.sun_family = AF_UNIX;
   std::strcpy(to.sun_path, (dir / "a").c_str());
   ASSERT_EQ(::sendto(raw, &in, sizeof in, 0, reinterpret_cast<sockaddr*>(&to), sizeof to), 16);
-  ASSERT_TRUE(wait_until([&] { return a.frame_count() == 1; }, 2s));
+  ASSERT_TRUE(eventually([&] { return a.frame_count() == 1; }, 2s));
   std::lock_guard l(a.mutex);
   EXPECT_EQ(a.frames[0].id, 0x321u);
   EXPECT_EQ(a.frames[0].dlc, 2);
@@ -233,13 +234,13 @@ TEST(DatagramTransport, PeerAbsentUntilThePeerBindsThenDelivers) {
   {
     Endpoint b(datagram(dir / "b", dir / "a"));
     EXPECT_TRUE(a.bus->send(f).ok());
-    EXPECT_TRUE(wait_until([&] { return b.frame_count() == 1; }, 2s));
+    EXPECT_TRUE(eventually([&] { return b.frame_count() == 1; }, 2s));
   }
   // The peer went away: reported, not fatal; a new peer at the same path is found again.
   EXPECT_EQ(a.bus->send(f).status, CanStatus::PeerAbsent);
   Endpoint b2(datagram(dir / "b", dir / "a"));
   EXPECT_TRUE(a.bus->send(f).ok());
-  EXPECT_TRUE(wait_until([&] { return b2.frame_count() == 1; }, 2s));
+  EXPECT_TRUE(eventually([&] { return b2.frame_count() == 1; }, 2s));
 }
 
 TEST(DatagramTransport, ErrorFramesReportBusOffUntilRestart) {
@@ -247,7 +248,7 @@ TEST(DatagramTransport, ErrorFramesReportBusOffUntilRestart) {
   Endpoint a(datagram(dir / "a", dir / "b"));
   Endpoint b(datagram(dir / "b", dir / "a"));
   ASSERT_TRUE(a.bus->send_wire(error_frame_to_wire(CAN_ERR_BUSOFF, {})).ok());
-  ASSERT_TRUE(wait_until([&] { return b.event_count() == 1; }, 2s));
+  ASSERT_TRUE(eventually([&] { return b.event_count() == 1; }, 2s));
   EXPECT_TRUE(b.bus->bus_off());
   {
     std::lock_guard l(b.mutex);
@@ -258,7 +259,7 @@ TEST(DatagramTransport, ErrorFramesReportBusOffUntilRestart) {
   d[1] = CAN_ERR_CRTL_TX_PASSIVE;
   ASSERT_TRUE(a.bus->send_wire(error_frame_to_wire(CAN_ERR_CRTL, d)).ok());
   ASSERT_TRUE(a.bus->send_wire(error_frame_to_wire(CAN_ERR_RESTARTED, {})).ok());
-  ASSERT_TRUE(wait_until([&] { return b.event_count() == 3; }, 2s));
+  ASSERT_TRUE(eventually([&] { return b.event_count() == 3; }, 2s));
   EXPECT_FALSE(b.bus->bus_off());
   {
     std::lock_guard l(b.mutex);
@@ -269,7 +270,7 @@ TEST(DatagramTransport, ErrorFramesReportBusOffUntilRestart) {
   // A unit that is not a struct can_frame (here a 72-byte CAN FD frame) is reported, not decoded.
   const std::array<std::uint8_t, 72> fd{};
   ASSERT_TRUE(a.bus->send_wire(fd).ok());
-  ASSERT_TRUE(wait_until([&] { return b.event_count() == 4; }, 2s));
+  ASSERT_TRUE(eventually([&] { return b.event_count() == 4; }, 2s));
   std::lock_guard l(b.mutex);
   EXPECT_NE(b.events[3].text.find("72 bytes"), std::string::npos) << b.events[3].text;
   EXPECT_EQ(b.bus->stats().rx_errors, 4u);
@@ -326,7 +327,7 @@ TEST(DatagramTransport, LogsEverySentAndReceivedFrameInCandumpFormat) {
       ASSERT_TRUE(a.bus->send(encode(Heartbeat{DaemonState::Driving, false, c}, c).value).ok());
       ASSERT_TRUE(b.bus->send(encode(VehicleFeedback{}, c).value).ok());
     }
-    ASSERT_TRUE(wait_until([&] { return a.frame_count() == 10 && b.frame_count() == 10; }, 2s));
+    ASSERT_TRUE(eventually([&] { return a.frame_count() == 10 && b.frame_count() == 10; }, 2s));
     a.bus->set_log(nullptr);
   }
   log->flush();

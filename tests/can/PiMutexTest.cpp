@@ -16,6 +16,7 @@
 #include <optional>
 #include <thread>
 
+#include "Eventually.hpp"
 #include "can/PiMutex.hpp"
 
 namespace dockpilot::can {
@@ -80,13 +81,16 @@ std::optional<bool> high_gets_the_lock_before_medium_is_done() {
     return nullptr;
   };
   if (!start_on_cpu0(low, SCHED_OTHER, 0, low_fn, &s)) return std::nullopt;
-  while (!s.low_locked) std::this_thread::sleep_for(1ms);
+  // Polled every millisecond: the low thread holds the lock for only 100 ms.
+  EXPECT_TRUE(dockpilot::test::eventually([&] { return s.low_locked.load(); }, 5s, 1ms));
   if (!start_on_cpu0(high, SCHED_FIFO, 30, high_fn, &s)) {
     pthread_join(low, nullptr);
     return std::nullopt;
   }
-  while (!s.high_waiting) std::this_thread::sleep_for(1ms);
-  std::this_thread::sleep_for(2ms);  // high is blocked in lock()
+  EXPECT_TRUE(dockpilot::test::eventually([&] { return s.high_waiting.load(); }, 5s, 1ms));
+  // Not a wait for something observable: high sets high_waiting just before lock(), and a thread
+  // blocked in lock() shows nowhere; 2 ms lets it get there before medium takes the CPU.
+  std::this_thread::sleep_for(2ms);
   const bool medium_started = start_on_cpu0(medium, SCHED_FIFO, 10, medium_fn, &s);
   pthread_join(high, nullptr);
   pthread_join(low, nullptr);

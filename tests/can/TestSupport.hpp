@@ -1,13 +1,12 @@
 #pragma once
-// Shared helpers of the CAN tests: a private temporary directory and a waiting loop.
+// Shared helpers of the CAN tests: a private temporary directory (waiting: Eventually.hpp).
 
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
-#include <functional>
 #include <string>
-#include <thread>
+#include <stdexcept>
 
 namespace dockpilot::can::test {
 
@@ -29,15 +28,5 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
-
-/// Polls `done` every millisecond until it holds or `timeout` passes; returns its last value.
-inline bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return done();
-}
 
 }  // namespace dockpilot::can::test

@@ -15,6 +15,7 @@
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 
+#include "Eventually.hpp"
 #include "TestSupport.hpp"
 #include "TruckSimProcess.hpp"
 #include "can/AliveCounterTracker.hpp"
@@ -29,7 +30,7 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using test::TempDir;
-using test::wait_until;
+using dockpilot::test::eventually;
 using testsupport::run_to_end;
 using testsupport::slurp;
 using testsupport::TruckSimProcess;
@@ -155,12 +156,12 @@ TEST(TruckSimProcess, FeedbackAt100HzAndSteeringConvergesWithinTheRateLimit) {
   daemon.set({0.0, 0.5, true}, LongitudinalCommand{});
   TruckSimProcess truck(dir.path(), {"--candump", dir / "truck.log"});
   ASSERT_TRUE(truck.running());
-  ASSERT_TRUE(wait_until([&] { return daemon.count(VehicleFeedback::kId) > 20; }, 5s))
+  ASSERT_TRUE(eventually([&] { return daemon.count(VehicleFeedback::kId) > 20; }, 5s))
       << truck.log();
 
   const auto t0 = Clock::now();
   daemon.set({0.3, 0.2, true}, LongitudinalCommand{});
-  std::this_thread::sleep_for(2500ms);
+  std::this_thread::sleep_for(2500ms);  // the window measured (rates, gaps): a duration, no wait
   const auto rx = daemon.received();
 
   // Frame rate over a 2 s window and the inter-arrival times of VehicleFeedback.
@@ -234,7 +235,7 @@ TEST(TruckSimProcess, TheTruckMovesAsCommanded) {
   const VehicleParams p;
   const TrailerAxleState start{0.1, 0.05, 20.0, 30.0};
   TruckSimProcess truck(dir.path(), {"--initial-state", "0.1,0.05,20,30", "--seed", "3"});
-  ASSERT_TRUE(wait_until([&] { return daemon.latest<LocalisationPose>().has_value(); }, 5s))
+  ASSERT_TRUE(eventually([&] { return daemon.latest<LocalisationPose>().has_value(); }, 5s))
       << truck.log();
   // The pose on the bus is the truck rear axle of the given trailer-axle configuration.
   const auto truck_axle = to_truck_axle(start, p);
@@ -248,9 +249,9 @@ TEST(TruckSimProcess, TheTruckMovesAsCommanded) {
 
   // Straight ahead in cruise at 1.5 m/s: the pose advances by the integral of the reported speed.
   daemon.set({0.0, 0.5, true}, cruise(1.5));
-  ASSERT_TRUE(wait_until([&] { return daemon.latest<VehicleFeedback>()->speed > 1.49; }, 5s));
+  ASSERT_TRUE(eventually([&] { return daemon.latest<VehicleFeedback>()->speed > 1.49; }, 5s));
   const auto before = daemon.received().size();
-  std::this_thread::sleep_for(1500ms);
+  std::this_thread::sleep_for(1500ms);  // 1.5 s of driving integrated below: the window measured
   const auto rx = daemon.received();
   double distance = 0.0;
   std::optional<LocalisationPose> first, last;
@@ -273,10 +274,10 @@ TEST(TruckSimProcess, TheTruckMovesAsCommanded) {
 
   // Steering 0.2 rad: the heading turns at v tan(alpha) / L2 (3.1).
   daemon.set({0.2, 0.6, true}, cruise(1.5));
-  ASSERT_TRUE(wait_until([&] { return daemon.latest<SteeringFeedback>()->angle > 0.1999; }, 5s));
+  ASSERT_TRUE(eventually([&] { return daemon.latest<SteeringFeedback>()->angle > 0.1999; }, 5s));
   const auto h0 = daemon.latest<LocalisationPose>()->heading;
   const auto t_start = Clock::now();
-  std::this_thread::sleep_for(1000ms);
+  std::this_thread::sleep_for(1000ms);  // 1 s of turning compared below: the window measured
   const auto rx2 = daemon.received();
   double predicted = 0.0;
   double h1 = h0;
@@ -302,7 +303,7 @@ TEST(TruckSimProcess, HeartbeatLossBringsTheTruckToAStandstill) {
   DaemonSide daemon(dir);
   TruckSimProcess truck(dir.path(), {});
   daemon.set({0.0, 0.5, true}, cruise(2.78));
-  ASSERT_TRUE(wait_until(
+  ASSERT_TRUE(eventually(
       [&] {
         const auto v = daemon.latest<VehicleFeedback>();
         return v && v->speed > 2.77;
@@ -311,7 +312,7 @@ TEST(TruckSimProcess, HeartbeatLossBringsTheTruckToAStandstill) {
       << truck.log();
   const auto last_hb = daemon.set_heartbeat(false);
   Clock::time_point fault_at{}, stop_at{};
-  ASSERT_TRUE(wait_until(
+  ASSERT_TRUE(eventually(
       [&] {
         const auto v = daemon.latest<VehicleFeedback>();
         return v && v->standstill && v->speed == 0.0;
@@ -346,7 +347,7 @@ TEST(TruckSimProcess, HeartbeatLossBringsTheTruckToAStandstill) {
   EXPECT_LT(to_stop, 0.1 + 2.78 / 3.0 + 0.5);
   // Heartbeat back: the truck drives on.
   daemon.set_heartbeat(true);
-  EXPECT_TRUE(wait_until([&] { return daemon.latest<VehicleFeedback>()->speed > 0.5; }, 5s));
+  EXPECT_TRUE(eventually([&] { return daemon.latest<VehicleFeedback>()->speed > 0.5; }, 5s));
   EXPECT_FALSE(daemon.latest<VehicleFeedback>()->fault_heartbeat_lost);
 }
 
@@ -355,7 +356,7 @@ TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
   DaemonSide daemon(dir);
   TruckSimProcess truck(dir.path(), {"--fault", "corrupt-checksum@0.5+0.2"});
   daemon.set({0.0, 0.5, true}, cruise(1.0));
-  ASSERT_TRUE(wait_until([&] { return daemon.count(VehicleFeedback::kId) > 150; }, 5s))
+  ASSERT_TRUE(eventually([&] { return daemon.count(VehicleFeedback::kId) > 150; }, 5s))
       << truck.log();
   EXPECT_EQ(truck.control("explode on").rfind("error:", 0), 0u);
   EXPECT_EQ(truck.control("drop-feedback"),
@@ -364,7 +365,7 @@ TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
   // drop-feedback for 0.3 s: a gap in every frame and a jump of the alive counters.
   auto mark = daemon.received().size();
   ASSERT_EQ(truck.control("drop-feedback 0.3"), "ok");
-  std::this_thread::sleep_for(700ms);
+  std::this_thread::sleep_for(700ms);  // the 0.3 s fault and after: the window examined below
   auto rx = daemon.received();
   double max_gap = 0.0;
   int lost = 0;
@@ -388,7 +389,7 @@ TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
   // corrupt-checksum (scheduled on the command line at 0.5 s for 0.2 s) and on command.
   mark = daemon.received().size();
   ASSERT_EQ(truck.control("corrupt-checksum 0.2"), "ok");
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the 0.2 s fault and after: the window examined below
   rx = daemon.received();
   int bad = 0;
   for (std::size_t i = mark; i < rx.size(); ++i) {
@@ -408,7 +409,7 @@ TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
   // freeze-pose: LocalisationPose repeats verbatim (same counter, same position) while moving.
   mark = daemon.received().size();
   ASSERT_EQ(truck.control("freeze-pose 0.3"), "ok");
-  std::this_thread::sleep_for(600ms);
+  std::this_thread::sleep_for(600ms);  // the 0.3 s fault and after: the window examined below
   rx = daemon.received();
   int repeated = 0;
   {
@@ -424,16 +425,16 @@ TEST(TruckSimProcess, EachInjectedFaultIsVisibleOnTheBus) {
 
   // driver-override: the bit appears, steering stops following, the truck brakes to a standstill.
   ASSERT_EQ(truck.control("driver-override on"), "ok");
-  ASSERT_TRUE(wait_until([&] { return daemon.latest<VehicleFeedback>()->driver_override; }, 2s));
+  ASSERT_TRUE(eventually([&] { return daemon.latest<VehicleFeedback>()->driver_override; }, 2s));
   daemon.set({0.3, 0.5, true}, cruise(1.0));
-  ASSERT_TRUE(wait_until([&] { return daemon.latest<VehicleFeedback>()->standstill; }, 3s));
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(eventually([&] { return daemon.latest<VehicleFeedback>()->standstill; }, 3s));
+  std::this_thread::sleep_for(300ms);  // under test: steering stays inactive for 300 ms
   EXPECT_FALSE(daemon.latest<SteeringFeedback>()->active);
   EXPECT_NEAR(daemon.latest<SteeringFeedback>()->angle, 0.0, 1e-4);
   EXPECT_EQ(daemon.latest<VehicleFeedback>()->speed, 0.0);
   ASSERT_EQ(truck.control("driver-override off"), "ok");
-  EXPECT_TRUE(wait_until([&] { return daemon.latest<SteeringFeedback>()->angle > 0.29; }, 3s));
-  EXPECT_TRUE(wait_until([&] { return daemon.latest<VehicleFeedback>()->speed > 0.5; }, 3s));
+  EXPECT_TRUE(eventually([&] { return daemon.latest<SteeringFeedback>()->angle > 0.29; }, 3s));
+  EXPECT_TRUE(eventually([&] { return daemon.latest<VehicleFeedback>()->speed > 0.5; }, 3s));
 }
 
 TEST(TruckSimProcess, BadCommandLinesExitNonZeroNamingTheField) {

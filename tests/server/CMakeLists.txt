@@ -3,6 +3,7 @@
 file(GLOB DOCKPILOT_DAEMON_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*Test.cpp)
 add_executable(daemon_tests ${DOCKPILOT_DAEMON_UNIT_TESTS})
 target_link_libraries(daemon_tests PRIVATE dockpilot_daemon GTest::gtest GTest::gtest_main)
+target_include_directories(daemon_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # Eventually.hpp
 target_compile_options(daemon_tests PRIVATE ${DOCKPILOT_WARNINGS})
 target_compile_definitions(daemon_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60

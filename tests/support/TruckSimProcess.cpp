@@ -1,5 +1,7 @@
 #include "TruckSimProcess.hpp"
 
+#include "Eventually.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -81,12 +83,9 @@ int TruckSimProcess::stop() {
   if (pid_ <= 0) return exit_code_;
   ::kill(pid_, SIGTERM);
   int status = 0;
-  for (int i = 0; i < 500; ++i) {
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      return exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    }
-    std::this_thread::sleep_for(10ms);
+  if (dockpilot::test::eventually([&] { return ::waitpid(pid_, &status, WNOHANG) == pid_; }, 5s)) {
+    pid_ = -1;
+    return exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
   ::kill(pid_, SIGKILL);
   ::waitpid(pid_, &status, 0);

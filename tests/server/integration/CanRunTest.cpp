@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "Eventually.hpp"
 #include "Harness.hpp"
 #include "TruckSimProcess.hpp"
 #include "can/AliveCounterTracker.hpp"
@@ -21,6 +22,8 @@
 
 using namespace dockpilot::it;
 using namespace dockpilot::can;
+using dockpilot::test::eventually;
+using dockpilot::test::eventually_value;
 using dockpilot::testsupport::slurp;
 using dockpilot::testsupport::TruckSimProcess;
 using nlohmann::json;
@@ -80,22 +83,24 @@ json health(unsigned short port) {
 }
 
 bool wait_truck_ready(unsigned short port, std::chrono::seconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    const json h = health(port);
-    if (h["truck_state"]["ready"] == true && h["truck_state"]["fault"].is_null()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return false;
+  return eventually(
+      [&] {
+        const json h = health(port);
+        return h["truck_state"]["ready"] == true && h["truck_state"]["fault"].is_null();
+      },
+      timeout, 20ms);
 }
 
-/// Polls the truck state every 10 ms until it reverses faster than 0.3 m/s (up to 10 s).
+/// Until the truck reverses faster than 0.3 m/s (up to 10 s).
 bool wait_reversing(unsigned short port) {
-  for (int i = 0; i < 1000; ++i) {
-    if (health(port)["truck_state"]["speed"].get<double>() < -0.3) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return false;
+  return eventually([&] { return health(port)["truck_state"]["speed"].get<double>() < -0.3; },
+                    10s);
+}
+
+/// Until the truck's reported speed is zero (up to 5 s).
+bool wait_standstill(unsigned short port) {
+  return eventually(
+      [&] { return std::abs(health(port)["truck_state"]["speed"].get<double>()) < 1e-3; }, 5s);
 }
 
 struct LogFrame {
@@ -359,9 +364,9 @@ TEST(CanRun, EachInjectedFaultStopsTheTruckAndTheRunRecordsWhy) {
     // The truck comes to rest: clear the fault so the feedback is readable again, then the
     // speed is zero and stays there.
     EXPECT_EQ(truck.control(std::string(c.fault) + " off"), "ok");
-    std::this_thread::sleep_for(300ms);
+    EXPECT_TRUE(wait_standstill(port)) << health(port).dump();
     const json h1 = health(port);
-    std::this_thread::sleep_for(300ms);
+    std::this_thread::sleep_for(300ms);  // under test: it stays at rest for 300 ms
     const json h2 = health(port);
     EXPECT_NEAR(h1["truck_state"]["speed"].get<double>(), 0.0, 1e-3) << h1.dump();
     EXPECT_NEAR(h2["truck_state"]["speed"].get<double>(), 0.0, 1e-3) << h2.dump();
@@ -437,6 +442,7 @@ TEST(CanRun, EmergencyStopReachesTheBusAtOnce) {
   const std::int64_t after_us = unix_time_us();
   const json r = wait_run_end(port, rid, 20s);
   EXPECT_EQ(r["status"], "emergency_stopped") << r.dump();
+  // A bound, not a wait: at rest within 200 ms of the run's end.
   std::this_thread::sleep_for(200ms);
   EXPECT_NEAR(health(port)["truck_state"]["speed"].get<double>(), 0.0, 1e-3);
   // The first Heartbeat with EmergencyStop the truck received (its own candump log).
@@ -488,13 +494,13 @@ TEST(CanRun, AFaultLatchesTheEmergencyStopUntilItIsGoneAndReset) {
   // Feedback back (fresh again; the frames lost meanwhile stay latched as an alive-counter error
   // until a run start or the reset forgets them): the next run is still refused, the reset is
   // accepted and the truck is ready.
-  json hb;
-  for (int i = 0; i < 500; ++i) {
-    hb = health(port);
-    const json& f = hb["truck_state"]["fault"];
-    if (f.is_null() || f.get<std::string>().find("feedback older than") == std::string::npos) break;
-    std::this_thread::sleep_for(20ms);
-  }
+  const json hb = eventually_value(
+      [&] { return health(port); },
+      [](const json& h) {
+        const json& f = h["truck_state"]["fault"];
+        return f.is_null() || f.get<std::string>().find("feedback older than") == std::string::npos;
+      },
+      10s, 20ms);
   ASSERT_EQ(hb["truck_state"]["fault"].dump().find("feedback older than"), std::string::npos)
       << hb.dump();
   auto refused = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
@@ -519,21 +525,16 @@ TEST(CanRun, ARunStartsAfterTheTruckRestartedWhileIdle) {
   const std::string pid = plan_scenario(port, line_scenario(), "direct");
   ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump() << truck->log();
   truck.reset();  // the ECU goes off the bus ...
-  const auto gone_until = std::chrono::steady_clock::now() + 10s;
-  while (health(port)["truck_state"]["fault"].is_null() &&
-         std::chrono::steady_clock::now() < gone_until)
-    std::this_thread::sleep_for(20ms);
+  eventually([&] { return !health(port)["truck_state"]["fault"].is_null(); }, 10s, 20ms);
   truck = start_truck(d.path, kLineStart);  // ... and comes back, its counters from 0
   // Its feedback is fresh again; the counter jump stays latched while no run is active.
-  json h;
-  const auto back_until = std::chrono::steady_clock::now() + 10s;
-  do {
-    h = health(port);
-    const json& f = h["truck_state"]["fault"];
-    if (f.is_null() || f.get<std::string>().find("feedback older than") == std::string::npos)
-      break;
-    std::this_thread::sleep_for(20ms);
-  } while (std::chrono::steady_clock::now() < back_until);
+  const json h = eventually_value(
+      [&] { return health(port); },
+      [](const json& j) {
+        const json& f = j["truck_state"]["fault"];
+        return f.is_null() || f.get<std::string>().find("feedback older than") == std::string::npos;
+      },
+      10s, 20ms);
   std::cout << "[figures] truck back on the bus, daemon's truck state " << h["truck_state"].dump()
             << "\n";
   auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
@@ -553,9 +554,7 @@ TEST(CanRun, APersistentFeedbackErrorStillRefusesTheStart) {
   const std::string pid = plan_scenario(port, line_scenario(), "direct");
   ASSERT_TRUE(wait_truck_ready(port, 10s)) << health(port).dump() << truck->log();
   ASSERT_EQ(truck->control("corrupt-checksum on"), "ok");
-  const auto until = std::chrono::steady_clock::now() + 5s;
-  while (health(port)["truck_state"]["fault"].is_null() && std::chrono::steady_clock::now() < until)
-    std::this_thread::sleep_for(10ms);
+  eventually([&] { return !health(port)["truck_state"]["fault"].is_null(); }, 5s);
   auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
   EXPECT_EQ(run.status, 409) << run.body;
   EXPECT_NE(run.body.find("checksum error"), std::string::npos) << run.body;

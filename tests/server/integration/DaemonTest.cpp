@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "../PlanChecks.hpp"
+#include "Eventually.hpp"
 #include "Harness.hpp"
 
 using namespace dockpilot::it;
@@ -257,7 +258,11 @@ TEST(Daemon, SigtermStopsTheTruckAndExitsZero) {
     Daemon dm(d.path, test_config(d.path));
     const std::string pid = direct_plan(dm.port(), 60.0);
     rid = http(dm.port(), "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump()).json()["id"];
-    std::this_thread::sleep_for(1500ms);  // moving by now
+    // Moving at cruise speed (|v| > 0.5 m/s, as asserted below) before the signal.
+    ASSERT_TRUE(dockpilot::test::eventually_that("the truck reverses faster than 0.6 m/s", [&] {
+      const json h = http(dm.port(), "GET", "/api/v1/health", "", "").json();
+      return std::abs(h["truck_state"]["speed"].get<double>()) > 0.6;
+    }, 20s));
     dm.signal(SIGTERM);
     EXPECT_EQ(dm.wait(20s), 0) << dm.log();
     EXPECT_NE(dm.log().find("exited cleanly"), std::string::npos);
@@ -302,7 +307,11 @@ TEST(Daemon, SigkillMidRunThenRestartMarksTheRunAborted) {
     Daemon dm(d.path, test_config(d.path));
     const std::string pid = direct_plan(dm.port(), 60.0);
     rid = http(dm.port(), "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump()).json()["id"];
-    std::this_thread::sleep_for(1500ms);
+    // Samples stored (flushed every 0.1 s) before the kill: more than the 50 asserted below.
+    const json stored = wait_run(dm.port(), rid, 20s, [](const json& r) {
+      return r["telemetry_samples"].get<int>() > 60;
+    });
+    ASSERT_EQ(stored["status"], "active") << stored.dump();
     dm.signal(SIGKILL);
     EXPECT_EQ(dm.wait(10s), 128 + SIGKILL);
   }

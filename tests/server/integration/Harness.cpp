@@ -24,6 +24,7 @@
 #include <boost/beast/websocket/ssl.hpp>
 
 #include "../TestTls.hpp"
+#include "Eventually.hpp"
 
 namespace dockpilot::it {
 
@@ -68,13 +69,13 @@ json test_config(const std::filesystem::path& dir) {
 }
 
 json wait_plan(unsigned short port, const std::string& id, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  do {
-    json p = http(port, "GET", "/api/v1/plans/" + id).json();
-    if (p["status"] != "queued" && p["status"] != "running") return p;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  } while (std::chrono::steady_clock::now() < deadline);
-  return nullptr;
+  json p = test::eventually_value([&] { return http(port, "GET", "/api/v1/plans/" + id).json(); },
+                                  [](const json& j) {
+                                    return j["status"] != "queued" && j["status"] != "running";
+                                  },
+                                  timeout);
+  if (p["status"] == "queued" || p["status"] == "running") return nullptr;
+  return p;
 }
 
 std::string plan_scenario(unsigned short port, const json& scenario, const std::string& planner,
@@ -96,14 +97,8 @@ std::string direct_plan(unsigned short port, double start_x) {
 
 json wait_run(unsigned short port, const std::string& id, std::chrono::milliseconds timeout,
               const std::function<bool(const json&)>& pred) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  json r;
-  while (std::chrono::steady_clock::now() < deadline) {
-    r = http(port, "GET", "/api/v1/runs/" + id).json();
-    if (pred(r)) return r;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return r;
+  return test::eventually_value([&] { return http(port, "GET", "/api/v1/runs/" + id).json(); },
+                                pred, timeout, std::chrono::milliseconds(20));
 }
 
 json wait_run_end(unsigned short port, const std::string& id, std::chrono::milliseconds timeout) {
@@ -145,28 +140,32 @@ Daemon::Daemon(const std::filesystem::path& dir, const json& config) {
   log_path_ = dir / ("daemon-" + std::to_string(std::random_device{}()) + ".log");
   pid_ = spawn({"--config", cfg, "--listen", "127.0.0.1:0", "--port-file", port_file.string()},
                log_path_);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (std::filesystem::exists(port_file)) {
-      std::ifstream in(port_file);
-      int p = 0;
-      in >> p;
-      if (p > 0) {
-        port_ = static_cast<unsigned short>(p);
-        const json cert = config.value(json::json_pointer("/http/tls/certificate"), json());
-        if (cert.is_string()) {
-          std::lock_guard lock(tls_mutex);
-          tls_ports[port_] = cert.get<std::string>();
+  const bool listening = test::eventually(
+      [&] {
+        if (std::filesystem::exists(port_file)) {
+          std::ifstream in(port_file);
+          int p = 0;
+          in >> p;
+          if (p > 0) {
+            port_ = static_cast<unsigned short>(p);
+            return true;
+          }
         }
-        return;
-      }
+        int status = 0;
+        if (waitpid(pid_, &status, WNOHANG) == pid_) {
+          reaped_ = true;
+          throw std::runtime_error("dockpilotd exited during start-up:\n" + log());
+        }
+        return false;
+      },
+      std::chrono::seconds(20), std::chrono::milliseconds(20));
+  if (listening) {
+    const json cert = config.value(json::json_pointer("/http/tls/certificate"), json());
+    if (cert.is_string()) {
+      std::lock_guard lock(tls_mutex);
+      tls_ports[port_] = cert.get<std::string>();
     }
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      reaped_ = true;
-      throw std::runtime_error("dockpilotd exited during start-up:\n" + log());
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return;
   }
   throw std::runtime_error("dockpilotd did not start listening:\n" + log());
 }
@@ -188,17 +187,12 @@ void Daemon::signal(int sig) {
 }
 
 int Daemon::wait(std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      reaped_ = true;
-      if (WIFEXITED(status)) return WEXITSTATUS(status);
-      if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  int status = 0;
+  if (!test::eventually([&] { return waitpid(pid_, &status, WNOHANG) == pid_; }, timeout))
+    return -1;
+  reaped_ = true;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return -1;
 }
 

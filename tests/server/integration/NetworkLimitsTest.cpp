@@ -15,6 +15,7 @@
 #include <mutex>
 #include <thread>
 
+#include "Eventually.hpp"
 #include "Harness.hpp"
 
 using namespace dockpilot::it;
@@ -202,7 +203,7 @@ TEST(NetworkLimits, SlowWebSocketClientLosesItsOldestMessagesNotTheControlLoop) 
   const double ticks0 = metric(port, "dockpilot_control_ticks_total");
   const double misses0 = metric(port, "dockpilot_control_deadline_misses_total");
   const auto stall_start = Clock::now();
-  std::this_thread::sleep_for(4s);
+  std::this_thread::sleep_for(4s);  // the stall under test: the slow client reads nothing for 4 s
   long long now_seq;
   int fast_in_stall;
   {
@@ -333,14 +334,16 @@ TEST(NetworkLimits, ConnectionsBeyondTheMaximumAreRefusedCleanly) {
   held.clear();
   // Places freed: served again (the daemon notices the closes asynchronously).
   int status = 0;
-  for (int attempt = 0; attempt < 100 && status != 200; ++attempt) {
-    try {
-      status = http(port, "GET", "/api/v1/health", "", "").status;
-    } catch (const std::exception&) {
-      status = 0;
-    }
-    if (status != 200) std::this_thread::sleep_for(20ms);
-  }
+  dockpilot::test::eventually(
+      [&] {
+        try {
+          status = http(port, "GET", "/api/v1/health", "", "").status;
+        } catch (const std::exception&) {
+          status = 0;
+        }
+        return status == 200;
+      },
+      2s, 20ms);
   EXPECT_EQ(status, 200);
   EXPECT_GE(metric(port, "dockpilot_refused_total{what=\"connection\"}"), 1.0);
 }
@@ -358,10 +361,12 @@ TEST(NetworkLimits, WebSocketClientsBeyondTheMaximumAreRefused503) {
   EXPECT_TRUE(b.read(2s));  // the two admitted are served
   a.reset();
   int status = 0;
-  for (int attempt = 0; attempt < 100 && status != 101; ++attempt) {
-    status = ws_handshake_status(port, "/api/v1/telemetry", auth);
-    if (status != 101) std::this_thread::sleep_for(20ms);
-  }
+  dockpilot::test::eventually(
+      [&] {
+        status = ws_handshake_status(port, "/api/v1/telemetry", auth);
+        return status == 101;
+      },
+      2s, 20ms);
   EXPECT_EQ(status, 101) << "the place of the closed client was not given back";
   EXPECT_GE(metric(port, "dockpilot_refused_total{what=\"ws_client\"}"), 1.0);
 }

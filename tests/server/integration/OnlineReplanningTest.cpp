@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "Eventually.hpp"
 #include "Harness.hpp"
 
 using namespace dockpilot::it;
@@ -241,7 +242,7 @@ TEST(OnlineReplanning, HoldsForAStandingObjectUntilItIsDeleted) {
     return !r["live"].is_null() && r["live"]["state"] == "paused";
   });
   ASSERT_EQ(paused["live"]["state"], "paused") << paused.dump();
-  std::this_thread::sleep_for(3s);
+  std::this_thread::sleep_for(3s);  // under test: it stands for 3 s (no wait for a condition)
   json still = run_get(port, rid);
   EXPECT_EQ(still["status"], "active");
   EXPECT_EQ(still["live"]["state"], "paused");
@@ -278,18 +279,18 @@ TEST(OnlineReplanning, EmergencyStopForAnObjectTooCloseForASmoothStop) {
   const std::string rid = run.json()["id"];
   // At cruise speed, with the trailer's rear near x = 31.
   double x_trailer = 0.0, v = 0.0;
-  const auto deadline = clock_type::now() + 30s;
-  while (clock_type::now() < deadline) {
-    const auto items = ws.snapshot();
-    for (auto it = items.rbegin(); it != items.rend(); ++it)
-      if (it->msg.value("type", "") == "telemetry" && it->msg["run_id"] == rid) {
-        x_trailer = it->msg["state"]["x_trailer"];
-        v = it->msg["state"]["v"];
-        break;
-      }
-    if (x_trailer > 0.0 && x_trailer < 34.0 + kRearOverhang && v < -0.7) break;
-    std::this_thread::sleep_for(10ms);
-  }
+  dockpilot::test::eventually(
+      [&] {
+        const auto items = ws.snapshot();
+        for (auto it = items.rbegin(); it != items.rend(); ++it)
+          if (it->msg.value("type", "") == "telemetry" && it->msg["run_id"] == rid) {
+            x_trailer = it->msg["state"]["x_trailer"];
+            v = it->msg["state"]["v"];
+            break;
+          }
+        return x_trailer > 0.0 && x_trailer < 34.0 + kRearOverhang && v < -0.7;
+      },
+      30s);
   ASSERT_LT(v, -0.7);
   // A crate standing (no prediction: generic 0.3 m + unpredicted 1.0 m zone) whose zone begins
   // ~1 m behind the rear, allowing for 0.2 s of travel since the sample.
@@ -306,6 +307,7 @@ TEST(OnlineReplanning, EmergencyStopForAnObjectTooCloseForASmoothStop) {
     return !r["live"].is_null() && r["live"]["state"] == "paused";
   });
   ASSERT_EQ(paused["live"]["state"], "paused") << paused.dump();
+  // Under test: it is held (paused) with the crate there for 2 s before the crate goes.
   std::this_thread::sleep_for(2s);
   const auto stops = ws.events("emergency_stop");
   ASSERT_FALSE(stops.empty()) << "no emergency_stop event";

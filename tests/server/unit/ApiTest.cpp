@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../PlanChecks.hpp"
+#include "Eventually.hpp"
 #include "TestConfig.hpp"
 #include "daemon/App.hpp"
 #include "daemon/Migrations.hpp"
@@ -18,6 +19,7 @@
 using namespace dockpilot::server;
 using namespace dockpilot::server::test;
 using nlohmann::json;
+using namespace std::chrono_literals;
 
 namespace {
 
@@ -44,12 +46,22 @@ struct ApiFixture : ::testing::Test {
     return r.body.empty() ? json() : json::parse(r.body);
   }
   json wait_plan(const std::string& id) {
-    for (int i = 0; i < 500; ++i) {
-      json p = call_json("GET", "/api/v1/plans/" + id, 200);
-      if (p["status"] != "queued" && p["status"] != "running") return p;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return nullptr;
+    json p = dockpilot::test::eventually_value(
+        [&] { return call_json("GET", "/api/v1/plans/" + id, 200); },
+        [](const json& j) { return j["status"] != "queued" && j["status"] != "running"; },
+        std::chrono::seconds(5));
+    if (p["status"] == "queued" || p["status"] == "running") return nullptr;
+    return p;
+  }
+  /// GET `target` (the writer flushed first) until done(document), at most `timeout`.
+  json await(const std::string& target, const std::function<bool(const json&)>& done,
+             std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
+    return dockpilot::test::eventually_value(
+        [&] {
+          app->writer().flush();
+          return call_json("GET", target, 200);
+        },
+        done, timeout);
   }
 };
 
@@ -331,20 +343,21 @@ TEST_F(ApiFixture, RunsConflictAndEmergencyStop) {
   EXPECT_EQ(run["status"], "active");
   EXPECT_EQ(call_json("POST", "/api/v1/runs", 409, {{"plan_id", pid}})["error"], "run_active");
   EXPECT_EQ(call("PUT", "/api/v1/vehicle", call("GET", "/api/v1/vehicle").body).status, 409);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  EXPECT_FALSE(call_json("GET", "/api/v1/runs/" + rid, 200)["live"].is_null());
+  // Live, and moving in reverse (the stop below must come while the truck moves) with more than
+  // 10 periods recorded.
+  const json live = await("/api/v1/runs/" + rid, [&](const json& r) {
+    return !r["live"].is_null() && r["live"]["samples"].get<int>() > 10 &&
+           app->control().truck_state().speed < -0.1;
+  });
+  EXPECT_FALSE(live["live"].is_null()) << live.dump();
+  EXPECT_LT(app->control().truck_state().speed, -0.1) << live.dump();
 
   // A viewer may not stop a run, but may hit the emergency stop.
   EXPECT_EQ(call("POST", "/api/v1/runs/" + rid + "/stop", "", kViewerToken).status, 403);
   EXPECT_EQ(call("POST", "/api/v1/emergency-stop", "", "").status, 401);
   EXPECT_EQ(call_json("POST", "/api/v1/emergency-stop", 202, nullptr, kViewerToken)["run_id"], rid);
-  json ended;
-  for (int i = 0; i < 300; ++i) {
-    app->writer().flush();
-    ended = call_json("GET", "/api/v1/runs/" + rid, 200);
-    if (ended["status"] != "active") break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  json ended =
+      await("/api/v1/runs/" + rid, [](const json& r) { return r["status"] != "active"; }, 3s);
   EXPECT_EQ(ended["status"], "emergency_stopped");
   EXPECT_TRUE(ended["metrics"].is_object());
   EXPECT_GT(ended["telemetry_samples"].get<int>(), 10);
@@ -584,15 +597,16 @@ TEST_F(ApiFixture, PlanFromTheTruckStartsWhereTheTruckStands) {
 
   app->start();
   json accepted;
-  for (int i = 0; i < 300; ++i) {
-    Response r = call("POST", "/api/v1/plans", from_truck.dump());
-    if (r.status == 202) {
-      accepted = json::parse(r.body);
-      break;
-    }
-    ASSERT_EQ(r.status, 409) << r.body;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  int refused_otherwise = 0;
+  dockpilot::test::eventually(
+      [&] {
+        Response r = call("POST", "/api/v1/plans", from_truck.dump());
+        if (r.status == 202) accepted = json::parse(r.body);
+        if (r.status != 202 && r.status != 409) refused_otherwise = r.status;
+        return r.status != 409;
+      },
+      3s);
+  ASSERT_EQ(refused_otherwise, 0) << "refused other than 409 while the truck is not ready";
   ASSERT_TRUE(accepted.is_object()) << "the truck never reported a state";
   EXPECT_NEAR(accepted["start"]["x"].get<double>(), 32.0, 0.05);
   EXPECT_NEAR(accepted["start"]["y"].get<double>(), 10.0, 0.05);
@@ -604,13 +618,8 @@ TEST_F(ApiFixture, PlanFromTheTruckStartsWhereTheTruckStands) {
   // The run: the truck is not teleported to the plan's start (nor anywhere else).
   const double x0 = app->control().truck_state().pose.x;
   const std::string rid = call_json("POST", "/api/v1/runs", 201, {{"plan_id", p["id"]}})["id"];
-  json tel;
-  for (int i = 0; i < 300; ++i) {
-    app->writer().flush();
-    tel = call_json("GET", "/api/v1/runs/" + rid + "/telemetry?limit=5", 200);
-    if (tel["samples"].size() >= 5) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  json tel = await("/api/v1/runs/" + rid + "/telemetry?limit=5",
+                   [](const json& t) { return t["samples"].size() >= 5; }, 3s);
   ASSERT_GE(tel["samples"].size(), 1u);
   EXPECT_NEAR(tel["samples"][0]["x_truck"].get<double>(), x0, 0.05);
   EXPECT_NEAR(tel["samples"][0]["x_trailer"].get<double>(), 32.0, 0.05);
@@ -620,21 +629,13 @@ TEST_F(ApiFixture, PlanFromTheTruckStartsWhereTheTruckStands) {
   const std::string scene_plan =
       call_json("POST", "/api/v1/plans", 202, {{"scenario_id", sid}, {"planner", "direct"}})["id"];
   ASSERT_EQ(wait_plan(scene_plan)["status"], "succeeded");
-  json ended;
-  for (int i = 0; i < 1000; ++i) {
-    ended = call_json("GET", "/api/v1/runs/" + rid, 200);
-    if (ended["status"] != "active") break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  const json ended =
+      await("/api/v1/runs/" + rid, [](const json& r) { return r["status"] != "active"; }, 10s);
   ASSERT_EQ(ended["status"], "stopped");
   EXPECT_EQ(ended["reason"], "stopped by op");
   const std::string rid2 = call_json("POST", "/api/v1/runs", 201, {{"plan_id", scene_plan}})["id"];
-  for (int i = 0; i < 300; ++i) {
-    app->writer().flush();
-    tel = call_json("GET", "/api/v1/runs/" + rid2 + "/telemetry?limit=5", 200);
-    if (tel["samples"].size() >= 1) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  tel = await("/api/v1/runs/" + rid2 + "/telemetry?limit=5",
+              [](const json& t) { return t["samples"].size() >= 1; }, 3s);
   ASSERT_GE(tel["samples"].size(), 1u);
   EXPECT_NEAR(tel["samples"][0]["x_trailer"].get<double>(), 24.0, 0.05);
   call_json("POST", "/api/v1/runs/" + rid2 + "/stop", 202);

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "Eventually.hpp"
 #include "TestConfig.hpp"
 #include "daemon/App.hpp"
 #include "daemon/Auth.hpp"
@@ -85,15 +86,14 @@ struct AuditFixture : ::testing::Test {
   /// Polls `target` until pred(document) (the planner and the control loop work on their own
   /// threads), at most 10 s.
   json await(const std::string& target, const std::function<bool(const json&)>& pred) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    json j;
-    while (std::chrono::steady_clock::now() < deadline) {
-      app->writer().flush();
-      j = call_json("GET", target, 200);
-      if (pred(j)) return j;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ADD_FAILURE() << "condition not met on " << target << ": " << j.dump().substr(0, 500);
+    json j = dockpilot::test::eventually_value(
+        [&] {
+          app->writer().flush();
+          return call_json("GET", target, 200);
+        },
+        pred, std::chrono::seconds(10));
+    if (!pred(j))
+      ADD_FAILURE() << "condition not met on " << target << ": " << j.dump().substr(0, 500);
     return j;
   }
   json entries(const std::string& query = "") {
