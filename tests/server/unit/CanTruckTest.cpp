@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -15,6 +16,7 @@
 
 #include <boost/asio/executor_work_guard.hpp>
 
+#include "Eventually.hpp"
 #include "can/FrameCodec.hpp"
 
 using namespace dockpilot;
@@ -69,15 +71,16 @@ class TruckPeer {
     raw(f.value);
   }
   void raw(const CanFrame& f) {
-    for (int i = 0; i < 100 && !bus_->send(f).ok(); ++i) std::this_thread::sleep_for(5ms);
+    // Until the daemon's socket is bound (a sender's retry, no wait in a test's assertion).
+    dockpilot::test::eventually([&] { return bus_->send(f).ok(); }, 500ms, 5ms);
   }
-  void all(double speed = 0.0, bool override_ = false) {
+  void all(double speed = 0.0, bool override_ = false, double x = 12.0) {
     send(SteeringFeedback{0.1, 0.0, true});
     VehicleFeedback vf;
     vf.speed = speed;
     vf.driver_override = override_;
     send(vf);
-    send(LocalisationPose{12.0, -3.0, 0.5});
+    send(LocalisationPose{x, -3.0, 0.5});
     send(TrailerAngle{0.1, 0.4});
   }
   std::vector<CanFrame> received() {
@@ -104,13 +107,10 @@ CanTruck::Params params(const Dir& d) {
   return p;
 }
 
+/// Until p() (2 s: the frames cross a local datagram socket).
 template <class Pred>
 bool eventually(Pred p) {
-  for (int i = 0; i < 400; ++i) {
-    if (p()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return p();
+  return dockpilot::test::eventually(p, 2s, 5ms);
 }
 
 }  // namespace
@@ -122,8 +122,14 @@ TEST(CanTruck, FeedbackIsDecodedAndReadyOnlyWithEveryMessage) {
   EXPECT_FALSE(truck.read(std::chrono::steady_clock::now()).ready);
   peer.send(SteeringFeedback{0.1, 0.0, true});
   peer.send(LocalisationPose{12.0, -3.0, 0.5});
-  std::this_thread::sleep_for(30ms);
-  EXPECT_FALSE(truck.read(std::chrono::steady_clock::now()).ready);  // no vehicle / trailer yet
+  // Both arrived and were decoded (the pose and the steering angle are read) ...
+  ASSERT_TRUE(eventually([&] {
+    const TruckState s = truck.read(std::chrono::steady_clock::now());
+    return std::abs(s.pose.x - 12.0) < 0.01 && std::abs(s.steering - 0.1) < 1e-4;
+  })) << "the SteeringFeedback and LocalisationPose frames never arrived";
+  EXPECT_EQ(truck.stats().rx_frames, 2u);
+  // ... and still not ready: no vehicle / trailer yet.
+  EXPECT_FALSE(truck.read(std::chrono::steady_clock::now()).ready);
   VehicleFeedback vf;
   vf.speed = -0.75;
   peer.send(vf);
@@ -161,8 +167,12 @@ TEST(CanTruck, ChecksumAndCounterErrorsAreLatchedUntilCleared) {
       eventually([&] { return !truck.read(std::chrono::steady_clock::now()).fault.empty(); }));
   std::string fault = truck.read(std::chrono::steady_clock::now()).fault;
   EXPECT_NE(fault.find("checksum error on LocalisationPose (0x220)"), std::string::npos) << fault;
-  peer.all();  // good frames do not clear it
-  std::this_thread::sleep_for(30ms);
+  // Good frames do not clear it: once they have arrived (their pose, x = 13, is read) the
+  // fault is still the checksum error.
+  peer.all(0.0, false, 13.0);
+  ASSERT_TRUE(eventually([&] {
+    return std::abs(truck.read(std::chrono::steady_clock::now()).pose.x - 13.0) < 0.01;
+  })) << "the good frames never arrived";
   EXPECT_EQ(truck.read(std::chrono::steady_clock::now()).fault, fault);
   truck.clear_faults();
   EXPECT_TRUE(truck.read(std::chrono::steady_clock::now()).fault.empty());
