@@ -2,7 +2,12 @@
 include(GoogleTest)
 # Sanitizer builds (DOCKPILOT_SANITIZE, docs/sanitizers.md) run the tests several times slower:
 # every test timeout below is multiplied by DOCKPILOT_TIMEOUT_SCALE (measured slowdowns: see the
-# doc). Labels name the test families, so tools/sanitize.sh can pick them (ctest -L).
+# doc). Labels name the test families, so tools/sanitize.sh can pick them (ctest -L), and the
+# kinds (README.md, "Tests"): unit (in-process, fast: ctest -L unit), integration (real processes:
+# dockpilotd, dockpilot-trucksim), cli (the dockpilot CLI as a process), timing (wall-clock
+# assertions, run serially: RUN_SERIAL), hmi (a browser), slow (in-process but minutes long).
+# Never name a label so that it contains daemon, can or integration: sanitize.sh selects by the
+# regex 'daemon|can|integration'.
 if(DOCKPILOT_SANITIZE STREQUAL "address")
   set(DOCKPILOT_TIMEOUT_SCALE 4)
 elseif(DOCKPILOT_SANITIZE STREQUAL "thread")
@@ -13,13 +18,35 @@ endif()
 math(EXPR DOCKPILOT_T300 "300 * ${DOCKPILOT_TIMEOUT_SCALE}")
 math(EXPR DOCKPILOT_T600 "600 * ${DOCKPILOT_TIMEOUT_SCALE}")
 math(EXPR DOCKPILOT_T900 "900 * ${DOCKPILOT_TIMEOUT_SCALE}")
+
+# dockpilot_discover(<target> <group> TIMEOUT <s> LABELS <label>... [FILTER <gtest filter>]
+#                    [SERIAL]): gtest_discover_tests of the tests of <target> that FILTER selects,
+# with every label. A test executable whose tests are of several kinds is discovered once per kind
+# (disjoint filters). The labels are set by a script ctest includes after the discovered tests:
+# gtest_discover_tests(PROPERTIES LABELS a;b) would split the list into property names.
+function(dockpilot_discover target group)
+  cmake_parse_arguments(A "SERIAL" "FILTER;TIMEOUT" "LABELS" ${ARGN})
+  set(serial)
+  if(A_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "${A_FILTER}"
+                       TEST_LIST dockpilot_tests_${group} PROPERTIES TIMEOUT ${A_TIMEOUT} ${serial})
+  set(script "${CMAKE_CURRENT_BINARY_DIR}/${target}_${group}_labels.cmake")
+  file(WRITE "${script}" "if(dockpilot_tests_${group})\n  set_tests_properties(\${dockpilot_tests_${group}} PROPERTIES LABELS \"${A_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${script}")
+endfunction()
 file(GLOB_RECURSE DOCKPILOT_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*Test.cpp)
 add_executable(core_tests ${DOCKPILOT_CORE_TESTS})
 target_link_libraries(core_tests PRIVATE dockpilot_core GTest::gtest GTest::gtest_main)
 target_compile_options(core_tests PRIVATE ${DOCKPILOT_WARNINGS})
 target_compile_definitions(core_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT ${DOCKPILOT_T600} LABELS core)
+# OnlineParkingSimulation/DynamicSuite: ten online parking scenes per instance, minutes in all.
+set(_slow_core "OnlineParkingSimulation/DynamicSuite.*")
+dockpilot_discover(core_tests core_unit FILTER "-${_slow_core}" TIMEOUT ${DOCKPILOT_T600}
+                   LABELS core unit)
+dockpilot_discover(core_tests core_slow FILTER "${_slow_core}" TIMEOUT ${DOCKPILOT_T600}
+                   LABELS core slow)
 
 file(GLOB_RECURSE DOCKPILOT_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*Test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cli/*Test.cpp)
@@ -32,8 +59,10 @@ if(DOCKPILOT_IO_TESTS)
   target_compile_definitions(io_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              DOCKPILOT_CLI="$<TARGET_FILE:dockpilot>")
   add_dependencies(io_tests dockpilot)
-  gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT ${DOCKPILOT_T600} LABELS io)
+  # tests/cli: the suites that run the dockpilot CLI as a process.
+  set(_cli "*Cli.*:ParkingSample.*")
+  dockpilot_discover(io_tests io_unit FILTER "-${_cli}" TIMEOUT ${DOCKPILOT_T600} LABELS io unit)
+  dockpilot_discover(io_tests io_cli FILTER "${_cli}" TIMEOUT ${DOCKPILOT_T600} LABELS io cli)
 endif()
 
 # CAN message set, transports, candump log and the simulated truck (tests/can). The process tests
@@ -56,8 +85,15 @@ if(TARGET dockpilot_can)
   target_compile_definitions(can_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              DOCKPILOT_TRUCKSIM="$<TARGET_FILE:dockpilot-trucksim>")
   add_dependencies(can_tests dockpilot-trucksim)
-  gtest_discover_tests(can_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT ${DOCKPILOT_T300} LABELS can)
+  # TruckSimProcess.*: the real dockpilot-trucksim process. Timing (wall-clock assertions, see
+  # WALLCLOCK in tools/sanitize.sh): its 100 Hz feedback rate, and PiMutex's real-time waiter.
+  set(_can_timing "TruckSimProcess.FeedbackAt100Hz*:PiMutex.*")
+  dockpilot_discover(can_tests can_unit FILTER "-TruckSimProcess.*:${_can_timing}"
+                     TIMEOUT ${DOCKPILOT_T300} LABELS can unit)
+  dockpilot_discover(can_tests can_process FILTER "TruckSimProcess.*-${_can_timing}"
+                     TIMEOUT ${DOCKPILOT_T300} LABELS can integration)
+  dockpilot_discover(can_tests can_timing FILTER "${_can_timing}" TIMEOUT ${DOCKPILOT_T300}
+                     LABELS can timing SERIAL)
 endif()
 
 add_subdirectory(server)
@@ -78,6 +114,7 @@ if(DOCKPILOT_NODE AND TARGET hmi)
   # nor measure frames per second while the other renders.
   set_tests_properties(hmi_e2e hmi_e2e_operator hmi_fps PROPERTIES ENVIRONMENT "${_hmi_env}"
                        TIMEOUT ${DOCKPILOT_T900} RUN_SERIAL TRUE LABELS hmi)
+  set_tests_properties(hmi_fps PROPERTIES LABELS "hmi;timing")  # frames per second
   # The real daemon's answers against api/openapi.yaml (docs/api.md): no browser, drives the
   # simulated truck briefly.
   # It reads the description through @redocly/cli 2, which needs Node >= 20.19.

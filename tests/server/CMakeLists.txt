@@ -6,8 +6,7 @@ target_link_libraries(daemon_tests PRIVATE dockpilot_daemon GTest::gtest GTest::
 target_include_directories(daemon_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # Eventually.hpp
 target_compile_options(daemon_tests PRIVATE ${DOCKPILOT_WARNINGS})
 target_compile_definitions(daemon_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT ${DOCKPILOT_T300} LABELS daemon)
+dockpilot_discover(daemon_tests daemon_unit TIMEOUT ${DOCKPILOT_T300} LABELS daemon unit)
 
 file(GLOB DOCKPILOT_DAEMON_IT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
 add_executable(daemon_integration_tests ${DOCKPILOT_DAEMON_IT_SOURCES})
@@ -20,8 +19,13 @@ target_compile_definitions(daemon_integration_tests PRIVATE DOCKPILOT_SOURCE_DIR
                            DOCKPILOTD="$<TARGET_FILE:dockpilotd>"
                            DOCKPILOT_TRUCKSIM="$<TARGET_FILE:dockpilot-trucksim>")
 add_dependencies(daemon_integration_tests dockpilotd dockpilot-trucksim)
-gtest_discover_tests(daemon_integration_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT ${DOCKPILOT_T300} LABELS integration)
+# Timing (wall-clock assertions, WALLCLOCK in tools/sanitize.sh): CanRun.* (stop latencies,
+# frame periods on the bus) and OnlineReplanning.* (a verdict within 1 s of wall clock), serially.
+set(_it_timing "CanRun.*:OnlineReplanning.*")
+dockpilot_discover(daemon_integration_tests it FILTER "-${_it_timing}" TIMEOUT ${DOCKPILOT_T300}
+                   LABELS integration)
+dockpilot_discover(daemon_integration_tests it_timing FILTER "${_it_timing}"
+                   TIMEOUT ${DOCKPILOT_T300} LABELS integration timing SERIAL)
 
 # The scenario harness (tools/harness/drive_scenario.py, also docker/compose.yaml's harness
 # service) against a real dockpilotd on a loopback port with a temporary database.
@@ -43,4 +47,4 @@ add_test(NAME daemon_soak_short
                  --seconds 150)
 math(EXPR DOCKPILOT_SOAK_TIMEOUT "420 * ${DOCKPILOT_TIMEOUT_SCALE}")
 set_tests_properties(daemon_soak_short PROPERTIES TIMEOUT ${DOCKPILOT_SOAK_TIMEOUT} RUN_SERIAL TRUE
-                     LABELS "integration;soak")
+                     LABELS "integration;soak;timing")
