@@ -12,7 +12,7 @@ import { createRequire } from 'node:module';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { api, OPERATOR, ROOT, startDaemon, VIEWER } from './harness.mjs';
+import { api, eventually, OPERATOR, ROOT, startDaemon, VIEWER } from './harness.mjs';
 
 const require = createRequire(path.join(ROOT, 'web/package.json'));
 const Ajv2020 = require('ajv/dist/2020').default;
@@ -50,8 +50,6 @@ async function conforms(method, template, { params = {}, query = '', body, token
   return r.json;
 }
 
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
 before(async () => {
   d = await startDaemon();
   spec = loadSpec(d.dir);
@@ -77,11 +75,10 @@ test('a plan, its run and their telemetry answer as described', async () => {
     body: { scenario_id: scenarios[0].id, planner: 'cascade', tree: true }, status: 202 });
   await conforms('GET', '/api/v1/plans/{id}', { params: { id: job.id }, status: 200 });
   let view;
-  for (let i = 0; i < 600; ++i) {
+  await eventually(async () => {
     view = await conforms('GET', '/api/v1/plans/{id}', { params: { id: job.id }, query: '?tree=true', status: 200 });
-    if (view.finished_at) break;
-    await sleep(100);
-  }
+    return Boolean(view.finished_at);
+  }, 60000, 100);
   assert.equal(view.status, 'succeeded', JSON.stringify(view).slice(0, 300));
   await conforms('GET', '/api/v1/plans', { status: 200 });
   await conforms('DELETE', '/api/v1/plans/{id}', { params: { id: job.id }, status: 409 });
@@ -90,11 +87,10 @@ test('a plan, its run and their telemetry answer as described', async () => {
   await conforms('POST', '/api/v1/runs', { body: { plan_id: job.id }, status: 409 });
   await conforms('POST', '/api/v1/runs/{id}/stop', { params: { id: run.id }, body: {}, status: 202 });
   let r;
-  for (let i = 0; i < 300; ++i) {
+  await eventually(async () => {
     r = await conforms('GET', '/api/v1/runs/{id}', { params: { id: run.id }, status: 200 });
-    if (r.status !== 'active') break;
-    await sleep(100);
-  }
+    return r.status !== 'active';
+  }, 30000, 100);
   assert.notEqual(r.status, 'active');
   await conforms('GET', '/api/v1/runs/{id}/telemetry', { params: { id: run.id }, query: '?from_seq=0&limit=50', status: 200 });
   await conforms('GET', '/api/v1/runs', { query: '?limit=100', status: 200 });
@@ -107,11 +103,10 @@ test('the emergency stop and its reset answer as described', async () => {
   await conforms('POST', '/api/v1/emergency-stop', { body: {}, token: VIEWER, status: 202 });
   await conforms('POST', '/api/v1/emergency-stop/reset', { body: {}, token: VIEWER, status: 403 });
   let reset;
-  for (let i = 0; i < 100; ++i) {
+  await eventually(async () => {
     reset = await api(d, 'POST', '/api/v1/emergency-stop/reset', {});
-    if (reset.status !== 409) break;
-    await sleep(100);
-  }
+    return reset.status !== 409;
+  }, 10000, 100);
   assert.equal(reset.status, 200, JSON.stringify(reset.json));
   await conforms('POST', '/api/v1/emergency-stop/reset', { body: {}, status: 409 });
 });

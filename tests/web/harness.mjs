@@ -28,6 +28,20 @@ export function daemonBinary() {
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
+/**
+ * The tests' one way to wait for what the daemon or the page does (as tests/support/Eventually.hpp
+ * for the C++ tests): calls pred() (may be async) every intervalMs until it returns true or
+ * timeoutMs has passed; resolves to its last result (called once more at the deadline).
+ */
+export async function eventually(pred, timeoutMs, intervalMs = 50) {
+  const t0 = Date.now();
+  while (Date.now() - t0 < timeoutMs) {
+    if (await pred()) return true;
+    await sleep(intervalMs);
+  }
+  return Boolean(await pred());
+}
+
 /** Starts dockpilotd; resolves {url, port, dir, log(), stop()}. */
 export async function startDaemon(overrides = {}) {
   const dir = mkdtempSync(path.join(tmpdir(), 'dockpilot-hmi-'));
@@ -66,10 +80,10 @@ export async function startDaemon(overrides = {}) {
   // Never leave a daemon behind, even when the test process is killed (ctest timeout, Ctrl-C).
   process.on('exit', () => exited === null && child.kill('SIGKILL'));
   for (const sig of ['SIGTERM', 'SIGINT']) process.once(sig, () => process.exit(130));
-  for (let i = 0; i < 300 && !existsSync(portFile); ++i) {
+  await eventually(() => {
     if (exited !== null) throw new Error(`dockpilotd exited (${exited}):\n${log}`);
-    await sleep(50);
-  }
+    return existsSync(portFile);
+  }, 15000);
   const port = parseInt(readFileSync(portFile, 'utf8'), 10);
   if (!port) throw new Error(`dockpilotd did not report a port:\n${log}`);
   const url = `http://127.0.0.1:${port}`;
@@ -83,7 +97,7 @@ export async function startDaemon(overrides = {}) {
     async stop() {
       if (exited === null) {
         child.kill('SIGTERM');
-        for (let i = 0; i < 200 && exited === null; ++i) await sleep(50);
+        await eventually(() => exited !== null, 10000);
         if (exited === null) child.kill('SIGKILL');
       }
       rmSync(dir, { recursive: true, force: true });
@@ -128,13 +142,8 @@ export const state = (page) => page.evaluate(() => window.__hmi.state);
 
 /** Polls the app state until pred(state) holds; fails with the last state. */
 export async function waitState(page, pred, what, timeoutMs = 30000) {
-  const t0 = Date.now();
   let s;
-  while (Date.now() - t0 < timeoutMs) {
-    s = await state(page);
-    if (pred(s)) return s;
-    await sleep(100);
-  }
+  if (await eventually(async () => pred((s = await state(page))), timeoutMs, 100)) return s;
   const { lastState, ...rest } = s ?? {};
   throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}; state ${JSON.stringify(rest)} last telemetry ${JSON.stringify(lastState?.state ?? null)}`);
 }

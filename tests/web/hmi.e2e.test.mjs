@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
-import { api, ARTIFACTS, ROOT, launchBrowser, OPERATOR, screenshot, signIn, startDaemon, state, VIEWER, waitState } from './harness.mjs';
+import { api, ARTIFACTS, eventually, ROOT, launchBrowser, OPERATOR, screenshot, signIn, startDaemon, state, VIEWER, waitState } from './harness.mjs';
 
 // CL-RRT: available in every daemon build (the cascade falls back to it on this scene anyway).
 const PLANNER = process.env.HMI_E2E_PLANNER ?? 'clrrt';
@@ -290,7 +290,7 @@ describe('depot HMI', { concurrency: false }, () => {
     s = await waitState(page, (x) => Math.abs(x.lastState.state.v) < 1e-3, 'truck standing', 10000);
     // It stays put.
     const p = s.lastState.state;
-    await new Promise((r) => setTimeout(r, 1000));
+    await new Promise((r) => setTimeout(r, 1000));  // under test: it stays put for 1 s
     s = await state(page);
     assert.ok(Math.hypot(s.lastState.state.x_truck - p.x_truck, s.lastState.state.y_truck - p.y_truck) < 1e-3);
     assert.match(await page.textContent('#estop-msg'), /Emergency stop/);
@@ -395,7 +395,8 @@ describe('depot HMI', { concurrency: false }, () => {
     assert.ok(await page.isVisible('#estop'));
     const estop = await page.locator('#estop').boundingBox();
     assert.ok(estop.y >= 0 && estop.y + estop.height <= 1180 && estop.width >= 120, JSON.stringify(estop));
-    // The map refits to the new window (the user had not panned or zoomed in this session).
+    // The map refits to the new window (the user had not panned or zoomed in this session); the
+    // refit shows in nothing the test can poll before it compares positions: 300 ms for it.
     await page.waitForTimeout(300);
     const yb = await page.locator('#yard').boundingBox();
     for (const [x, y] of [[0, 0], [70, 50]]) {
@@ -438,11 +439,10 @@ describe('depot HMI: live state after a reload and a stalled stream', { concurre
     assert.equal(job.status, 202, JSON.stringify(job.json));
     planId = job.json.id;
     let plan;
-    for (const t0 = Date.now(); Date.now() - t0 < 60000;) {
+    await eventually(async () => {
       plan = await api(daemon, 'GET', `/api/v1/plans/${planId}`);
-      if (!['queued', 'running'].includes(plan.json.status)) break;
-      await new Promise((r) => setTimeout(r, 200));
-    }
+      return !['queued', 'running'].includes(plan.json.status);
+    }, 60000, 200);
     assert.equal(plan.json.status, 'succeeded', JSON.stringify(plan.json));
     const run = await api(daemon, 'POST', '/api/v1/runs', { plan_id: planId });
     assert.equal(run.status, 201, JSON.stringify(run.json));

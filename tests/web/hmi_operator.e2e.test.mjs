@@ -498,7 +498,7 @@ describe('depot HMI: an operator on shift', { concurrency: false }, () => {
 
     // Tablet, portrait: the run controls and the e-stop above the fold.
     await page.setViewportSize({ width: 768, height: 1024 });
-    await page.waitForTimeout(300);
+    await page.waitForTimeout(300);  // the relayout: nothing to poll before the boxes are read
     for (const q of ['#run-start', '#run-stop', '#run-resume', '#estop', '#run-state']) {
       const b = await page.locator(q).boundingBox();
       assert.ok(b && b.y >= 0 && b.y + b.height <= 1024 && b.x >= 0 && b.x + b.width <= 768, `${q} above the fold: ${JSON.stringify(b)}`);
