@@ -25,8 +25,8 @@ namespace dockpilot::can {
 namespace {
 
 using namespace std::chrono_literals;
-using test::TempDir;
 using dockpilot::test::eventually;
+using test::TempDir;
 
 // An io_context running on its own thread plus a transport that records what it receives.
 struct Endpoint {

@@ -5,8 +5,8 @@
 
 #include <chrono>
 #include <filesystem>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 namespace dockpilot::can::test {
 

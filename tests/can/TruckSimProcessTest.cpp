@@ -29,8 +29,8 @@ namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-using test::TempDir;
 using dockpilot::test::eventually;
+using test::TempDir;
 using testsupport::run_to_end;
 using testsupport::slurp;
 using testsupport::TruckSimProcess;

@@ -41,8 +41,7 @@ template <class Pred>
 ::testing::AssertionResult eventually_that(const char* what, Pred&& pred,
                                            std::chrono::milliseconds timeout,
                                            std::chrono::milliseconds interval = kPollInterval) {
-  if (eventually(std::forward<Pred>(pred), timeout, interval))
-    return ::testing::AssertionSuccess();
+  if (eventually(std::forward<Pred>(pred), timeout, interval)) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "not within " << timeout.count() << " ms: " << what;
 }
 

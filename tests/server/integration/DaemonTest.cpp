@@ -259,10 +259,13 @@ TEST(Daemon, SigtermStopsTheTruckAndExitsZero) {
     const std::string pid = direct_plan(dm.port(), 60.0);
     rid = http(dm.port(), "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump()).json()["id"];
     // Moving at cruise speed (|v| > 0.5 m/s, as asserted below) before the signal.
-    ASSERT_TRUE(dockpilot::test::eventually_that("the truck reverses faster than 0.6 m/s", [&] {
-      const json h = http(dm.port(), "GET", "/api/v1/health", "", "").json();
-      return std::abs(h["truck_state"]["speed"].get<double>()) > 0.6;
-    }, 20s));
+    ASSERT_TRUE(dockpilot::test::eventually_that(
+        "the truck reverses faster than 0.6 m/s",
+        [&] {
+          const json h = http(dm.port(), "GET", "/api/v1/health", "", "").json();
+          return std::abs(h["truck_state"]["speed"].get<double>()) > 0.6;
+        },
+        20s));
     dm.signal(SIGTERM);
     EXPECT_EQ(dm.wait(20s), 0) << dm.log();
     EXPECT_NE(dm.log().find("exited cleanly"), std::string::npos);
@@ -308,9 +311,8 @@ TEST(Daemon, SigkillMidRunThenRestartMarksTheRunAborted) {
     const std::string pid = direct_plan(dm.port(), 60.0);
     rid = http(dm.port(), "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump()).json()["id"];
     // Samples stored (flushed every 0.1 s) before the kill: more than the 50 asserted below.
-    const json stored = wait_run(dm.port(), rid, 20s, [](const json& r) {
-      return r["telemetry_samples"].get<int>() > 60;
-    });
+    const json stored = wait_run(
+        dm.port(), rid, 20s, [](const json& r) { return r["telemetry_samples"].get<int>() > 60; });
     ASSERT_EQ(stored["status"], "active") << stored.dump();
     dm.signal(SIGKILL);
     EXPECT_EQ(dm.wait(10s), 128 + SIGKILL);

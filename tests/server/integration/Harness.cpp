@@ -69,11 +69,9 @@ json test_config(const std::filesystem::path& dir) {
 }
 
 json wait_plan(unsigned short port, const std::string& id, std::chrono::milliseconds timeout) {
-  json p = test::eventually_value([&] { return http(port, "GET", "/api/v1/plans/" + id).json(); },
-                                  [](const json& j) {
-                                    return j["status"] != "queued" && j["status"] != "running";
-                                  },
-                                  timeout);
+  json p = test::eventually_value(
+      [&] { return http(port, "GET", "/api/v1/plans/" + id).json(); },
+      [](const json& j) { return j["status"] != "queued" && j["status"] != "running"; }, timeout);
   if (p["status"] == "queued" || p["status"] == "running") return nullptr;
   return p;
 }
