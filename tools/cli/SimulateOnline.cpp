@@ -187,10 +187,13 @@ nlohmann::json result_json(const OnlineSimulationResult& r) {
 void print_result(const std::string& name, const OnlineSimulationResult& r) {
   std::printf(
       "%-18s %-9s %6.1f s  collisions %d/%d  clearance %6.2f m  stops %d smooth / %d "
-      "emergency  switches %d  resumes %d  5.1 %s\n",
+      "emergency  switches %d  resumes %d  ef_lat %.3f m  ef_beta %.2f deg  ef_delta %.2f deg  "
+      "MO_lat %.2f m  MAE_lat %.3f m  5.1 %s\n",
       name.c_str(), r.outcome.c_str(), r.duration, r.dynamic_collision_steps,
       r.static_collision_steps, r.min_zone_clearance, r.smooth_stops, r.emergency_stops, r.switches,
-      r.resumes, r.success ? "met" : "not met");
+      r.resumes, r.metrics.ef_lat_m, r.metrics.ef_beta_deg, r.metrics.ef_delta_deg,
+      r.metrics.mo_lat_m, r.metrics.mae_lat_m, r.success ? "met" : "not met");
+  std::fflush(stdout);
 }
 
 }  // namespace
