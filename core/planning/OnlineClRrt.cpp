@@ -52,6 +52,12 @@ double footprint_displacement(const BodyRects& a, const BodyRects& b) {
   return d;
 }
 
+double end_time(const Plan& p) {
+  for (auto m = p.maneuvers.rbegin(); m != p.maneuvers.rend(); ++m)
+    if (!m->samples.empty()) return m->samples.back().t;
+  return 0.0;
+}
+
 Aabb bodies_box(const BodyRects& b) {
   return b.truck.aabb().merged(b.trailer.aabb());
 }
@@ -248,17 +254,35 @@ Plan OnlineClRrt::raw_plan(const std::vector<ClRrtManeuver>& maneuvers) const {
   return ClRrtPathPlanner::to_plan(r, vehicle_, "online_clrrt");
 }
 
-std::optional<Plan> OnlineClRrt::make_plan(const Plan& raw, const TruckAxleState& start) const {
+std::optional<Plan> OnlineClRrt::post_process(const Plan& raw, const TruckAxleState& start,
+                                              ConnectionMode mode) const {
+  // The offline chain (1.4), the same steps as a plan from `dockpilot plan` / the daemon.
+  PostProcessed pp = PlanPostProcessor(params_.speed, {}, {}, mode)
+                         .process(raw, static_checker_, to_trailer_axle(start, vehicle_));
+  if (!pp.drivable || pp.plan.maneuvers.empty()) return std::nullopt;
+  return std::move(pp.plan);
+}
+
+std::optional<Plan> OnlineClRrt::make_plan(const Plan& raw, const TruckAxleState& start,
+                                           double now_s) const {
   if (!params_.post_process) {
     Plan plan = raw;
     apply_speed_profile(plan, params_.speed);
     return plan;
   }
-  // The offline chain (1.4), the same steps as a plan from `dockpilot plan` / the daemon.
-  PostProcessed pp = PlanPostProcessor(params_.speed, {}, {}, params_.connection)
-                         .process(raw, static_checker_, to_trailer_axle(start, vehicle_));
-  if (!pp.drivable || pp.plan.maneuvers.empty()) return std::nullopt;
-  return std::move(pp.plan);
+  std::optional<Plan> plan = post_process(raw, start, params_.connection);
+  if (!params_.merging_fallback || params_.connection == ConnectionMode::Merging) return plan;
+  if (plan && !first_conflict(*plan, 0, 0, now_s, true)) {
+    // A rollout whose steering saturates its rate somewhere gets a maneuver's cruise speed
+    // capped there (the profile leaves the controllers 60 % of the rate): a plan several times
+    // slower than the tree's own is not the better one to drive.
+    if (params_.fallback_slowdown <= 0.0) return plan;
+    std::optional<Plan> merged = post_process(raw, start, ConnectionMode::Merging);
+    if (merged && end_time(*plan) > params_.fallback_slowdown * end_time(*merged)) return merged;
+    return plan;
+  }
+  std::optional<Plan> merged = post_process(raw, start, ConnectionMode::Merging);
+  return merged ? merged : plan;
 }
 
 bool OnlineClRrt::near(const TruckAxleState& a, const TruckAxleState& b, Direction dir) const {
@@ -441,7 +465,7 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
     if (optimize_) best = search_->optimize(std::move(best), should_stop);
     OnlineCandidate c;
     c.raw = raw_plan(search_->to_maneuvers(best));
-    std::optional<Plan> plan = make_plan(c.raw, search_->goal());
+    std::optional<Plan> plan = make_plan(c.raw, search_->goal(), now_);
     if (!plan) continue;
     c.plan = std::move(*plan);
     c.start = search_->goal();
@@ -530,6 +554,7 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
   zone_checker_.horizon = params_.zone_horizon;
   truck_ = truck.state;
   speed_ = truck.speed;
+  now_ = now_s;
   const bool standing = std::abs(truck.speed) <= params_.standstill_speed;
 
   // 1. + 2. Tree update and tree sampling. A tree whose straight slot approach was removed
@@ -565,7 +590,7 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
       // goal tolerance of that. Connect from where it actually stands (4.5), so the follower
       // starts on the path instead of absorbing up to the tolerance.
       if (params_.post_process) {
-        std::optional<Plan> from_here = make_plan(candidates_[i].raw, truck.state);
+        std::optional<Plan> from_here = make_plan(candidates_[i].raw, truck.state, now_s);
         if (from_here && !first_conflict(*from_here, 0, 0, now_s, true))
           candidates_[i].plan = std::move(*from_here);
       }

@@ -95,14 +95,31 @@ struct OnlineClRrtParams {
   bool post_process = true;
   /// [PlanPostProcessor::default_limits(): the cruise speed demands at most 40 % of the
   /// steering rate, the controllers keep the rest for the lagged plant].
-  SpeedLimits speed = PlanPostProcessor::default_limits();
-  /// How the post-processing joins a new trajectory to the truck's pose [Merging: the merging
-  /// connection of 4.5]. With Rollout (the offline chain: the controllers follow the tree's
-  /// trajectory as their reference and the plan is their rollout) the rollout cuts the tree's
-  /// curves, so a detour the tree found around a standing car no longer clears it: 2 of the 11
-  /// OnlineClRrt tests found no conflict-free candidate. Rolling out the tree's own branch
-  /// guides instead of its trajectory would keep it; not done yet.
-  ConnectionMode connection = ConnectionMode::Merging;
+  SpeedLimits speed = online_limits();
+  static SpeedLimits online_limits() {
+    SpeedLimits l = PlanPostProcessor::default_limits();
+    l.v_min = 0.5;
+    return l;
+  }
+  /// How the post-processing joins a new trajectory to the truck's pose [Rollout: the offline
+  /// chain; the controllers follow the tree's trajectory as their reference from the truck's
+  /// pose and the plan is their closed-loop rollout on model (3.1), accepted only when it is
+  /// collision-free and ends at the planned end within RolloutAcceptance - what the truck drives
+  /// is then what was checked]. The rollout cuts the tree's curves a little, so it can graze an
+  /// object the tree's trajectory cleared (a detour around a standing car): a rolled-out plan
+  /// with a predicted conflict, or one that is not drivable, is replaced by the fallback below.
+  ConnectionMode connection = ConnectionMode::Rollout;
+  /// Tried when the `connection` plan is not drivable from the truck's pose or conflicts with
+  /// the objects' predictions of the frame [true: the merging connection of 4.5, which keeps
+  /// the tree's trajectory (and its clearance) and may leave a start or junction residual to the
+  /// controller]. Dynamic suite (seed 1): Merging alone 34 of 50 within 5.1.
+  bool merging_fallback = true;
+  /// With merging_fallback: a conflict-free rolled-out plan whose profiled duration exceeds this
+  /// factor times the merging plan's is replaced by the latter [1.3; <= 0: never]. The rollout's
+  /// steering can saturate its rate where the tree's trajectory changes curvature abruptly, and
+  /// the speed profile (4.7, 40 % of the steering rate) then caps that maneuver's cruise speed
+  /// at a crawl: 0.23 m/s over 100 m, follower timeouts in 12 of 50 suite scenes.
+  double fallback_slowdown = 1.3;
 };
 
 /// What the control loop does until the next update.
@@ -285,7 +302,12 @@ class OnlineClRrt {
   Plan raw_plan(const std::vector<ClRrtManeuver>& maneuvers) const;
   /// `raw` post-processed for a truck standing at `start`; nullopt when the connection from
   /// there collides or jackknifes (the candidate is then not drivable from that pose).
-  std::optional<Plan> make_plan(const Plan& raw, const TruckAxleState& start) const;
+  /// Tries `connection`, then (merging_fallback) Merging when the first is not drivable or has
+  /// a predicted conflict with the objects of this frame at now_s.
+  std::optional<Plan> make_plan(const Plan& raw, const TruckAxleState& start,
+                                double now_s) const;
+  std::optional<Plan> post_process(const Plan& raw, const TruckAxleState& start,
+                                   ConnectionMode mode) const;
   std::int64_t cell_key(double x, double y) const;
 
   /// The tree's checker: the static environment, and the objects' effective zones of this frame
@@ -324,6 +346,7 @@ class OnlineClRrt {
   std::vector<Point2> last_removed_;
   TruckAxleState truck_;
   double speed_ = 0.0;
+  double now_ = 0.0;  // [s] time of the frame being updated
   bool stopped_for_conflict_ = false;
   double blocked_since_ = -1.0;  // [s] run time the truck first stood blocked, < 0 none
   bool optimize_ = true;

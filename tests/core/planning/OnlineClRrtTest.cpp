@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "PlanningTestScenes.hpp"
@@ -94,9 +95,12 @@ TEST(OnlineClRrt, InitialisesThenContinuesWithoutObjects) {
   const Plan& p = *v.trajectory;
   ASSERT_TRUE(p.solved());
   // Ends in the slot, starts at the truck within the reverse goal tolerance, has a profile.
+  // The plan is the controllers' closed-loop rollout (OnlineClRrtParams::connection = Rollout),
+  // what the truck drives: it ends where the tree ends within RolloutAcceptance (0.04 m), not
+  // exactly (the tree's own end is the slot to 1e-6).
   const PlanSample& last = p.maneuvers.back().samples.back();
-  EXPECT_NEAR(last.x_trailer, 45.0, 1e-6);
-  EXPECT_NEAR(last.y_trailer, 6.0, 1e-6);
+  EXPECT_LE(std::hypot(last.x_trailer - 45.0, last.y_trailer - 6.0),
+            RolloutAcceptance{}.end_distance + 1e-9);
   const PlanSample& first = p.maneuvers.front().samples.front();
   EXPECT_LT(std::hypot(first.x_trailer - o.scene.initial.x, first.y_trailer - o.scene.initial.y),
             0.61 + 8.0);
@@ -104,6 +108,65 @@ TEST(OnlineClRrt, InitialisesThenContinuesWithoutObjects) {
   const OnlineVerdict next = o.planner.update(0.1 * (calls + 1), o.at_start(), {});
   EXPECT_EQ(next.action, OnlineAction::Continue);
   EXPECT_EQ(next.reason, OnlineReason::None);
+}
+
+// OnlineClRrtParams::connection = Rollout: a trajectory is the controllers' closed-loop rollout
+// from the truck's pose (the offline chain), so it starts exactly at the truck and is
+// continuous at every direction change; the merging connection of 4.5 may leave a residual at
+// both, which the follower then absorbs as lateral error (MO_lat).
+TEST(OnlineClRrt, TrajectoriesAreTheRolloutFromTheTrucksPose) {
+  auto first_trajectory = [](ConnectionMode mode) {
+    OnlineClRrtParams p;
+    p.connection = mode;
+    Online o(p);
+    o.initialise();
+    return *o.planner.current();
+  };
+  const Plan rolled = first_trajectory(ConnectionMode::Rollout);
+  const Scenario d = dock_scene();
+  const PlanSample& first = rolled.maneuvers.front().samples.front();
+  EXPECT_NEAR(first.x_trailer, d.initial.x, 1e-6);
+  EXPECT_NEAR(first.y_trailer, d.initial.y, 1e-6);
+  EXPECT_NEAR(first.delta, d.initial.delta, 1e-6);
+  double worst_junction = 0.0;
+  for (std::size_t k = 1; k < rolled.maneuvers.size(); ++k) {
+    const PlanSample& a = rolled.maneuvers[k - 1].samples.back();
+    const PlanSample& b = rolled.maneuvers[k].samples.front();
+    worst_junction = std::max(worst_junction, std::hypot(a.x_trailer - b.x_trailer,
+                                                         a.y_trailer - b.y_trailer));
+  }
+  EXPECT_LT(worst_junction, 1e-6);
+}
+
+// OnlineClRrtParams::online_limits: one steering kink (a merging junction, a rollout's
+// rate-saturated step) caps a whole maneuver's cruise speed at 40 % of the steering rate over
+// it, down to 0.24 m/s over 40 m in the dynamic suite (runs timing out at 300 s); the online
+// profile's floor keeps every maneuver at 0.5 m/s or more.
+TEST(OnlineClRrt, TrajectoriesDoNotCrawl) {
+  // 40 m straight forward with one 0.1 rad steering step over 0.1 m (a merging junction).
+  auto cruise = [](const SpeedLimits& limits) {
+    Plan p;
+    p.status = PlanStatus::Solved;
+    p.vehicle = dock_scene().vehicle;
+    Maneuver m;
+    m.direction = Direction::Forward;
+    for (int i = 0; i <= 400; ++i) {
+      PlanSample s;
+      s.s = 0.1 * i;
+      s.x_truck = s.s;
+      s.x_trailer = s.s - 8.0;
+      s.steering = i > 200 ? 0.1 : 0.0;
+      s.curvature = std::tan(s.steering) / p.vehicle.L2;
+      m.samples.push_back(s);
+    }
+    p.maneuvers.push_back(m);
+    apply_speed_profile(p, limits);
+    double vmax = 0.0;
+    for (const PlanSample& s : p.maneuvers.front().samples) vmax = std::max(vmax, std::abs(s.v));
+    return vmax;
+  };
+  EXPECT_LT(cruise(PlanPostProcessor::default_limits()), 0.3);  // 0.4 * 0.6 rad/s / (1 rad/m)
+  EXPECT_GE(cruise(OnlineClRrtParams{}.speed), 0.5 - 1e-9);
 }
 
 TEST(OnlineClRrt, EffectiveZoneRemovesNodesAndTheirSubtrees) {
