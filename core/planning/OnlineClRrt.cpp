@@ -28,6 +28,8 @@ const OnlineClRrtParams& validated(const OnlineClRrtParams& p) {
   positive(p.emergency_decel, "emergency_decel");
   if (!(p.switch_after >= 0.0) || !std::isfinite(p.switch_after))
     throw std::invalid_argument("OnlineClRrtParams::switch_after: must be >= 0");
+  if (!(p.init_drivable_wait >= 0.0) || !std::isfinite(p.init_drivable_wait))
+    throw std::invalid_argument("OnlineClRrtParams::init_drivable_wait: must be >= 0");
   if (p.emergency_decel < p.comfort_decel)
     throw std::invalid_argument("OnlineClRrtParams::emergency_decel: must be >= comfort_decel");
   if (p.max_candidates < 1) throw std::invalid_argument("OnlineClRrtParams::max_candidates: >= 1");
@@ -264,13 +266,15 @@ std::optional<Plan> OnlineClRrt::post_process(const Plan& raw, const TruckAxleSt
 }
 
 std::optional<Plan> OnlineClRrt::make_plan(const Plan& raw, const TruckAxleState& start,
-                                           double now_s) const {
+                                           double now_s, bool* rolled) const {
+  if (rolled) *rolled = false;
   if (!params_.post_process) {
     Plan plan = raw;
     apply_speed_profile(plan, params_.speed);
     return plan;
   }
   std::optional<Plan> plan = post_process(raw, start, params_.connection);
+  if (rolled) *rolled = plan && params_.connection == ConnectionMode::Rollout;
   if (!params_.merging_fallback || params_.connection == ConnectionMode::Merging) return plan;
   if (plan && !first_conflict(*plan, 0, 0, now_s, true)) {
     // A rollout whose steering saturates its rate somewhere gets a maneuver's cruise speed
@@ -278,10 +282,14 @@ std::optional<Plan> OnlineClRrt::make_plan(const Plan& raw, const TruckAxleState
     // slower than the tree's own is not the better one to drive.
     if (params_.fallback_slowdown <= 0.0) return plan;
     std::optional<Plan> merged = post_process(raw, start, ConnectionMode::Merging);
-    if (merged && end_time(*plan) > params_.fallback_slowdown * end_time(*merged)) return merged;
+    if (merged && end_time(*plan) > params_.fallback_slowdown * end_time(*merged)) {
+      if (rolled) *rolled = false;
+      return merged;
+    }
     return plan;
   }
   std::optional<Plan> merged = post_process(raw, start, ConnectionMode::Merging);
+  if (merged && rolled) *rolled = false;
   return merged ? merged : plan;
 }
 
@@ -465,7 +473,7 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
     if (optimize_) best = search_->optimize(std::move(best), should_stop);
     OnlineCandidate c;
     c.raw = raw_plan(search_->to_maneuvers(best));
-    std::optional<Plan> plan = make_plan(c.raw, search_->goal(), now_);
+    std::optional<Plan> plan = make_plan(c.raw, search_->goal(), now_, &c.rolled);
     if (!plan) continue;
     c.plan = std::move(*plan);
     c.start = search_->goal();
@@ -475,9 +483,12 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
   }
   found.clear();
   index_new_nodes();
-  std::stable_sort(
-      candidates_.begin(), candidates_.end(),
-      [](const OnlineCandidate& a, const OnlineCandidate& b) { return a.cost < b.cost; });
+  // Rolled-out candidates first (the drive was predicted), each kind cheapest first.
+  std::stable_sort(candidates_.begin(), candidates_.end(),
+                   [](const OnlineCandidate& a, const OnlineCandidate& b) {
+                     if (a.rolled != b.rolled) return a.rolled;
+                     return a.cost < b.cost;
+                   });
   if (static_cast<int>(candidates_.size()) > params_.max_candidates)
     candidates_.resize(static_cast<std::size_t>(params_.max_candidates));
 }
@@ -582,16 +593,19 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
     candidates_ = std::move(kept);
   }
 
-  auto switch_to_candidate = [&]() -> bool {
+  auto switch_to_candidate = [&](bool rolled_only = false) -> bool {
     for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      if (rolled_only && !candidates_[i].rolled) continue;
       const Direction d0 = candidates_[i].plan.maneuvers.front().direction;
       if (!near(candidates_[i].start, truck.state, d0)) continue;
       // The candidate was planned to where the truck was going to stand; it stands within the
       // goal tolerance of that. Connect from where it actually stands (4.5), so the follower
       // starts on the path instead of absorbing up to the tolerance.
       if (params_.post_process) {
-        std::optional<Plan> from_here = make_plan(candidates_[i].raw, truck.state, now_s);
-        if (from_here && !first_conflict(*from_here, 0, 0, now_s, true))
+        bool rolled = false;
+        std::optional<Plan> from_here = make_plan(candidates_[i].raw, truck.state, now_s, &rolled);
+        if (from_here && (rolled || !candidates_[i].rolled) &&
+            !first_conflict(*from_here, 0, 0, now_s, true))
           candidates_[i].plan = std::move(*from_here);
       }
       current_ = std::move(candidates_[i].plan);
@@ -623,7 +637,9 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
     for (OnlineCandidate& c : candidates_)
       if (!first_conflict(c.plan, 0, 0, now_s, true)) kept.push_back(std::move(c));
     candidates_ = std::move(kept);
-    if (!switch_to_candidate()) {
+    if (init_since_ < 0.0 && !candidates_.empty()) init_since_ = now_s;
+    const bool wait_for_rolled = now_s - init_since_ < params_.init_drivable_wait;
+    if (!switch_to_candidate(wait_for_rolled)) {
       v.action = OnlineAction::SmoothStop;
       v.reason = OnlineReason::NoTrajectory;
       v.decel = params_.comfort_decel;

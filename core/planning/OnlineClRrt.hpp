@@ -120,6 +120,13 @@ struct OnlineClRrtParams {
   /// the speed profile (4.7, 40 % of the steering rate) then caps that maneuver's cruise speed
   /// at a crawl: 0.23 m/s over 100 m, follower timeouts in 12 of 50 suite scenes.
   double fallback_slowdown = 1.3;
+  /// [s] the initialisation takes a merging-fallback candidate only this long after the first
+  /// candidate was found, when no rolled-out one has come meanwhile [10]: the rollout is the controllers' prediction of the drive, and a tree
+  /// trajectory whose rollout collides or ends off the slot (RolloutAcceptance) is driven with
+  /// the same controllers - 4 of the 5 parked suite runs that missed 5.1 on MO_lat / MAE_lat
+  /// (0.55-1.0 m) drove such a first trajectory. The truck stands meanwhile; the offline search
+  /// (DrivablePlanSearch) accepts only drivable rollouts for the same reason.
+  double init_drivable_wait = 10.0;
 };
 
 /// What the control loop does until the next update.
@@ -155,6 +162,8 @@ struct OnlineCandidate {
   Plan raw;              ///< the tree's trajectory before post-processing
   TruckAxleState start;  ///< configuration it was planned from (the tree's goal then)
   double cost = 0.0;     ///< (4.12)
+  /// The plan is the accepted closed-loop rollout (connection Rollout), not the fallback.
+  bool rolled = false;
 };
 
 /// Figures of one update.
@@ -304,8 +313,8 @@ class OnlineClRrt {
   /// there collides or jackknifes (the candidate is then not drivable from that pose).
   /// Tries `connection`, then (merging_fallback) Merging when the first is not drivable or has
   /// a predicted conflict with the objects of this frame at now_s.
-  std::optional<Plan> make_plan(const Plan& raw, const TruckAxleState& start,
-                                double now_s) const;
+  std::optional<Plan> make_plan(const Plan& raw, const TruckAxleState& start, double now_s,
+                                bool* rolled = nullptr) const;
   std::optional<Plan> post_process(const Plan& raw, const TruckAxleState& start,
                                    ConnectionMode mode) const;
   std::int64_t cell_key(double x, double y) const;
@@ -351,6 +360,7 @@ class OnlineClRrt {
   double blocked_since_ = -1.0;  // [s] run time the truck first stood blocked, < 0 none
   bool optimize_ = true;
   int init_iterations_ = 0;  // iterations of the current initialisation tree
+  double init_since_ = -1.0;  // [s] when the initialisation found its first candidate, < 0 none
 };
 
 }  // namespace dockpilot

@@ -403,6 +403,32 @@ TEST(OnlineClRrt, RejectsInvalidParameters) {
   p.emergency_decel = 0.5;  // below comfort_decel
   EXPECT_THROW(OnlineClRrt(sc.vehicle, p, make_clrrt_problem(sc), chk, sc.safety, 1),
                std::invalid_argument);
+  OnlineClRrtParams q;
+  q.init_drivable_wait = -1.0;
+  EXPECT_THROW(OnlineClRrt(sc.vehicle, q, make_clrrt_problem(sc), chk, sc.safety, 1),
+               std::invalid_argument);
+}
+
+// Candidates whose plan is the accepted rollout come first (then the merging fallbacks), each
+// kind cheapest first; with init_drivable_wait the first trajectory is a rolled-out one when the
+// tree offers any (here: it starts exactly at the truck, which the merging connection need not).
+TEST(OnlineClRrt, RolledOutCandidatesArePreferred) {
+  Online o;
+  o.initialise();
+  const PlanSample& first = o.planner.current()->maneuvers.front().samples.front();
+  EXPECT_NEAR(first.x_trailer, o.scene.initial.x, 1e-6);
+  EXPECT_NEAR(first.y_trailer, o.scene.initial.y, 1e-6);
+  int seen = 0;
+  for (int i = 0; i < 30; ++i) {
+    o.planner.update(1.0 + 0.1 * i, o.at_start(), {});
+    const auto& c = o.planner.candidates();
+    seen = std::max(seen, static_cast<int>(c.size()));
+    for (std::size_t k = 1; k < c.size(); ++k) {
+      EXPECT_TRUE(c[k - 1].rolled || !c[k].rolled) << k;
+      if (c[k - 1].rolled == c[k].rolled) EXPECT_LE(c[k - 1].cost, c[k].cost) << k;
+    }
+  }
+  EXPECT_GT(seen, 0);
 }
 
 }  // namespace
