@@ -64,8 +64,8 @@ enum class ConnectionMode {
   Rollout,  ///< the closed-loop rollout of every maneuver (the chain above; offline plans)
   /// The merging connection of 4.5 (ClosedLoopConnection) from the pose and at the junctions,
   /// then smoothing and the profile; the plan may keep a start or junction residual. The online
-  /// CL-RRT's candidates still use it: with the rollout, 2 of its 14 tests (a detour around a
-  /// car standing on the trajectory) found no conflict-free candidate within 60 s.
+  /// CL-RRT's fallback (OnlineClRrtParams::merging_fallback) when a candidate's rollout is not
+  /// drivable or grazes an object the tree's trajectory cleared (a detour around a standing car).
   Merging,
 };
 
