@@ -121,12 +121,13 @@ struct OnlineClRrtParams {
   /// at a crawl: 0.23 m/s over 100 m, follower timeouts in 12 of 50 suite scenes.
   double fallback_slowdown = 1.3;
   /// [s] the initialisation takes a merging-fallback candidate only this long after the first
-  /// candidate was found, when no rolled-out one has come meanwhile [10]: the rollout is the controllers' prediction of the drive, and a tree
-  /// trajectory whose rollout collides or ends off the slot (RolloutAcceptance) is driven with
-  /// the same controllers - 4 of the 5 parked suite runs that missed 5.1 on MO_lat / MAE_lat
+  /// candidate was found, when no rolled-out one has come meanwhile [30]: the rollout is the
+  /// controllers' prediction of the drive, and a tree trajectory whose rollout collides or ends
+  /// off the slot (RolloutAcceptance) is driven with the same controllers - 4 of the 5 parked suite runs that missed 5.1 on MO_lat / MAE_lat
   /// (0.55-1.0 m) drove such a first trajectory. The truck stands meanwhile; the offline search
-  /// (DrivablePlanSearch) accepts only drivable rollouts for the same reason.
-  double init_drivable_wait = 10.0;
+  /// (DrivablePlanSearch) accepts only drivable rollouts for the same reason. 10 s: 45 of 50
+  /// within 5.1 and one static contact (dynamic_s1_15, whose rollout came later); 30 s: 46, none.
+  double init_drivable_wait = 30.0;
 };
 
 /// What the control loop does until the next update.

@@ -54,16 +54,16 @@ TEST_P(DynamicSuite, TenScenesWithoutACollision) {
       "chunk %d: parked %d/10, within the 5.1 criteria %d/10; %d stops, %d switches, %d "
       "resumptions; %d scenes with a static contact\n",
       GetParam(), parked, success, stops, switches, resumes, static_contacts);
-  // Measured 2026-12-18: 48 of 50 parked, 45 of 50 within 5.1 (chunks 9, 9, 8, 10, 9 of 10;
-  // parked 9, 10, 9, 10, 10; one scene with a static contact, in chunk 1). 2026-12-15: 47 and
+  // Measured 2026-12-18: 48 of 50 parked, 46 of 50 within 5.1 (chunks 9, 9, 9, 10, 9 of 10;
+  // parked 9, 10, 9, 10, 10; no static contact). 2026-12-15: 47 and
   // 34; before the online trajectories got the offline post-processing, a straight slot
   // approach and gentler reverse curves (OnlineClRrtParams::online_planner), 7 of 50. Since
   // then: candidates are the closed-loop rollout (merging fallback), the online profile does not
   // crawl, the initialisation waits for a drivable rollout (docs/online-clrrt.md). The misses:
   // two runs deadlocked with an object yielding head-on at the standing truck's front, one
-  // ef_lat 0.12 m, two MO_lat 0.76-0.83 m.
+  // ef_beta 3.5 deg, one MO_lat 0.76 m.
   EXPECT_GE(parked, 9);
-  EXPECT_GE(success, 7);
+  EXPECT_GE(success, 8);
   EXPECT_LE(static_contacts, 1);
 }
 
