@@ -28,6 +28,8 @@ const OnlineClRrtParams& validated(const OnlineClRrtParams& p) {
   positive(p.emergency_decel, "emergency_decel");
   if (!(p.switch_after >= 0.0) || !std::isfinite(p.switch_after))
     throw std::invalid_argument("OnlineClRrtParams::switch_after: must be >= 0");
+  if (!(p.init_drivable_wait >= 0.0) || !std::isfinite(p.init_drivable_wait))
+    throw std::invalid_argument("OnlineClRrtParams::init_drivable_wait: must be >= 0");
   if (p.emergency_decel < p.comfort_decel)
     throw std::invalid_argument("OnlineClRrtParams::emergency_decel: must be >= comfort_decel");
   if (p.max_candidates < 1) throw std::invalid_argument("OnlineClRrtParams::max_candidates: >= 1");
@@ -50,6 +52,12 @@ double footprint_displacement(const BodyRects& a, const BodyRects& b) {
     d = std::max(d, std::hypot(ra[i].x - rb[i].x, ra[i].y - rb[i].y));
   }
   return d;
+}
+
+double end_time(const Plan& p) {
+  for (auto m = p.maneuvers.rbegin(); m != p.maneuvers.rend(); ++m)
+    if (!m->samples.empty()) return m->samples.back().t;
+  return 0.0;
 }
 
 Aabb bodies_box(const BodyRects& b) {
@@ -248,17 +256,41 @@ Plan OnlineClRrt::raw_plan(const std::vector<ClRrtManeuver>& maneuvers) const {
   return ClRrtPathPlanner::to_plan(r, vehicle_, "online_clrrt");
 }
 
-std::optional<Plan> OnlineClRrt::make_plan(const Plan& raw, const TruckAxleState& start) const {
+std::optional<Plan> OnlineClRrt::post_process(const Plan& raw, const TruckAxleState& start,
+                                              ConnectionMode mode) const {
+  // The offline chain (1.4), the same steps as a plan from `dockpilot plan` / the daemon.
+  PostProcessed pp = PlanPostProcessor(params_.speed, {}, {}, mode)
+                         .process(raw, static_checker_, to_trailer_axle(start, vehicle_));
+  if (!pp.drivable || pp.plan.maneuvers.empty()) return std::nullopt;
+  return std::move(pp.plan);
+}
+
+std::optional<Plan> OnlineClRrt::make_plan(const Plan& raw, const TruckAxleState& start,
+                                           double now_s, bool* rolled) const {
+  if (rolled) *rolled = false;
   if (!params_.post_process) {
     Plan plan = raw;
     apply_speed_profile(plan, params_.speed);
     return plan;
   }
-  // The offline chain (1.4), the same steps as a plan from `dockpilot plan` / the daemon.
-  PostProcessed pp = PlanPostProcessor(params_.speed, {}, {}, params_.connection)
-                         .process(raw, static_checker_, to_trailer_axle(start, vehicle_));
-  if (!pp.drivable || pp.plan.maneuvers.empty()) return std::nullopt;
-  return std::move(pp.plan);
+  std::optional<Plan> plan = post_process(raw, start, params_.connection);
+  if (rolled) *rolled = plan && params_.connection == ConnectionMode::Rollout;
+  if (!params_.merging_fallback || params_.connection == ConnectionMode::Merging) return plan;
+  if (plan && !first_conflict(*plan, 0, 0, now_s, true)) {
+    // A rollout whose steering saturates its rate somewhere gets a maneuver's cruise speed
+    // capped there (the profile leaves the controllers 60 % of the rate): a plan several times
+    // slower than the tree's own is not the better one to drive.
+    if (params_.fallback_slowdown <= 0.0) return plan;
+    std::optional<Plan> merged = post_process(raw, start, ConnectionMode::Merging);
+    if (merged && end_time(*plan) > params_.fallback_slowdown * end_time(*merged)) {
+      if (rolled) *rolled = false;
+      return merged;
+    }
+    return plan;
+  }
+  std::optional<Plan> merged = post_process(raw, start, ConnectionMode::Merging);
+  if (merged && rolled) *rolled = false;
+  return merged ? merged : plan;
 }
 
 bool OnlineClRrt::near(const TruckAxleState& a, const TruckAxleState& b, Direction dir) const {
@@ -441,7 +473,7 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
     if (optimize_) best = search_->optimize(std::move(best), should_stop);
     OnlineCandidate c;
     c.raw = raw_plan(search_->to_maneuvers(best));
-    std::optional<Plan> plan = make_plan(c.raw, search_->goal());
+    std::optional<Plan> plan = make_plan(c.raw, search_->goal(), now_, &c.rolled);
     if (!plan) continue;
     c.plan = std::move(*plan);
     c.start = search_->goal();
@@ -451,9 +483,12 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
   }
   found.clear();
   index_new_nodes();
-  std::stable_sort(
-      candidates_.begin(), candidates_.end(),
-      [](const OnlineCandidate& a, const OnlineCandidate& b) { return a.cost < b.cost; });
+  // Rolled-out candidates first (the drive was predicted), each kind cheapest first.
+  std::stable_sort(candidates_.begin(), candidates_.end(),
+                   [](const OnlineCandidate& a, const OnlineCandidate& b) {
+                     if (a.rolled != b.rolled) return a.rolled;
+                     return a.cost < b.cost;
+                   });
   if (static_cast<int>(candidates_.size()) > params_.max_candidates)
     candidates_.resize(static_cast<std::size_t>(params_.max_candidates));
 }
@@ -530,6 +565,7 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
   zone_checker_.horizon = params_.zone_horizon;
   truck_ = truck.state;
   speed_ = truck.speed;
+  now_ = now_s;
   const bool standing = std::abs(truck.speed) <= params_.standstill_speed;
 
   // 1. + 2. Tree update and tree sampling. A tree whose straight slot approach was removed
@@ -557,16 +593,19 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
     candidates_ = std::move(kept);
   }
 
-  auto switch_to_candidate = [&]() -> bool {
+  auto switch_to_candidate = [&](bool rolled_only = false) -> bool {
     for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      if (rolled_only && !candidates_[i].rolled) continue;
       const Direction d0 = candidates_[i].plan.maneuvers.front().direction;
       if (!near(candidates_[i].start, truck.state, d0)) continue;
       // The candidate was planned to where the truck was going to stand; it stands within the
       // goal tolerance of that. Connect from where it actually stands (4.5), so the follower
       // starts on the path instead of absorbing up to the tolerance.
       if (params_.post_process) {
-        std::optional<Plan> from_here = make_plan(candidates_[i].raw, truck.state);
-        if (from_here && !first_conflict(*from_here, 0, 0, now_s, true))
+        bool rolled = false;
+        std::optional<Plan> from_here = make_plan(candidates_[i].raw, truck.state, now_s, &rolled);
+        if (from_here && (rolled || !candidates_[i].rolled) &&
+            !first_conflict(*from_here, 0, 0, now_s, true))
           candidates_[i].plan = std::move(*from_here);
       }
       current_ = std::move(candidates_[i].plan);
@@ -598,7 +637,9 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
     for (OnlineCandidate& c : candidates_)
       if (!first_conflict(c.plan, 0, 0, now_s, true)) kept.push_back(std::move(c));
     candidates_ = std::move(kept);
-    if (!switch_to_candidate()) {
+    if (init_since_ < 0.0 && !candidates_.empty()) init_since_ = now_s;
+    const bool wait_for_rolled = now_s - init_since_ < params_.init_drivable_wait;
+    if (!switch_to_candidate(wait_for_rolled)) {
       v.action = OnlineAction::SmoothStop;
       v.reason = OnlineReason::NoTrajectory;
       v.decel = params_.comfort_decel;
