@@ -74,11 +74,10 @@ test('a plan request with alternatives answers as described (issue 15)', async (
   const job = await conforms('POST', '/api/v1/plans', {
     body: { scenario_id: scenarios[0].id, planner: 'clrrt', alternatives: 3, budget_s: 20 }, status: 202 });
   let view;
-  for (let i = 0; i < 600; ++i) {
+  await eventually(async () => {
     view = await conforms('GET', '/api/v1/plans/{id}', { params: { id: job.id }, status: 200 });
-    if (view.finished_at) break;
-    await sleep(100);
-  }
+    return Boolean(view.finished_at);
+  }, 60000, 100);
   assert.equal(view.status, 'succeeded', JSON.stringify(view).slice(0, 300));
   assert.ok(view.alternatives.length >= 1 && view.alternatives[0].id === job.id, JSON.stringify(view.alternatives));
   for (const a of view.alternatives.slice(1)) {
