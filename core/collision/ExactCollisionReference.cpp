@@ -123,6 +123,15 @@ std::array<Point2, 4> ExactCollisionReference::trailer_corners(const TruckAxleSt
   return body_corners(t.x, t.y, t.delta, scenario_.vehicle.trailer);
 }
 
+double ExactCollisionReference::static_clearance(const TruckAxleState& s) const {
+  const auto t = truck_corners(s), r = trailer_corners(s);
+  const std::vector<Point2> truck(t.begin(), t.end()), trailer(r.begin(), r.end());
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& o : static_polygons_)
+    d = std::min({d, polygon_distance(truck, o), polygon_distance(trailer, o)});
+  return d;
+}
+
 bool ExactCollisionReference::outside_workspace(const TruckAxleState& s) const {
   const Workspace& w = scenario_.workspace;
   for (const auto& corners : {truck_corners(s), trailer_corners(s)})

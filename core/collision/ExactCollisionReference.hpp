@@ -33,6 +33,10 @@ class ExactCollisionReference {
 
   /// outside_workspace || grid_collides || static_collides.
   bool exact_collides(const TruckAxleState& s) const;
+  /// Smallest exact distance [m] of the truck or trailer footprint to a static obstacle's own
+  /// shape (not its safety zone), 0 on contact, +infinity without static obstacles.
+  double static_clearance(const TruckAxleState& s) const;
+
   /// exact_collides || dynamic_collides(s, t).
   bool exact_collides_at(const TruckAxleState& s, double t) const;
 

@@ -13,6 +13,12 @@ bool finite(const TruckAxleState& s) {
          std::isfinite(s.delta);
 }
 
+void check_motion(const TruckAxleState& a, double ta, const TruckAxleState& b, double tb) {
+  if (!finite(a) || !finite(b) || !std::isfinite(ta) || !std::isfinite(tb))
+    throw std::invalid_argument("is_motion_valid: states and times must be finite");
+  if (tb < ta) throw std::invalid_argument("is_motion_valid: tb must be >= ta");
+}
+
 const TwoLevelCollisionCheckerParams& validated(const TwoLevelCollisionCheckerParams& p) {
   if (!std::isfinite(p.motion_resolution) || !(p.motion_resolution > 0.0))
     throw std::invalid_argument("motion_resolution: must be finite and > 0");
@@ -70,6 +76,9 @@ bool TwoLevelCollisionChecker::dynamic_collides(const TruckAxleState& s, double 
 
 double TwoLevelCollisionChecker::static_displacement(const TruckAxleState& a,
                                                     const TruckAxleState& b) const {
+  // Along the interpolation, a truck point axle + R(beta) q moves at most |d axle| + |d beta| |q|;
+  // a trailer point axle + H u(beta) + R(delta) (q - L1 e_x) at most
+  // |d axle| + |H| |d beta| + |d delta| |q - L1 e_x|. Inflation by d/2 adds d/2 to each lever.
   const double half = 0.5 * params_.motion_resolution;
   const double d_axle = std::hypot(b.x - a.x, b.y - a.y);
   const double d_beta = std::abs(wrap_angle(b.beta - a.beta));
@@ -82,13 +91,12 @@ double TwoLevelCollisionChecker::static_displacement(const TruckAxleState& a,
 
 std::int64_t TwoLevelCollisionChecker::motion_steps(const TruckAxleState& a, double ta,
                                                     const TruckAxleState& b, double tb) const {
-  if (!finite(a) || !finite(b) || !std::isfinite(ta) || !std::isfinite(tb))
-    throw std::invalid_argument("is_motion_valid: states and times must be finite");
-  if (tb < ta) throw std::invalid_argument("is_motion_valid: tb must be >= ta");
-  // Along the interpolation, a truck point axle + R(beta) q moves at most |d axle| + |d beta| |q|;
-  // a trailer point axle + H u(beta) + R(delta) (q - L1 e_x) at most
-  // |d axle| + |H| |d beta| + |d delta| |q - L1 e_x|. Inflation by d/2 adds d/2 to each lever.
-  const double relative = static_displacement(a, b) + obstacles_.max_dynamic_speed() * (tb - ta);
+  check_motion(a, ta, b, tb);
+  return steps_for(static_displacement(a, b), ta, tb);
+}
+
+std::int64_t TwoLevelCollisionChecker::steps_for(double displacement, double ta, double tb) const {
+  const double relative = displacement + obstacles_.max_dynamic_speed() * (tb - ta);
   const double n = std::ceil(relative / params_.motion_resolution);
   if (!(n <= static_cast<double>(params_.max_motion_steps)))
     throw std::invalid_argument("is_motion_valid: motion needs more than max_motion_steps steps");
@@ -97,7 +105,9 @@ std::int64_t TwoLevelCollisionChecker::motion_steps(const TruckAxleState& a, dou
 
 bool TwoLevelCollisionChecker::is_motion_valid(const TruckAxleState& a, double ta,
                                                const TruckAxleState& b, double tb) const {
-  const std::int64_t n = motion_steps(a, ta, b, tb);
+  check_motion(a, ta, b, tb);
+  const double displacement = static_displacement(a, b);
+  const std::int64_t n = steps_for(displacement, ta, tb);
   const bool with_dynamic = obstacles_.dynamic_count() > 0;
   // One check of the middle pose, grown by half of the motion's largest point displacement
   // plus the sub-steps' own growth (with a sqrt 2 allowance for the square corners of a grown
@@ -109,7 +119,7 @@ bool TwoLevelCollisionChecker::is_motion_valid(const TruckAxleState& a, double t
     const TruckAxleState mid{a.beta + 0.5 * wrap_angle(b.beta - a.beta),
                              a.delta + 0.5 * wrap_angle(b.delta - a.delta), a.x + 0.5 * (b.x - a.x),
                              a.y + 0.5 * (b.y - a.y)};
-    const double grown = 0.5 * static_displacement(a, b) + std::numbers::sqrt2 * half;
+    const double grown = 0.5 * displacement + std::numbers::sqrt2 * half;
     if (!pose_collides(footprint_.pose(mid), false, 0.0, grown)) return true;
   }
   return is_motion_valid_stepwise(a, ta, b, tb, n);

@@ -81,6 +81,8 @@ class TwoLevelCollisionChecker : public StateValidityChecker {
   /// [m] bound on the displacement of any point of a footprint grown by motion_resolution / 2
   /// along the interpolated motion from a to b (static scene).
   double static_displacement(const TruckAxleState& a, const TruckAxleState& b) const;
+  /// motion_steps for a static displacement bound, inputs already checked.
+  std::int64_t steps_for(double displacement, double ta, double tb) const;
 
   TwoLevelCollisionCheckerParams params_;
   VehicleFootprint footprint_;

@@ -51,31 +51,6 @@ static json tree_to_json(const ClRrtResult& r) {
 }
 
 
-namespace {
-
-std::vector<Point2> shape_polygon(const Shape& shape) {
-  if (const auto* box = std::get_if<OrientedBox>(&shape)) {
-    const double c = std::cos(box->center.yaw), s = std::sin(box->center.yaw);
-    const double hl = 0.5 * box->length, hw = 0.5 * box->width;
-    std::vector<Point2> v;
-    for (const auto& [lx, ly] : {std::pair{hl, hw}, {-hl, hw}, {-hl, -hw}, {hl, -hw}})
-      v.push_back({box->center.x + c * lx - s * ly, box->center.y + s * lx + c * ly});
-    return v;
-  }
-  return std::get<Polygon>(shape).vertices;
-}
-
-std::vector<Point2> body(double ax, double ay, double yaw, const Footprint& f) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const double back = -f.rear_overhang, front = f.length - f.rear_overhang, hw = 0.5 * f.width;
-  std::vector<Point2> r;
-  for (const auto& [lx, ly] : {std::pair{back, -hw}, {front, -hw}, {front, hw}, {back, hw}})
-    r.push_back({ax + c * lx - s * ly, ay + s * lx + c * ly});
-  return r;
-}
-
-}  // namespace
-
 json plan_figures(const Plan& plan, const Scenario& scene, double cost) {
   double length = 0.0, reverse = 0.0;
   int changes = 0;
@@ -90,8 +65,7 @@ json plan_figures(const Plan& plan, const Scenario& scene, double cost) {
                               : plan.maneuvers.back().samples.back().t;
   // Clearance: the smallest distance of the truck or trailer footprint to a static obstacle's
   // own shape (not its safety zone) along the plan, sampled every 0.25 m of arc length.
-  std::vector<std::vector<Point2>> obstacles;
-  for (const StaticObstacle& o : scene.obstacles) obstacles.push_back(shape_polygon(o.shape));
+  const ExactCollisionReference exact(scene);
   double clearance = std::numeric_limits<double>::infinity();
   for (const Maneuver& m : plan.maneuvers) {
     double last_s = -1.0;
@@ -99,11 +73,7 @@ json plan_figures(const Plan& plan, const Scenario& scene, double cost) {
       const PlanSample& p = m.samples[k];
       if (k + 1 < m.samples.size() && last_s >= 0.0 && p.s - last_s < 0.25) continue;
       last_s = p.s;
-      const auto truck = body(p.x_truck, p.y_truck, p.beta, scene.vehicle.truck);
-      const auto trailer = body(p.x_trailer, p.y_trailer, p.delta, scene.vehicle.trailer);
-      for (const auto& o : obstacles)
-        clearance = std::min({clearance, ExactCollisionReference::polygon_distance(truck, o),
-                              ExactCollisionReference::polygon_distance(trailer, o)});
+      clearance = std::min(clearance, exact.static_clearance(p.truck_state()));
     }
   }
   return {{"length_m", length},

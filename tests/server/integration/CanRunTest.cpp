@@ -91,6 +91,17 @@ bool wait_truck_ready(unsigned short port, std::chrono::seconds timeout) {
       timeout, 20ms);
 }
 
+/// Health once the truck's feedback is fresh again (no "feedback older than" fault; up to 10 s).
+json wait_feedback_fresh(unsigned short port) {
+  return eventually_value(
+      [&] { return health(port); },
+      [](const json& h) {
+        const json& f = h["truck_state"]["fault"];
+        return f.is_null() || f.get<std::string>().find("feedback older than") == std::string::npos;
+      },
+      10s, 20ms);
+}
+
 /// Until the truck reverses faster than 0.3 m/s (up to 10 s).
 bool wait_reversing(unsigned short port) {
   return eventually([&] { return health(port)["truck_state"]["speed"].get<double>() < -0.3; },
@@ -494,13 +505,7 @@ TEST(CanRun, AFaultLatchesTheEmergencyStopUntilItIsGoneAndReset) {
   // Feedback back (fresh again; the frames lost meanwhile stay latched as an alive-counter error
   // until a run start or the reset forgets them): the next run is still refused, the reset is
   // accepted and the truck is ready.
-  const json hb = eventually_value(
-      [&] { return health(port); },
-      [](const json& h) {
-        const json& f = h["truck_state"]["fault"];
-        return f.is_null() || f.get<std::string>().find("feedback older than") == std::string::npos;
-      },
-      10s, 20ms);
+  const json hb = wait_feedback_fresh(port);
   ASSERT_EQ(hb["truck_state"]["fault"].dump().find("feedback older than"), std::string::npos)
       << hb.dump();
   auto refused = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
@@ -528,13 +533,7 @@ TEST(CanRun, ARunStartsAfterTheTruckRestartedWhileIdle) {
   eventually([&] { return !health(port)["truck_state"]["fault"].is_null(); }, 10s, 20ms);
   truck = start_truck(d.path, kLineStart);  // ... and comes back, its counters from 0
   // Its feedback is fresh again; the counter jump stays latched while no run is active.
-  const json h = eventually_value(
-      [&] { return health(port); },
-      [](const json& j) {
-        const json& f = j["truck_state"]["fault"];
-        return f.is_null() || f.get<std::string>().find("feedback older than") == std::string::npos;
-      },
-      10s, 20ms);
+  const json h = wait_feedback_fresh(port);
   std::cout << "[figures] truck back on the bus, daemon's truck state " << h["truck_state"].dump()
             << "\n";
   auto run = http(port, "POST", "/api/v1/runs", json{{"plan_id", pid}}.dump());
