@@ -6,9 +6,9 @@
 #include <chrono>
 #include <numbers>
 
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "planning/ClRrtPlanner.hpp"
-#include "planning/ParallelClRrt.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/planning/ClRrtPlanner.hpp"
+#include "dockpilot/planning/ParallelClRrt.hpp"
 
 namespace dockpilot {
 namespace {

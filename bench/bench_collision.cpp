@@ -1,5 +1,5 @@
 // Full truck-trailer pose checks (both levels) on the 100 m x 60 m, 0.1 m benchmark site with
-// 20 obstacles (core/collision/CollisionBenchmarkScene). Target: >= 2 million pose checks per
+// 20 obstacles (core/dockpilot/collision/CollisionBenchmarkScene). Target: >= 2 million pose checks per
 // second per core (items_per_second). Single-threaded.
 #include <benchmark/benchmark.h>
 
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "collision/CollisionBenchmarkScene.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/CollisionBenchmarkScene.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 
 namespace dockpilot {
 namespace {

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <vector>
 
-#include "control/ForwardPurePursuit.hpp"
-#include "control/ReversePurePursuitLq.hpp"
-#include "model/KinematicModel.hpp"
-#include "model/PlantModel.hpp"
+#include "dockpilot/control/ForwardPurePursuit.hpp"
+#include "dockpilot/control/ReversePurePursuitLq.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
+#include "dockpilot/model/PlantModel.hpp"
 
 namespace dockpilot {
 namespace {

@@ -8,7 +8,7 @@
 #include "daemon/JsonUtil.hpp"
 #include "daemon/ScenarioView.hpp"
 #include "io/PlanJson.hpp"
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 namespace dockpilot::server {
 

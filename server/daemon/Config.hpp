@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "daemon/Auth.hpp"
-#include "model/PlantModel.hpp"
-#include "model/TruckTrailerState.hpp"
-#include "model/VehicleParams.hpp"
+#include "dockpilot/model/PlantModel.hpp"
+#include "dockpilot/model/TruckTrailerState.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
 
 namespace dockpilot::server {
 

@@ -9,11 +9,11 @@
 #include <spdlog/spdlog.h>
 
 #include "can/RealtimeThread.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "daemon/Store.hpp"
 #include "daemon/Utf8.hpp"
-#include "execution/FootprintGuard.hpp"
-#include "execution/PlanExecutor.hpp"
+#include "dockpilot/execution/FootprintGuard.hpp"
+#include "dockpilot/execution/PlanExecutor.hpp"
 
 namespace dockpilot::server {
 

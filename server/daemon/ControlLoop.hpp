@@ -14,13 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "can/PiMutex.hpp"
-#include "control/SteeringLimiter.hpp"
+#include "dockpilot/control/SteeringLimiter.hpp"
 #include "daemon/Metrics.hpp"
 #include "daemon/OnlineReplanner.hpp"
 #include "daemon/TelemetrySample.hpp"
 #include "daemon/TelemetryWriter.hpp"
 #include "daemon/Truck.hpp"
-#include "execution/PlanFollower.hpp"
+#include "dockpilot/execution/PlanFollower.hpp"
 
 namespace dockpilot::server {
 

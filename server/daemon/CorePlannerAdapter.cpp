@@ -6,8 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "collision/ExactCollisionReference.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/ExactCollisionReference.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/PlanJson.hpp"
 
 namespace dockpilot::server {

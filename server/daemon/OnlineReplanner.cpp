@@ -7,7 +7,7 @@
 
 #include "daemon/Utf8.hpp"
 
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 
 namespace dockpilot::server {
 

@@ -12,9 +12,9 @@
 
 #include "can/PiMutex.hpp"
 #include "daemon/Truck.hpp"
-#include "execution/PlanFollower.hpp"
-#include "planning/OnlineClRrt.hpp"
-#include "scene/Scenario.hpp"
+#include "dockpilot/execution/PlanFollower.hpp"
+#include "dockpilot/planning/OnlineClRrt.hpp"
+#include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot::server {
 

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scene/Scenario.hpp"
+#include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot::server {
 

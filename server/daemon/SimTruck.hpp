@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "daemon/Truck.hpp"
-#include "model/PlantModel.hpp"
+#include "dockpilot/model/PlantModel.hpp"
 
 namespace dockpilot::server {
 

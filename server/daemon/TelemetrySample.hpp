@@ -4,7 +4,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "model/TruckTrailerState.hpp"
+#include "dockpilot/model/TruckTrailerState.hpp"
 
 namespace dockpilot::server {
 

@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "model/TruckTrailerState.hpp"
-#include "model/VehicleParams.hpp"
+#include "dockpilot/model/TruckTrailerState.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
 
 namespace dockpilot::server {
 

@@ -4,9 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/PlantModel.hpp"
-#include "model/TruckTrailerState.hpp"
-#include "model/VehicleParams.hpp"
+#include "dockpilot/model/PlantModel.hpp"
+#include "dockpilot/model/TruckTrailerState.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
 
 namespace dockpilot::server {
 

@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include "io/VehicleJson.hpp"
-#include "model/VehicleParams.hpp"
-#include "plan/Plan.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
+#include "dockpilot/plan/Plan.hpp"
 
 namespace dockpilot::io {
 

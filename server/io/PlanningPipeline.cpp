@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "io/SelectorJson.hpp"
-#include "planning/CascadePlanner.hpp"
-#include "planning/IamPlanner.hpp"
+#include "dockpilot/planning/CascadePlanner.hpp"
+#include "dockpilot/planning/IamPlanner.hpp"
 
 namespace dockpilot::io {
 

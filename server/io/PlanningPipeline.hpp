@@ -8,13 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "collision/StateValidityChecker.hpp"
-#include "plan/Plan.hpp"
-#include "planning/AlgorithmSelector.hpp"
-#include "planning/ClRrtPathPlanner.hpp"
-#include "planning/DrivablePlanSearch.hpp"
-#include "planning/PlanPostProcessor.hpp"
-#include "planning/Planner.hpp"
+#include "dockpilot/collision/StateValidityChecker.hpp"
+#include "dockpilot/plan/Plan.hpp"
+#include "dockpilot/planning/AlgorithmSelector.hpp"
+#include "dockpilot/planning/ClRrtPathPlanner.hpp"
+#include "dockpilot/planning/DrivablePlanSearch.hpp"
+#include "dockpilot/planning/PlanPostProcessor.hpp"
+#include "dockpilot/planning/Planner.hpp"
 
 namespace dockpilot::io {
 

@@ -2,9 +2,9 @@
 
 #include <string>
 
-#include "execution/PlanExecutor.hpp"
-#include "plan/Plan.hpp"
-#include "scene/Scenario.hpp"
+#include "dockpilot/execution/PlanExecutor.hpp"
+#include "dockpilot/plan/Plan.hpp"
+#include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot::io {
 

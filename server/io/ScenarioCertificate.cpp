@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "collision/ExactCollisionReference.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/ExactCollisionReference.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/PlanningPipeline.hpp"
 #include "io/ValidationError.hpp"
-#include "planning/Planner.hpp"
+#include "dockpilot/planning/Planner.hpp"
 
 namespace dockpilot::io {
 

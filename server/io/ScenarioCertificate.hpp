@@ -9,8 +9,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include "path/ReferencePath.hpp"
-#include "scene/Scenario.hpp"
+#include "dockpilot/path/ReferencePath.hpp"
+#include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot::io {
 

@@ -8,7 +8,7 @@
 
 #include "io/Pgm.hpp"
 #include "io/VehicleJson.hpp"
-#include "scene/SceneGeometry.hpp"
+#include "dockpilot/scene/SceneGeometry.hpp"
 
 namespace dockpilot {
 

@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include "io/ValidationError.hpp"
-#include "scene/Scenario.hpp"
+#include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot {
 
-/// Scenario documents: the JSON form of core/scene/Scenario.hpp described by
+/// Scenario documents: the JSON form of core/dockpilot/scene/Scenario.hpp described by
 /// api/schemas/scenario.schema.json (SI units, radians, world frame ENU, yaw CCW from +x).
 ///
 /// Errors: every reader throws ValidationError {pointer, reason} on the first problem, naming

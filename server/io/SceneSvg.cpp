@@ -5,7 +5,7 @@
 
 #include "io/ScenarioJson.hpp"
 #include "io/SvgWriter.hpp"
-#include "scene/SceneGeometry.hpp"
+#include "dockpilot/scene/SceneGeometry.hpp"
 
 namespace dockpilot {
 

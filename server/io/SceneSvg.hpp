@@ -3,7 +3,7 @@
 #include <string>
 
 #include "io/SvgWriter.hpp"
-#include "scene/Scenario.hpp"
+#include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot {
 

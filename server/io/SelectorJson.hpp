@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "planning/AlgorithmSelector.hpp"
+#include "dockpilot/planning/AlgorithmSelector.hpp"
 
 namespace dockpilot::io {
 

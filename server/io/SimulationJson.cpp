@@ -5,7 +5,7 @@
 #include <sstream>
 #include <vector>
 
-#include "control/PathFollowingMetrics.hpp"
+#include "dockpilot/control/PathFollowingMetrics.hpp"
 #include "io/VehicleJson.hpp"
 
 namespace dockpilot::io {

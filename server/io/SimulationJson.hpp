@@ -6,14 +6,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "control/ClosedLoopSimulator.hpp"
-#include "control/ForwardPurePursuit.hpp"
-#include "control/ReversePurePursuitLq.hpp"
+#include "dockpilot/control/ClosedLoopSimulator.hpp"
+#include "dockpilot/control/ForwardPurePursuit.hpp"
+#include "dockpilot/control/ReversePurePursuitLq.hpp"
 #include "io/JsonReader.hpp"
-#include "model/PlantModel.hpp"
-#include "model/TruckTrailerState.hpp"
-#include "model/VehicleParams.hpp"
-#include "path/ReferencePath.hpp"
+#include "dockpilot/model/PlantModel.hpp"
+#include "dockpilot/model/TruckTrailerState.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
+#include "dockpilot/path/ReferencePath.hpp"
 
 namespace dockpilot::io {
 

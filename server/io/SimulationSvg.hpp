@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "control/ClosedLoopSimulator.hpp"
+#include "dockpilot/control/ClosedLoopSimulator.hpp"
 #include "io/SimulationJson.hpp"
 #include "io/SvgWriter.hpp"
 

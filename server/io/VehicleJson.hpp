@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/ValidationError.hpp"
-#include "model/VehicleParams.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
 
 namespace dockpilot::io {
 

@@ -10,7 +10,7 @@
 #include "can/AliveCounterTracker.hpp"
 #include "can/CanFrame.hpp"
 #include "can/MessageSet.hpp"
-#include "model/PlantModel.hpp"
+#include "dockpilot/model/PlantModel.hpp"
 
 namespace dockpilot {
 

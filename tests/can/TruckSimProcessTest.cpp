@@ -21,8 +21,8 @@
 #include "can/AliveCounterTracker.hpp"
 #include "can/CanTransport.hpp"
 #include "can/FrameCodec.hpp"
-#include "model/TruckTrailerState.hpp"
-#include "model/VehicleParams.hpp"
+#include "dockpilot/model/TruckTrailerState.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
 
 namespace dockpilot::can {
 namespace {

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <string>
 
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/ScenarioJson.hpp"
-#include "planning/ClRrtPlanner.hpp"
+#include "dockpilot/planning/ClRrtPlanner.hpp"
 
 namespace dockpilot {
 namespace {

@@ -10,10 +10,10 @@
 #include <sstream>
 #include <string>
 
-#include "collision/ExactCollisionReference.hpp"
+#include "dockpilot/collision/ExactCollisionReference.hpp"
 #include "io/ScenarioCertificate.hpp"
 #include "io/ScenarioJson.hpp"
-#include "planning/Planner.hpp"
+#include "dockpilot/planning/Planner.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/PlanningPipeline.hpp"
 #include "io/ScenarioJson.hpp"
 #include "io/SelectorJson.hpp"

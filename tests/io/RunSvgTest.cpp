@@ -7,12 +7,12 @@
 #include <sstream>
 
 #include "XmlTestUtil.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/ScenarioJson.hpp"
-#include "planning/IamPlanner.hpp"
-#include "trajectory/BetaSplineSmoother.hpp"
-#include "trajectory/ClosedLoopConnection.hpp"
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/planning/IamPlanner.hpp"
+#include "dockpilot/trajectory/BetaSplineSmoother.hpp"
+#include "dockpilot/trajectory/ClosedLoopConnection.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 namespace dockpilot {
 namespace {

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "SchemaTestUtil.hpp"
-#include "control/ClosedLoopSimulator.hpp"
+#include "dockpilot/control/ClosedLoopSimulator.hpp"
 #include "io/SimulationJson.hpp"
 
 namespace dockpilot::io {

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/ScenarioJson.hpp"
-#include "planning/IamPlanner.hpp"
-#include "trajectory/BetaSplineSmoother.hpp"
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/planning/IamPlanner.hpp"
+#include "dockpilot/trajectory/BetaSplineSmoother.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,5 +1,5 @@
 // dockpilot bench collision: throughput of the full two-level pose check and the false-positive
-// rate of level 1 on the collision benchmark site (core/collision/CollisionBenchmarkScene: 100 m
+// rate of level 1 on the collision benchmark site (core/dockpilot/collision/CollisionBenchmarkScene: 100 m
 // x 60 m at 0.1 m, 20 obstacles). Writes api/schemas/bench_collision.schema.json with --json.
 // Timing uses std::chrono here at the edge; core never reads a clock.
 #include <chrono>
@@ -15,9 +15,9 @@
 
 #include "ArgCursor.hpp"
 #include "Commands.hpp"
-#include "collision/CollisionBenchmarkScene.hpp"
-#include "collision/ExactCollisionReference.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/CollisionBenchmarkScene.hpp"
+#include "dockpilot/collision/ExactCollisionReference.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 
 namespace dockpilot::cli {
 namespace {

@@ -20,10 +20,10 @@
 
 #include "BenchControlBound.hpp"
 #include "Commands.hpp"
-#include "control/BenchmarkGains.hpp"
-#include "control/ClosedLoopSimulator.hpp"
-#include "control/ForwardPurePursuit.hpp"
-#include "control/ReversePurePursuitLq.hpp"
+#include "dockpilot/control/BenchmarkGains.hpp"
+#include "dockpilot/control/ClosedLoopSimulator.hpp"
+#include "dockpilot/control/ForwardPurePursuit.hpp"
+#include "dockpilot/control/ReversePurePursuitLq.hpp"
 #include "io/SvgWriter.hpp"
 
 namespace dockpilot::cli {

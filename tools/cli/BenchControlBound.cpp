@@ -7,8 +7,8 @@
 #include <optional>
 #include <random>
 
-#include "control/PathFollowingMetrics.hpp"
-#include "model/KinematicModel.hpp"
+#include "dockpilot/control/PathFollowingMetrics.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
 
 namespace dockpilot::cli {
 namespace {

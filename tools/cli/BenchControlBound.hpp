@@ -3,9 +3,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/TruckTrailerState.hpp"
-#include "model/VehicleParams.hpp"
-#include "path/ReferencePath.hpp"
+#include "dockpilot/model/TruckTrailerState.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
+#include "dockpilot/path/ReferencePath.hpp"
 
 namespace dockpilot::cli {
 

@@ -24,9 +24,9 @@
 #include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "PlanningPipeline.hpp"
-#include "collision/ExactCollisionReference.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "execution/PlanExecutor.hpp"
+#include "dockpilot/collision/ExactCollisionReference.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/execution/PlanExecutor.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/ScenarioJson.hpp"
 

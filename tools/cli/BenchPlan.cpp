@@ -16,8 +16,8 @@
 #include "Commands.hpp"
 #include "OmplControlPeer.hpp"
 #include "PlanningPipeline.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "execution/PlanExecutor.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/execution/PlanExecutor.hpp"
 #include "io/ScenarioJson.hpp"
 
 namespace dockpilot::cli {

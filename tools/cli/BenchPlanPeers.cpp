@@ -15,9 +15,9 @@
 #include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "OmplControlPeer.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/ScenarioJson.hpp"
-#include "planning/ClRrtPlanner.hpp"
+#include "dockpilot/planning/ClRrtPlanner.hpp"
 
 namespace dockpilot::cli {
 namespace {

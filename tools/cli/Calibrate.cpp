@@ -12,10 +12,10 @@
 
 #include "ArgCursor.hpp"
 #include "Commands.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/SelectorJson.hpp"
-#include "planning/IamPlanner.hpp"
-#include "scene/ScenarioGenerator.hpp"
+#include "dockpilot/planning/IamPlanner.hpp"
+#include "dockpilot/scene/ScenarioGenerator.hpp"
 
 namespace dockpilot::cli {
 

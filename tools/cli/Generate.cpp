@@ -9,7 +9,7 @@
 #include "io/AtomicFile.hpp"
 #include "io/ScenarioCertificate.hpp"
 #include "io/ScenarioJson.hpp"
-#include "scene/ScenarioGenerator.hpp"
+#include "dockpilot/scene/ScenarioGenerator.hpp"
 
 namespace dockpilot::cli {
 

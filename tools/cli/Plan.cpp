@@ -8,7 +8,7 @@
 #include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "PlanningPipeline.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/PlanJson.hpp"
 #include "io/ScenarioJson.hpp"
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 
 namespace dockpilot::cli {
 

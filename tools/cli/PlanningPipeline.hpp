@@ -9,13 +9,13 @@
 
 #include <nlohmann/json.hpp>
 #include "ArgCursor.hpp"
-#include "collision/StateValidityChecker.hpp"
-#include "execution/PlanExecutor.hpp"
+#include "dockpilot/collision/StateValidityChecker.hpp"
+#include "dockpilot/execution/PlanExecutor.hpp"
 #include "io/PlanningPipeline.hpp"
-#include "plan/Plan.hpp"
-#include "planning/Planner.hpp"
-#include "scene/Scenario.hpp"
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/plan/Plan.hpp"
+#include "dockpilot/planning/Planner.hpp"
+#include "dockpilot/scene/Scenario.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 namespace dockpilot::cli {
 

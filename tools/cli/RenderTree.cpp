@@ -8,12 +8,12 @@
 
 #include "Commands.hpp"
 #include "PlanningPipeline.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/ScenarioJson.hpp"
 #include "io/SceneSvg.hpp"
 #include "io/SvgWriter.hpp"
-#include "planning/ClRrtPlanner.hpp"
+#include "dockpilot/planning/ClRrtPlanner.hpp"
 
 namespace dockpilot::cli {
 namespace {

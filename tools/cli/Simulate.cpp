@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "Commands.hpp"
-#include "control/ClosedLoopSimulator.hpp"
+#include "dockpilot/control/ClosedLoopSimulator.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/JsonReader.hpp"
 #include "io/SimulationJson.hpp"

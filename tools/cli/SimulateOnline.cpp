@@ -14,9 +14,9 @@
 #include "io/ScenarioJson.hpp"
 #include "io/SceneSvg.hpp"
 #include "io/SvgWriter.hpp"
-#include "scene/ScenarioGenerator.hpp"
-#include "scene/SceneGeometry.hpp"
-#include "simulation/OnlineParkingSimulation.hpp"
+#include "dockpilot/scene/ScenarioGenerator.hpp"
+#include "dockpilot/scene/SceneGeometry.hpp"
+#include "dockpilot/simulation/OnlineParkingSimulation.hpp"
 
 namespace dockpilot::cli {
 namespace {

@@ -22,7 +22,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include "model/KinematicModel.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
 
 namespace dockpilot {
 namespace {

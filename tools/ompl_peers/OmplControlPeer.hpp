@@ -4,9 +4,9 @@
 #include <functional>
 #include <string>
 
-#include "collision/StateValidityChecker.hpp"
-#include "model/VehicleParams.hpp"
-#include "planning/ClRrtPlanner.hpp"
+#include "dockpilot/collision/StateValidityChecker.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
+#include "dockpilot/planning/ClRrtPlanner.hpp"
 
 namespace dockpilot {
 

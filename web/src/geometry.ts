@@ -1,7 +1,7 @@
 // Vehicle and scene geometry of chapter 3, for drawing: footprints from P = [beta, delta, x, y].
 import type { Box, Footprint, ObstacleType, Point, Scenario, Slot, TrailerState, Vehicle } from './types';
 
-/** Table 5.1 vehicle (core/model/VehicleParams.hpp defaults). */
+/** Table 5.1 vehicle (core/dockpilot/model/VehicleParams.hpp defaults). */
 export const DEFAULT_VEHICLE: Vehicle = {
   L1: 9.0,
   L2: 3.6,
@@ -13,7 +13,7 @@ export const DEFAULT_VEHICLE: Vehicle = {
   trailer: { length: 13.6, width: 2.55, rear_overhang: 3.1 },
 };
 
-/** Safety-zone margins [m] (core/scene/Scenario.hpp SafetyZones defaults). */
+/** Safety-zone margins [m] (core/dockpilot/scene/Scenario.hpp SafetyZones defaults). */
 export const DEFAULT_ZONES: Record<ObstacleType, number> = {
   pedestrian: 1.5,
   bicycle: 1.2,

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-#include "scene/Scenario.hpp"
+#include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot::testing {
 

@@ -1,4 +1,4 @@
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "collision/ExactCollisionReference.hpp"
+#include "dockpilot/collision/ExactCollisionReference.hpp"
 
 namespace dockpilot {
 namespace {

@@ -5,10 +5,10 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "control/ClosedLoopSimulator.hpp"
-#include "control/ForwardPurePursuit.hpp"
-#include "control/ReversePurePursuitLq.hpp"
-#include "model/KinematicModel.hpp"
+#include "dockpilot/control/ClosedLoopSimulator.hpp"
+#include "dockpilot/control/ForwardPurePursuit.hpp"
+#include "dockpilot/control/ReversePurePursuitLq.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,11 +1,11 @@
-#include "control/HitchLinearization.hpp"
+#include "dockpilot/control/HitchLinearization.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "model/KinematicModel.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
 
 namespace dockpilot {
 namespace {

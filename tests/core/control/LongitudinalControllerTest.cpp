@@ -1,11 +1,11 @@
-#include "control/LongitudinalController.hpp"
+#include "dockpilot/control/LongitudinalController.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "model/PlantModel.hpp"
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/model/PlantModel.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,12 +1,12 @@
-#include "control/PathFollowingMetrics.hpp"
+#include "dockpilot/control/PathFollowingMetrics.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "control/HitchLinearization.hpp"
-#include "model/KinematicModel.hpp"
+#include "dockpilot/control/HitchLinearization.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
 
 namespace dockpilot {
 namespace {

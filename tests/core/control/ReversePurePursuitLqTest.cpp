@@ -1,14 +1,14 @@
 // The reverse cascade's additions to the thesis: the centred turn-round for a goal behind the
 // trailer, the actuator-delay cap on Q and the steering-hold limit of the reference hitch angle.
-#include "control/ReversePurePursuitLq.hpp"
+#include "dockpilot/control/ReversePurePursuitLq.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "control/BenchmarkGains.hpp"
-#include "control/ClosedLoopSimulator.hpp"
+#include "dockpilot/control/BenchmarkGains.hpp"
+#include "dockpilot/control/ClosedLoopSimulator.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,4 +1,4 @@
-#include "control/SteeringLimiter.hpp"
+#include "dockpilot/control/SteeringLimiter.hpp"
 
 #include <gtest/gtest.h>
 

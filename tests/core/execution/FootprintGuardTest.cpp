@@ -1,10 +1,10 @@
-#include "execution/FootprintGuard.hpp"
+#include "dockpilot/execution/FootprintGuard.hpp"
 
 #include <gtest/gtest.h>
 
 #include "../planning/PlanningTestScenes.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "scene/Scenario.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot {
 namespace {

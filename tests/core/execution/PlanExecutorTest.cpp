@@ -1,14 +1,14 @@
-#include "execution/PlanExecutor.hpp"
+#include "dockpilot/execution/PlanExecutor.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "../planning/PlanningTestScenes.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "planning/IamPlanner.hpp"
-#include "trajectory/BetaSplineSmoother.hpp"
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/planning/IamPlanner.hpp"
+#include "dockpilot/trajectory/BetaSplineSmoother.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 namespace dockpilot {
 namespace {
@@ -138,9 +138,9 @@ TEST(PlanExecutor, TheFootprintGuardStopsBeforeAPredictedContact) {
 }  // namespace
 }  // namespace dockpilot
 
-#include "planning/ClRrtPathPlanner.hpp"
-#include "planning/ClRrtPlanner.hpp"
-#include "planning/PlanPostProcessor.hpp"
+#include "dockpilot/planning/ClRrtPathPlanner.hpp"
+#include "dockpilot/planning/ClRrtPlanner.hpp"
+#include "dockpilot/planning/PlanPostProcessor.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,11 +1,11 @@
-#include "execution/PlanFollower.hpp"
+#include "dockpilot/execution/PlanFollower.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/KinematicModel.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "model/PlantModel.hpp"
+#include "dockpilot/model/PlantModel.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/PlantModel.hpp"
+#include "dockpilot/model/PlantModel.hpp"
 
 #include <gtest/gtest.h>
 

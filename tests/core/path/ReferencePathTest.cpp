@@ -1,4 +1,4 @@
-#include "path/ReferencePath.hpp"
+#include "dockpilot/path/ReferencePath.hpp"
 
 #include <gtest/gtest.h>
 

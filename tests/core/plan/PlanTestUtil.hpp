@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "model/KinematicModel.hpp"
-#include "plan/Plan.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
+#include "dockpilot/plan/Plan.hpp"
 
 namespace dockpilot::testing {
 

@@ -1,11 +1,11 @@
-#include "planning/CascadePlanner.hpp"
+#include "dockpilot/planning/CascadePlanner.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "planning/IamPlanner.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/planning/IamPlanner.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,4 +1,4 @@
-#include "planning/ClRrtPlanner.hpp"
+#include "dockpilot/planning/ClRrtPlanner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "PlanningTestScenes.hpp"
-#include "model/KinematicModel.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
 
 namespace dockpilot {
 namespace {

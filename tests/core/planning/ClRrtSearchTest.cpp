@@ -1,4 +1,4 @@
-#include "planning/ClRrtSearch.hpp"
+#include "dockpilot/planning/ClRrtSearch.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "PlanningTestScenes.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,7 +1,7 @@
-// core/planning/DrivablePlanSearch: a plan is a result only when it is drivable. The planners
+// core/dockpilot/planning/DrivablePlanSearch: a plan is a result only when it is drivable. The planners
 // here are small Planner implementations with known plans (the interface's contract), so that
 // which attempt wins is known exactly.
-#include "planning/DrivablePlanSearch.hpp"
+#include "dockpilot/planning/DrivablePlanSearch.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "PlanningTestScenes.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 namespace dockpilot {
 namespace {

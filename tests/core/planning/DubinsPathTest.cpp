@@ -1,12 +1,12 @@
-#include "planning/DubinsPath.hpp"
+#include "dockpilot/planning/DubinsPath.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "model/TruckTrailerState.hpp"
-#include "planning/PortableRandom.hpp"
+#include "dockpilot/model/TruckTrailerState.hpp"
+#include "dockpilot/planning/PortableRandom.hpp"
 
 namespace dockpilot {
 namespace {

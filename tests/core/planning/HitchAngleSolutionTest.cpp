@@ -1,4 +1,4 @@
-#include "planning/HitchAngleSolution.hpp"
+#include "dockpilot/planning/HitchAngleSolution.hpp"
 
 #include <gtest/gtest.h>
 

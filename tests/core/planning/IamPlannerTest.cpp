@@ -1,4 +1,4 @@
-#include "planning/IamPlanner.hpp"
+#include "dockpilot/planning/IamPlanner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <numbers>
 
 #include "PlanningTestScenes.hpp"
-#include "collision/StateValidityChecker.hpp"
-#include "model/KinematicModel.hpp"
+#include "dockpilot/collision/StateValidityChecker.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,11 +1,11 @@
-#include "planning/NodeGridIndex.hpp"
+#include "dockpilot/planning/NodeGridIndex.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "planning/PortableRandom.hpp"
+#include "dockpilot/planning/PortableRandom.hpp"
 
 namespace dockpilot {
 namespace {

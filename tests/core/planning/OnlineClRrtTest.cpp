@@ -1,4 +1,4 @@
-#include "planning/OnlineClRrt.hpp"
+#include "dockpilot/planning/OnlineClRrt.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "PlanningTestScenes.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "scene/SceneGeometry.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/scene/SceneGeometry.hpp"
 
 namespace dockpilot {
 namespace {

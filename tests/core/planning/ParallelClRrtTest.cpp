@@ -1,4 +1,4 @@
-#include "planning/ParallelClRrt.hpp"
+#include "dockpilot/planning/ParallelClRrt.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,15 +1,15 @@
-// core/planning/PlanPostProcessor: the chain of 1.4 on a CL-RRT plan of the test dock scene.
+// core/dockpilot/planning/PlanPostProcessor: the chain of 1.4 on a CL-RRT plan of the test dock scene.
 // (The same chain through its server/io name on an IAM plan of the standard set:
 // tests/io/PlanningPipelineTest.)
-#include "planning/PlanPostProcessor.hpp"
+#include "dockpilot/planning/PlanPostProcessor.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "PlanningTestScenes.hpp"
-#include "planning/ClRrtPathPlanner.hpp"
-#include "planning/ClRrtPlanner.hpp"
+#include "dockpilot/planning/ClRrtPathPlanner.hpp"
+#include "dockpilot/planning/ClRrtPlanner.hpp"
 
 namespace dockpilot {
 namespace {

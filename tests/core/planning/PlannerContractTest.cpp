@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "PlanningTestScenes.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "planning/AlgorithmSelector.hpp"
-#include "planning/CascadePlanner.hpp"
-#include "planning/ClRrtPathPlanner.hpp"
-#include "planning/IamPlanner.hpp"
-#include "planning/Planner.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/planning/AlgorithmSelector.hpp"
+#include "dockpilot/planning/CascadePlanner.hpp"
+#include "dockpilot/planning/ClRrtPathPlanner.hpp"
+#include "dockpilot/planning/IamPlanner.hpp"
+#include "dockpilot/planning/Planner.hpp"
 
 namespace dockpilot {
 namespace {

@@ -7,12 +7,12 @@
 #include <numbers>
 #include <vector>
 
-#include "collision/StateValidityChecker.hpp"
+#include "dockpilot/collision/StateValidityChecker.hpp"
 
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "model/TruckTrailerState.hpp"
-#include "model/VehicleParams.hpp"
-#include "scene/Scenario.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/model/TruckTrailerState.hpp"
+#include "dockpilot/model/VehicleParams.hpp"
+#include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot::testing_scenes {
 

@@ -1,4 +1,4 @@
-#include "planning/PortableRandom.hpp"
+#include "dockpilot/planning/PortableRandom.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "scene/ScenarioGenerator.hpp"
+#include "dockpilot/scene/ScenarioGenerator.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <map>
 #include <set>
 
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "scene/SceneGeometry.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/scene/SceneGeometry.hpp"
 
 namespace dockpilot {
 namespace {

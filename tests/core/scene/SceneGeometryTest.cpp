@@ -1,4 +1,4 @@
-#include "scene/SceneGeometry.hpp"
+#include "dockpilot/scene/SceneGeometry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-#include "simulation/OnlineParkingSimulation.hpp"
+#include "dockpilot/simulation/OnlineParkingSimulation.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "scene/ScenarioGenerator.hpp"
+#include "dockpilot/scene/ScenarioGenerator.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,12 +1,12 @@
-#include "trajectory/BetaSplineSmoother.hpp"
+#include "dockpilot/trajectory/BetaSplineSmoother.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "../plan/PlanTestUtil.hpp"
-#include "model/KinematicModel.hpp"
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 namespace dockpilot {
 namespace {

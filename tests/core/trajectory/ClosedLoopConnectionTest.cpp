@@ -1,4 +1,4 @@
-#include "trajectory/ClosedLoopConnection.hpp"
+#include "dockpilot/trajectory/ClosedLoopConnection.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "../plan/PlanTestUtil.hpp"
 #include "../planning/PlanningTestScenes.hpp"
-#include "model/KinematicModel.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
 
 namespace dockpilot {
 namespace {

@@ -1,7 +1,7 @@
-// core/trajectory/ClosedLoopRollout: the drivability contract of issue 13 on CL-RRT plans of the
+// core/dockpilot/trajectory/ClosedLoopRollout: the drivability contract of issue 13 on CL-RRT plans of the
 // test dock scene rolled out from the truck's pose (exact start, continuous junctions, model
 // (3.1) between samples, steering limits, collision-free by the exact reference).
-#include "trajectory/ClosedLoopRollout.hpp"
+#include "dockpilot/trajectory/ClosedLoopRollout.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,11 +9,11 @@
 #include <numbers>
 
 #include "../planning/PlanningTestScenes.hpp"
-#include "collision/ExactCollisionReference.hpp"
-#include "collision/TwoLevelCollisionChecker.hpp"
-#include "model/KinematicModel.hpp"
-#include "planning/ClRrtPathPlanner.hpp"
-#include "planning/ClRrtPlanner.hpp"
+#include "dockpilot/collision/ExactCollisionReference.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "dockpilot/model/KinematicModel.hpp"
+#include "dockpilot/planning/ClRrtPathPlanner.hpp"
+#include "dockpilot/planning/ClRrtPlanner.hpp"
 
 namespace dockpilot {
 namespace {

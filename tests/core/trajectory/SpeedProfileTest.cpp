@@ -1,4 +1,4 @@
-#include "trajectory/SpeedProfile.hpp"
+#include "dockpilot/trajectory/SpeedProfile.hpp"
 
 #include <gtest/gtest.h>
 

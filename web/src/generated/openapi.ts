@@ -687,7 +687,7 @@ export interface components {
                 x_max: number;
                 y_max: number;
             };
-            /** @description Truck-semitrailer parameters; every field optional, defaults of core/model/VehicleParams.hpp (Table 5.1: L1 9 m, L2 3.6 m, H 0.6 m, alpha_max 0.68 rad; steering rate 34.37 deg/s; hitch bound 45 deg; truck 6 x 2.55 m, trailer 13.6 x 2.55 m). */
+            /** @description Truck-semitrailer parameters; every field optional, defaults of core/dockpilot/model/VehicleParams.hpp (Table 5.1: L1 9 m, L2 3.6 m, H 0.6 m, alpha_max 0.68 rad; steering rate 34.37 deg/s; hitch bound 45 deg; truck 6 x 2.55 m, trailer 13.6 x 2.55 m). */
             vehicle?: {
                 /** @description [m] hitch to trailer axle */
                 L1?: number;
@@ -704,7 +704,7 @@ export interface components {
                 truck?: components["schemas"]["footprint"];
                 trailer?: components["schemas"]["footprint"];
             };
-            /** @description [m] margin each obstacle type is grown by (more vulnerable road users get wider zones); every field optional, defaults of core/scene/Scenario.hpp SafetyZones (1.5, 1.2, 0.8, 0.5, 0.3; unpredicted_extra 1.0 is added for a moving object without prediction). */
+            /** @description [m] margin each obstacle type is grown by (more vulnerable road users get wider zones); every field optional, defaults of core/dockpilot/scene/Scenario.hpp SafetyZones (1.5, 1.2, 0.8, 0.5, 0.3; unpredicted_extra 1.0 is added for a moving object without prediction). */
             safety_zones?: {
                 pedestrian?: number;
                 bicycle?: number;

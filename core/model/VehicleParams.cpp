@@ -1,9 +1,0 @@
-#include "model/VehicleParams.hpp"
-
-#include <cmath>
-
-namespace dockpilot {
-
-double VehicleParams::max_curvature() const { return std::tan(alpha_max) / L2; }
-
-}  // namespace dockpilot
