@@ -82,6 +82,8 @@ BranchOutcome BranchSimulator::simulate(const TruckAxleState& start, double stee
   GuidePolyline path(guide, params_.guide_sample_step);
   BranchOutcome out;
   TruckAxleState s = start;
+  const double alpha_limit =
+      fwd ? std::max(0.0, vp.alpha_max - params_.forward_steering_reserve) : vp.alpha_max;
   double alpha = std::clamp(steering0, -vp.alpha_max, vp.alpha_max);
   out.states.push_back(s);
   out.steering.push_back(alpha);
@@ -99,7 +101,7 @@ BranchOutcome BranchSimulator::simulate(const TruckAxleState& start, double stee
       out.end = BranchOutcome::End::Completed;
       return out;
     }
-    alpha = std::clamp(c.steering, -vp.alpha_max, vp.alpha_max);
+    alpha = std::clamp(c.steering, -alpha_limit, alpha_limit);
     const TruckAxleState next = model_.step(s, v, alpha, dt, 2);
     if (std::abs(hitch_angle(next.beta, next.delta)) > vp.gamma_max) {
       out.end = BranchOutcome::End::Jackknife;

@@ -35,6 +35,12 @@ struct BranchSimulatorParams {
   /// (the arc pre-check rejects sharper arcs); below gamma_max.
   double max_hitch_reference = 0.6;
   double guide_sample_step = 0.25;  ///< [m] sampling of the guide polyline
+  /// [rad] steering authority a forward branch leaves unused: its steering is clamped to
+  /// alpha_max minus this [0.04]. The real steering lags the model's (PlantModel), so a forward
+  /// path planned at full lock leaves the executor nothing to correct with, and the truck swings
+  /// wide of the curve. Reverse branches keep full authority: the hitch stabiliser needs it, and
+  /// reverse curves are bounded by max_hitch_reference instead.
+  double forward_steering_reserve = 0.04;
 };
 
 /// Outcome of one closed-loop branch simulation.

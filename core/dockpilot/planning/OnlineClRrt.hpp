@@ -41,6 +41,10 @@ struct OnlineClRrtParams {
     // 0.5 m on reverse curves).
     p.root_straight = 20.0;
     p.max_reverse_driven_hitch = 0.22;
+    // Full forward steering authority (BranchSimulatorParams::forward_steering_reserve): with
+    // the offline planner's 0.04 rad reserve the dynamic suite met 5.1 in 42 of 50 scenes
+    // against 46 without (dynamic_s1_13 and _47 then timed out, 16, 23 and 41 missed 5.1).
+    p.simulation.forward_steering_reserve = 0.0;
     return p;
   }
   /// Expansion iterations per update while a trajectory exists [25]: bounds the work of one
