@@ -189,7 +189,7 @@ components:
         status: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
         planner: {type: [string, 'null']}
         scenario_id: {type: [string, 'null']}
-        outcome: {type: [string, 'null'], description: "the planner's own status word (solved, no_solution, start_in_collision, time_budget_spent, ...)"}
+        outcome: {type: [string, 'null'], description: "the planner's own status word (solved, no_solution, start_in_collision, time_budget_spent, cancelled, ...)"}
         reason: {type: [string, 'null'], description: 'why no plan, in words'}
         stats: {type: [object, 'null'], additionalProperties: true, description: "the planner's statistics (plan.schema.json#/properties/stats and `outcome`), null until the job finished"}
         plan:

@@ -9,6 +9,7 @@
 #include "dockpilot/collision/ExactCollisionReference.hpp"
 #include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/PlanJson.hpp"
+#include "io/SteadyDeadline.hpp"
 
 namespace dockpilot::server {
 
@@ -29,7 +30,9 @@ static std::string why_not(PlanStatus s, const std::string& planner) {
     case PlanStatus::NoEscape:
       return "IAM found no collision-free escape maneuver out of the slot";
     case PlanStatus::TimeBudgetSpent:
-      return "cancelled or time budget spent before any solution";
+      return "the time budget was spent before any solution";
+    case PlanStatus::Cancelled:
+      return "cancelled before any solution";
     case PlanStatus::NotSelected:
       return "the selector chose a planner that is not available";
     case PlanStatus::InvalidInput:
@@ -39,15 +42,15 @@ static std::string why_not(PlanStatus s, const std::string& planner) {
   }
 }
 
-static json tree_to_json(const ClRrtResult& r) {
+static json tree_to_json(const PlannerData& data) {
   json edges = json::array();
-  for (const auto& e : r.tree) {
+  for (const auto& e : data.tree) {
     json pts = json::array();
     for (const auto& p : e.truck) pts.push_back({p.x, p.y});
     edges.push_back(
         {{"direction", e.direction == Direction::Forward ? "forward" : "reverse"}, {"truck", pts}});
   }
-  return {{"nodes", r.stats.nodes}, {"edges", edges}};
+  return {{"nodes", data.clrrt ? data.clrrt->nodes : 0}, {"edges", edges}};
 }
 
 
@@ -107,7 +110,7 @@ bool same_path(const Plan& a, const Plan& b) {
 
 }  // namespace
 
-PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& should_stop) {
+PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCondition& stop) {
   using clock = std::chrono::steady_clock;
   Scenario scene = r.scene;
   scene.vehicle = r.vehicle;
@@ -122,7 +125,7 @@ PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& shou
   req.start = r.start;
   req.target_slot = r.slot.id;
   req.seed = r.seed;
-  req.should_stop = should_stop;
+  req.stop = stop;
   const auto t0 = clock::now();
   DrivablePlanResult found = planning.search->search(req, r.start, &margin);
   Plan& raw = found.raw;
@@ -146,16 +149,13 @@ PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& shou
     o.stats["selector"] = {{"mu_l", raw.stats.mu_l},
                            {"rho_obs", raw.stats.rho_obs},
                            {"iam_chosen", raw.stats.iam_chosen}};
-  // The CL-RRT ran when it is the planner, or when the cascade fell back to it.
-  const ClRrtPathPlanner* clrrt = planning.clrrt(found);
-  const bool clrrt_ran = clrrt && clrrt->last_result().stats.trees > 0;
-  if (clrrt_ran) {
-    const ClRrtStats& cs = clrrt->last_result().stats;
-    o.stats["clrrt"] = {{"trees", cs.trees},         {"iterations", cs.iterations},
-                        {"nodes", cs.nodes},         {"simulations", cs.simulations},
-                        {"solutions", cs.solutions}, {"cost_4_12", cs.cost}};
+  // The CL-RRT ran (grew a tree) when it is the planner, or when the cascade fell back to it.
+  if (const std::optional<ClRrtStats>& tree = found.data.clrrt) {
+    o.stats["clrrt"] = {{"trees", tree->trees},         {"iterations", tree->iterations},
+                        {"nodes", tree->nodes},         {"simulations", tree->simulations},
+                        {"solutions", tree->solutions}, {"cost_4_12", tree->cost}};
+    if (r.want_tree) o.tree = tree_to_json(found.data);
   }
-  if (r.want_tree && clrrt_ran) o.tree = tree_to_json(clrrt->last_result());
   o.stats["connection"] = {{"status", to_string(pp.connection)},
                            {"length_m", pp.connection_length},
                            {"junctions_connected", pp.junctions_connected}};
@@ -178,12 +178,12 @@ PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCheck& shou
   o.plan = io::plan_to_json(pp.plan);
   if (r.alternatives > 1) {
     o.stats["figures"] = plan_figures(pp.plan, scene, raw.stats.cost);
-    add_alternatives(r, should_stop, scene, checker, margin, found, o);
+    add_alternatives(r, stop, scene, checker, margin, found, o);
   }
   return o;
 }
 
-void CorePlannerAdapter::add_alternatives(const PlanRequest& r, const StopCheck& should_stop,
+void CorePlannerAdapter::add_alternatives(const PlanRequest& r, const StopCondition& stop,
                                           const Scenario& scene,
                                           const StateValidityChecker& checker,
                                           const StateValidityChecker& margin,
@@ -193,7 +193,7 @@ void CorePlannerAdapter::add_alternatives(const PlanRequest& r, const StopCheck&
   // Which searches: IAM (deterministic, another kind of path) unless it made the first plan,
   // then the CL-RRT with further seeds (a cascade with another seed mostly selects the same
   // planner again). Each gets at most twice the first search's time (at least 0.5 s), all of
-  // them within the request's own budget (should_stop).
+  // them within the request's own budget (`stop`).
   std::vector<std::pair<std::string, std::uint64_t>> tries;
   if (name_ != "iam") tries.emplace_back("iam", r.seed);
   for (std::uint64_t k = 1; k <= static_cast<std::uint64_t>(2 * r.alternatives); ++k)
@@ -202,7 +202,7 @@ void CorePlannerAdapter::add_alternatives(const PlanRequest& r, const StopCheck&
   const auto each = std::chrono::duration_cast<clock::duration>(
       std::chrono::duration<double, std::milli>(std::max(500.0, 2.0 * first_ms)));
   for (const auto& [planner, seed] : tries) {
-    if (static_cast<int>(taken.size()) >= r.alternatives || should_stop()) break;
+    if (static_cast<int>(taken.size()) >= r.alternatives || stop.stop_requested()) break;
     io::PlannerOptions opts = options_;
     opts.record_tree = false;
     io::DrivablePlanning planning = io::make_drivable_planning(planner, r.vehicle, opts);
@@ -210,8 +210,7 @@ void CorePlannerAdapter::add_alternatives(const PlanRequest& r, const StopCheck&
     req.start = r.start;
     req.target_slot = r.slot.id;
     req.seed = seed;
-    const auto until = clock::now() + each;
-    req.should_stop = [&should_stop, until] { return should_stop() || clock::now() >= until; };
+    req.stop = stop || io::steady_deadline(clock::now() + each);
     const auto t0 = clock::now();
     DrivablePlanResult found = planning.search->search(req, r.start, &margin);
     if (!found.processed.drivable) continue;

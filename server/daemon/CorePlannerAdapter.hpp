@@ -25,11 +25,11 @@ class CorePlannerAdapter : public Planner {
   /// `name`: "iam", "cascade" or "clrrt" (throws std::invalid_argument otherwise). `options`
   /// carries the cascade's selector, loaded once by the caller.
   CorePlannerAdapter(std::string name, io::PlannerOptions options);
-  PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) override;
+  PlanOutcome plan(const PlanRequest& request, const StopCondition& stop) override;
 
  private:
   /// request.alternatives > 1: further drivable plans, different from `first`, into o.alternatives.
-  void add_alternatives(const PlanRequest& r, const StopCheck& should_stop, const Scenario& scene,
+  void add_alternatives(const PlanRequest& r, const StopCondition& stop, const Scenario& scene,
                         const StateValidityChecker& checker, const StateValidityChecker& margin,
                         const DrivablePlanResult& first, PlanOutcome& o) const;
 

@@ -238,8 +238,9 @@ void OnlineReplanner::thread_loop() {
     const auto deadline = t0 + period * 8 / 10;
     Verdict out;
     try {
-      OnlineVerdict v = planner->update(truck.now_s, truck.truck, objs,
-                                        [deadline] { return clock_type::now() > deadline; });
+      OnlineVerdict v = planner->update(
+          truck.now_s, truck.truck, objs,
+          StopCondition::deadline([deadline] { return clock_type::now() > deadline; }));
       out.action = v.action;
       out.reason = v.reason;
       out.decel = v.decel;

@@ -10,7 +10,7 @@ namespace dockpilot::server {
 
 using nlohmann::json;
 
-PlanOutcome DirectPlanner::plan(const PlanRequest& r, const StopCheck& should_stop) {
+PlanOutcome DirectPlanner::plan(const PlanRequest& r, const StopCondition& stop) {
   PlanOutcome o;
   const double yaw = r.slot.pose.yaw;
   const double ux = std::cos(yaw), uy = std::sin(yaw);
@@ -35,8 +35,8 @@ PlanOutcome DirectPlanner::plan(const PlanRequest& r, const StopCheck& should_st
   if (std::abs(offset) > params_.max_offset)
     return refuse("trailer axle is " + std::to_string(offset) + " m off the slot axis");
   if (along < params_.min_length) return refuse("the start is not ahead of the slot");
-  if (should_stop()) {
-    o.status = "cancelled";
+  if (stop.stop_requested()) {
+    o.status = to_string(stop.stopped_status());
     o.reason = "stopped before planning";
     return o;
   }

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dockpilot/planning/StopCondition.hpp"
 #include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot::server {
@@ -32,8 +33,9 @@ struct PlanRequest {
   int alternatives = 1;
 };
 
-/// A planner's answer. `status` is the planner's own outcome word ("solved", "no_plan",
-/// "start_in_collision", "time_budget_spent", "cancelled", ...); `plan` uses
+/// A planner's answer. `status` is the planner's own outcome word (to_string(PlanStatus):
+/// "solved", "start_in_collision", "time_budget_spent", "cancelled", ...; the direct planner's
+/// "no_plan"); `plan` uses
 /// the plan format of issue 4 (status, planner, stats, vehicle, maneuvers[].direction,
 /// maneuvers[].samples[] with s, t, x_truck, y_truck, x_trailer, y_trailer, beta, delta,
 /// curvature, steering, v) and is null unless solved.
@@ -49,16 +51,14 @@ struct PlanOutcome {
   std::vector<PlanOutcome> alternatives;
 };
 
-/// Polled by a planner between iterations: true once the job is cancelled or its budget spent.
-/// The daemon reads the clock here so planners in core never have to.
-using StopCheck = std::function<bool()>;
-
 /// The seam where the real planners (IAM, cascade, CL-RRT from core/) plug in: one adapter
 /// class per planner, registered by name in the PlannerPool.
 class Planner {
  public:
   virtual ~Planner() = default;
-  virtual PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) = 0;
+  /// `stop` fires once the job is cancelled or its budget spent (the PlannerPool reads the
+  /// clock, so planners in core never have to).
+  virtual PlanOutcome plan(const PlanRequest& request, const StopCondition& stop) = 0;
 };
 
 /// Deterministic single-maneuver planner for starts already lined up with the slot: a straight
@@ -79,7 +79,7 @@ class DirectPlanner : public Planner {
   };
   DirectPlanner() = default;
   explicit DirectPlanner(Params p) : params_(p) {}
-  PlanOutcome plan(const PlanRequest& request, const StopCheck& should_stop) override;
+  PlanOutcome plan(const PlanRequest& request, const StopCondition& stop) override;
 
  private:
   Params params_;

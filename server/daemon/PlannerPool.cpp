@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "daemon/Utf8.hpp"
+#include "io/SteadyDeadline.hpp"
 
 namespace dockpilot::server {
 
@@ -124,8 +125,6 @@ void PlannerPool::worker() {
 void PlannerPool::run(PlanJob& job) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  const auto deadline = t0 + std::chrono::duration_cast<clock::duration>(
-                                 std::chrono::duration<double>(job.request.budget_s));
   PlanOutcome out;
   std::string status;
   if (job.cancel.load()) {
@@ -138,7 +137,8 @@ void PlannerPool::run(PlanJob& job) {
       job.state.status = "running";
     }
     metrics_.plans_running.fetch_add(1);
-    StopCheck stop = [&job, deadline] { return job.cancel.load() || clock::now() >= deadline; };
+    const StopCondition stop = StopCondition::cancel_flag(job.cancel) ||
+                               io::steady_deadline(job.request.budget_s, t0);
     try {
       out = planners_.at(job.request.planner)->plan(job.request, stop);
     } catch (const std::exception& e) {
@@ -155,7 +155,6 @@ void PlannerPool::run(PlanJob& job) {
     metrics_.plans_running.fetch_sub(1);
     if (job.cancel.load() && !out.solved) {
       status = "cancelled";
-      if (out.status.empty() || out.status == "time_budget_spent") out.status = "cancelled";
     } else {
       status = out.solved ? "succeeded" : "failed";
     }

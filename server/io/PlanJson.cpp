@@ -37,7 +37,7 @@ PlanStatus plan_status_from_string(const std::string& s, const std::string& poin
   for (PlanStatus st :
        {PlanStatus::Solved, PlanStatus::StartInCollision, PlanStatus::GoalInCollision,
         PlanStatus::NoEscape, PlanStatus::NoSolution, PlanStatus::TimeBudgetSpent,
-        PlanStatus::NotSelected, PlanStatus::InvalidInput})
+        PlanStatus::Cancelled, PlanStatus::NotSelected, PlanStatus::InvalidInput})
     if (s == to_string(st)) return st;
   fail(pointer, "unknown status '" + s + "'");
 }

@@ -27,33 +27,28 @@ bool is_planner_name(const std::string& name) {
 }
 
 namespace {
-PlannerInstance make_planner_with(const std::string& name, const VehicleParams& vehicle,
-                                  const PlannerOptions& options, const ClRrtParams& params) {
-  PlannerInstance out;
+std::unique_ptr<Planner> make_planner_with(const std::string& name, const VehicleParams& vehicle,
+                                           const PlannerOptions& options,
+                                           const ClRrtParams& params) {
   auto clrrt = [&] {
     auto p = std::make_unique<ClRrtPathPlanner>(params);
     p->set_record_tree(options.record_tree);
-    out.clrrt = p.get();
     return p;
   };
-  if (name == "iam") {
-    out.planner = std::make_unique<IamPlanner>(vehicle);
-  } else if (name == "clrrt") {
-    out.planner = clrrt();
-  } else if (name == "cascade") {
+  if (name == "iam") return std::make_unique<IamPlanner>(vehicle);
+  if (name == "clrrt") return clrrt();
+  if (name == "cascade") {
     const SelectorModel m =
         options.selector ? *options.selector : load_selector_file(default_selector_path());
-    out.planner = std::make_unique<CascadePlanner>(AlgorithmSelector(m),
-                                                   std::make_unique<IamPlanner>(vehicle), clrrt());
-  } else {
-    throw std::invalid_argument("unknown planner '" + name + "' (expected iam, cascade or clrrt)");
+    return std::make_unique<CascadePlanner>(AlgorithmSelector(m),
+                                            std::make_unique<IamPlanner>(vehicle), clrrt());
   }
-  return out;
+  throw std::invalid_argument("unknown planner '" + name + "' (expected iam, cascade or clrrt)");
 }
 }  // namespace
 
-PlannerInstance make_planner(const std::string& name, const VehicleParams& vehicle,
-                             const PlannerOptions& options) {
+std::unique_ptr<Planner> make_planner(const std::string& name, const VehicleParams& vehicle,
+                                      const PlannerOptions& options) {
   return make_planner_with(name, vehicle, options, drivable_clrrt_params());
 }
 
@@ -61,19 +56,19 @@ DrivablePlanning make_drivable_planning(const std::string& name, const VehiclePa
                                         const PlannerOptions& options) {
   DrivablePlanning out;
   std::vector<DrivableAttempt> attempts;
-  out.instances.push_back(make_planner_with(name, vehicle, options, drivable_clrrt_params()));
-  attempts.push_back({out.instances.back().planner.get(), name != "iam"});
+  out.planners.push_back(make_planner_with(name, vehicle, options, drivable_clrrt_params()));
+  attempts.push_back({out.planners.back().get(), name != "iam"});
   if (name != "iam") {
     // The CL-RRT alone with a tighter, then without a reverse-hitch bound: the tighter tree's
     // plans track better, the unbounded one plans where the bound leaves no path (mazes, long
     // docking rows); each keeps the 20 m straight approach.
     const double first_bound = drivable_clrrt_params().max_reverse_driven_hitch;
     for (double hitch : {0.22, std::numeric_limits<double>::infinity()}) {
-      out.instances.push_back(
+      out.planners.push_back(
           make_planner_with("clrrt", vehicle, options, drivable_clrrt_params(hitch)));
       // The 0.22 rad tree is the first attempt's tree with a tighter bound: where that one
       // found no path, this one finds none either.
-      attempts.push_back({out.instances.back().planner.get(), true, hitch < first_bound ? 0 : -1});
+      attempts.push_back({out.planners.back().get(), true, hitch < first_bound ? 0 : -1});
     }
   }
   out.search = std::make_unique<DrivablePlanSearch>(std::move(attempts), PlanPostProcessor(), 8,
@@ -89,12 +84,6 @@ Scenario with_tracking_margin(const Scenario& scenario, double margin) {
     f->rear_overhang += margin;
   }
   return out;
-}
-
-const ClRrtPathPlanner* DrivablePlanning::clrrt(const DrivablePlanResult& r) const {
-  const int i =
-      r.accepted_attempt >= 0 ? r.accepted_attempt : static_cast<int>(instances.size()) - 1;
-  return instances[static_cast<std::size_t>(i)].clrrt;
 }
 
 }  // namespace dockpilot::io

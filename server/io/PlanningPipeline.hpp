@@ -32,33 +32,26 @@ bool is_planner_name(const std::string& name);
 struct PlannerOptions {
   /// Selector of the cascade (4.1); null: read from default_selector_path() on every call.
   std::shared_ptr<const SelectorModel> selector;
-  /// The CL-RRT keeps its last search tree (PlannerInstance::clrrt->last_result().tree).
+  /// The CL-RRT hands its last search tree to the caller's PlannerData (PlannerData::tree).
   bool record_tree = false;
   /// DrivablePlanSearch threads: 2 runs the attempt that follows a failing one beside it (same
   /// result, less wall time on idle cores, more CPU time), 1 one after the other.
   int search_threads = 1;
 };
 
-struct PlannerInstance {
-  std::unique_ptr<Planner> planner;
-  /// The CL-RRT inside `planner` (the planner itself, or the cascade's fallback), owned by
-  /// `planner`; null for IAM. Read its last_result() after planning for tree and raw figures.
-  const ClRrtPathPlanner* clrrt = nullptr;
-};
-
 /// Builds the planner `name` for `vehicle`. Throws std::invalid_argument for another name or a
-/// bad selector file (the message names the file and field).
-PlannerInstance make_planner(const std::string& name, const VehicleParams& vehicle,
-                             const PlannerOptions& options = {});
+/// bad selector file (the message names the file and field). Tree and figures of a call come
+/// through Planner::plan's PlannerData.
+std::unique_ptr<Planner> make_planner(const std::string& name, const VehicleParams& vehicle,
+                                      const PlannerOptions& options = {});
 
 /// The planners of a drivable search (DrivablePlanSearch), owned, in the order they are tried:
 /// `name` itself (cascade, clrrt or iam), then for the sampling planners the CL-RRT with a
 /// reverse-hitch bound of 0.22 rad and without one. A plan is a result only when it is drivable.
+/// The tree and figures of the call that made the result are DrivablePlanResult::data.
 struct DrivablePlanning {
-  std::vector<PlannerInstance> instances;
+  std::vector<std::unique_ptr<Planner>> planners;
   std::unique_ptr<DrivablePlanSearch> search;
-  /// The CL-RRT that made the accepted plan (else the last attempt's); null for IAM.
-  const ClRrtPathPlanner* clrrt(const DrivablePlanResult& r) const;
 };
 /// The scene with the vehicle's truck and trailer footprints grown by `margin` [m] on every side:
 /// its checker is DrivablePlanSearch's `with_margin` (the driven truck's tracking error).

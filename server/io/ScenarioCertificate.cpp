@@ -124,7 +124,7 @@ std::optional<Certificate> certify_scenario(const Scenario& s, const CertifyOpti
       if (name == kTightClRrt) {
         planner = std::make_unique<ClRrtPathPlanner>(tight_params(), 1, 1, kTightClRrt);
       } else {
-        planner = make_planner(name, s.vehicle).planner;
+        planner = make_planner(name, s.vehicle);
       }
       PlanningRequest req(s, chk);
       req.seed = static_cast<std::uint64_t>(seed);

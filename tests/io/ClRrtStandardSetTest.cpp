@@ -41,8 +41,8 @@ TEST_P(ClRrtStandardSet, SolvesMostSeedsAndEveryPlanIsValid) {
       }
     }
     const TrailerAxleState end = to_trailer_axle(r.maneuvers.back().states.back(), vp);
-    EXPECT_NEAR(end.x, pb.slot.x, 1e-9);
-    EXPECT_NEAR(end.y, pb.slot.y, 1e-9);
+    EXPECT_NEAR(end.x, pb.slot_root.x, 1e-9);
+    EXPECT_NEAR(end.y, pb.slot_root.y, 1e-9);
     EXPECT_LE(r.start_error_distance, params.goal_reverse.distance + 1e-12);
   }
   EXPECT_GE(solved, seeds - 1) << GetParam();

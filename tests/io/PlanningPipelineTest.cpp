@@ -23,11 +23,9 @@ TEST(PlanningPipeline, MakesThePlannersByNameAndRefusesOthers) {
       std::make_shared<const SelectorModel>(io::load_selector_file(io::default_selector_path()));
   for (const char* name : {"iam", "cascade", "clrrt"}) {
     EXPECT_TRUE(io::is_planner_name(name));
-    const io::PlannerInstance p = io::make_planner(name, v, with_selector);
-    ASSERT_NE(p.planner, nullptr);
-    EXPECT_EQ(p.planner->name(), name);
-    // The CL-RRT is exposed wherever one is inside (itself, or the cascade's fallback).
-    EXPECT_EQ(p.clrrt != nullptr, std::string(name) != "iam") << name;
+    const std::unique_ptr<Planner> p = io::make_planner(name, v, with_selector);
+    ASSERT_NE(p, nullptr);
+    EXPECT_EQ(p->name(), name);
   }
   EXPECT_FALSE(io::is_planner_name("astar"));
   try {
@@ -44,21 +42,47 @@ TEST(PlanningPipeline, ClRrtKeepsItsTreeOnlyWhenAsked) {
   for (bool record : {false, true}) {
     io::PlannerOptions o;
     o.record_tree = record;
-    io::PlannerInstance p = io::make_planner("clrrt", sc.vehicle, o);
+    const std::unique_ptr<Planner> p = io::make_planner("clrrt", sc.vehicle, o);
     PlanningRequest req(sc, chk);
     req.seed = 3;
-    p.planner->plan(req);
-    ASSERT_GT(p.clrrt->last_result().stats.trees, 0);
-    EXPECT_EQ(!p.clrrt->last_result().tree.empty(), record);
+    PlannerData data;
+    p->plan(req, &data);
+    ASSERT_TRUE(data.clrrt.has_value());
+    ASSERT_GT(data.clrrt->trees, 0);
+    EXPECT_EQ(!data.tree.empty(), record);
+    EXPECT_FALSE(data.selector.has_value());  // no cascade ran
+  }
+}
+
+TEST(PlanningPipeline, CascadeHandsOverItsSelectorAndTheClRrtFigures) {
+  const Scenario sc = load_scenario_file(kScene);
+  TwoLevelCollisionChecker chk(sc);
+  io::PlannerOptions o;
+  o.selector =
+      std::make_shared<const SelectorModel>(io::load_selector_file(io::default_selector_path()));
+  const std::unique_ptr<Planner> p = io::make_planner("cascade", sc.vehicle, o);
+  PlanningRequest req(sc, chk);
+  req.seed = 3;
+  PlannerData data;
+  const Plan plan = p->plan(req, &data);
+  ASSERT_TRUE(data.selector.has_value());
+  EXPECT_EQ(data.selector->mu_l, plan.stats.mu_l);
+  EXPECT_EQ(data.selector->choose_iam, plan.stats.iam_chosen);
+  // The CL-RRT's figures exactly when the plan is the CL-RRT's.
+  EXPECT_EQ(data.clrrt.has_value(), plan.planner == "clrrt") << plan.planner;
+  // No PlannerData asked for: the same plan.
+  const Plan again = p->plan(req);
+  EXPECT_EQ(again.status, plan.status);
+  EXPECT_EQ(again.sample_count(), plan.sample_count());
   }
 }
 
 TEST(PlanningPipeline, PostProcessedPlanIsSmoothedAndSpeedProfiled) {
   const Scenario sc = load_scenario_file(kScene);
   TwoLevelCollisionChecker chk(sc);
-  io::PlannerInstance p = io::make_planner("iam", sc.vehicle);
+  const std::unique_ptr<Planner> p = io::make_planner("iam", sc.vehicle);
   PlanningRequest req(sc, chk);
-  const Plan raw = p.planner->plan(req);
+  const Plan raw = p->plan(req);
   ASSERT_TRUE(raw.solved()) << to_string(raw.status);
   for (const auto& m : raw.maneuvers)
     for (const auto& s : m.samples) ASSERT_EQ(s.v, 0.0);  // a planner sets no speeds

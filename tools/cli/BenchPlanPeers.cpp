@@ -17,6 +17,7 @@
 #include "OmplControlPeer.hpp"
 #include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "io/ScenarioJson.hpp"
+#include "io/SteadyDeadline.hpp"
 #include "dockpilot/planning/ClRrtPlanner.hpp"
 
 namespace dockpilot::cli {
@@ -75,8 +76,7 @@ std::vector<PeerRow> run_peer_rows(const std::vector<std::string>& planners,
       const ClRrtPlanner planner(scene.vehicle, params);
       for (int run = 1; run <= runs; ++run) {
         const auto t0 = Clock::now();
-        const auto deadline = t0 + std::chrono::duration<double, std::milli>(budget_ms);
-        auto stop = [deadline] { return Clock::now() >= deadline; };
+        const StopCondition stop = io::steady_deadline(budget_ms / 1000.0, t0);
         ClRrtResult r;
         if (name == "ompl_rrt")
           r = solve_with_ompl(OmplPeerKind::Rrt, scene.vehicle, pb, checker, stop);

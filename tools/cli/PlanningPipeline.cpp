@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "io/SteadyDeadline.hpp"
 
 namespace dockpilot::cli {
 
@@ -11,7 +12,7 @@ std::unique_ptr<Planner> make_planner(const std::string& name, const VehiclePara
   if (!io::is_planner_name(name))
     throw std::invalid_argument("--planner: unknown planner '" + name +
                                 "' (expected iam, cascade or clrrt)");
-  return io::make_planner(name, vehicle).planner;
+  return io::make_planner(name, vehicle);
 }
 
 bool take_plan_option(ArgCursor& c, PlanOptions& o) {
@@ -49,7 +50,7 @@ DrivableTimedPlan plan_drivable(const PlanOptions& o, const Scenario& sc,
   const auto deadline = t0 + std::chrono::microseconds(static_cast<long long>(o.budget_ms * 1000));
   PlanningRequest req(sc, chk);
   req.seed = o.seed;
-  req.should_stop = [deadline] { return clock::now() >= deadline; };
+  req.stop = io::steady_deadline(deadline);
   const TwoLevelCollisionChecker margin(io::with_tracking_margin(sc, io::kTrackingMargin));
   DrivableTimedPlan out;
   out.result = planning.search->search(req, vehicle_pose, &margin);
@@ -66,7 +67,7 @@ TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateVali
   const auto deadline = t0 + std::chrono::microseconds(static_cast<long long>(budget_ms * 1000));
   PlanningRequest req(sc, chk);
   req.seed = seed;
-  req.should_stop = [deadline] { return clock::now() >= deadline; };
+  req.stop = io::steady_deadline(deadline);
   TimedPlan out;
   out.plan = planner.plan(req);
   out.ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();

@@ -28,8 +28,8 @@ struct TimedPlan {
   double ms = 0.0;
 };
 
-/// Plans with a wall-clock budget (the deadline is checked through should_stop; core reads no
-/// clock) and fills stats.planning_ms.
+/// Plans with a wall-clock budget (io::steady_deadline as the request's stop condition; core
+/// reads no clock) and fills stats.planning_ms.
 TimedPlan plan_with_budget(Planner& planner, const Scenario& sc, const StateValidityChecker& chk,
                            std::uint64_t seed, double budget_ms);
 

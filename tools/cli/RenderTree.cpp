@@ -12,6 +12,7 @@
 #include "io/AtomicFile.hpp"
 #include "io/ScenarioJson.hpp"
 #include "io/SceneSvg.hpp"
+#include "io/SteadyDeadline.hpp"
 #include "io/SvgWriter.hpp"
 #include "dockpilot/planning/ClRrtPlanner.hpp"
 
@@ -63,10 +64,8 @@ int run_render_tree(const std::vector<std::string>& args) {
     const ClRrtPlanner planner(sc.vehicle, params);
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    const auto deadline = t0 + std::chrono::duration<double, std::milli>(budget_ms);
-    const ClRrtResult r = planner.solve(
-        make_clrrt_problem(sc), checker, seed, [deadline] { return clock::now() >= deadline; },
-        true);
+    const ClRrtResult r = planner.solve(make_clrrt_problem(sc), checker, seed,
+                                        io::steady_deadline(budget_ms / 1000.0, t0), true);
     const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
 
     SceneSvgOptions opt;

@@ -23,6 +23,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "dockpilot/model/KinematicModel.hpp"
+#include "dockpilot/planning/EndpointCheck.hpp"
 
 namespace dockpilot {
 namespace {
@@ -201,17 +202,14 @@ void seed_ompl(std::uint64_t seed) {
 
 ClRrtResult solve_with_ompl(OmplPeerKind kind, const VehicleParams& vp, const ClRrtProblem& pb,
                             const StateValidityChecker& checker,
-                            const std::function<bool()>& should_stop, const OmplPeerParams& op) {
+                            const StopCondition& stop, const OmplPeerParams& op) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ClRrtResult res;
-  const TruckAxleState goal = to_truck_axle(pb.start, vp);
-  const TruckAxleState root = to_truck_axle(pb.slot, vp);
-  if (std::abs(hitch_angle(goal.beta, goal.delta)) > vp.gamma_max || !checker.is_valid(goal)) {
-    res.status = ClRrtStatus::InvalidStart;
-    return res;
-  }
-  if (!checker.is_valid(root)) {
-    res.status = ClRrtStatus::InvalidGoal;
+  const TruckAxleState truck_target = to_truck_axle(pb.truck_target, vp);
+  const TruckAxleState slot_root = to_truck_axle(pb.slot_root, vp);
+  const PlanStatus ends = check_endpoints(checker, vp, truck_target, slot_root);
+  if (ends != PlanStatus::Solved) {
+    res.status = ends;
     return res;
   }
 
@@ -259,9 +257,9 @@ ClRrtResult solve_with_ompl(OmplPeerKind kind, const VehicleParams& vp, const Cl
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> start(space);
-  write(start.get(), {root, 0.0});
+  write(start.get(), {slot_root, 0.0});  // OMPL grows from the slot root, as the CL-RRT
   pdef->addStartState(start);
-  pdef->setGoal(std::make_shared<PoseGoal>(si, goal, vp, op.goal));
+  pdef->setGoal(std::make_shared<PoseGoal>(si, truck_target, vp, op.goal));
 
   ob::PlannerPtr planner;
   switch (kind) {
@@ -292,7 +290,7 @@ ClRrtResult solve_with_ompl(OmplPeerKind kind, const VehicleParams& vp, const Cl
   // Stop at the first exact solution (SST would otherwise keep improving until the budget ends),
   // so every planner is timed to its first solution as CL-RRT is to its Sol_max / TS_max rule.
   ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-      ob::PlannerTerminationCondition([&] { return should_stop && should_stop(); }),
+      ob::PlannerTerminationCondition([&] { return stop.stop_requested(); }),
       ob::exactSolnPlannerTerminationCondition(pdef));
   const ob::PlannerStatus st = planner->solve(ptc);
   ob::PlannerData data(si);
@@ -300,7 +298,7 @@ ClRrtResult solve_with_ompl(OmplPeerKind kind, const VehicleParams& vp, const Cl
   res.stats.nodes = static_cast<int>(data.numVertices());
   res.stats.trees = 1;
   if (st != ob::PlannerStatus::EXACT_SOLUTION) {
-    res.status = ClRrtStatus::Cancelled;
+    res.status = stop.stopped_status();
     return res;
   }
   auto* path = pdef->getSolutionPath()->as<oc::PathControl>();
@@ -341,15 +339,15 @@ ClRrtResult solve_with_ompl(OmplPeerKind kind, const VehicleParams& vp, const Cl
   }
   const TruckAxleState& first = states.back().s;
   const TrailerAxleState ft = to_trailer_axle(first, vp);
-  res.start_error_distance = std::hypot(ft.x - pb.start.x, ft.y - pb.start.y);
-  res.start_error_beta = std::abs(wrap_angle(first.beta - goal.beta));
-  res.start_error_delta = std::abs(wrap_angle(first.delta - goal.delta));
+  res.start_error_distance = std::hypot(ft.x - pb.truck_target.x, ft.y - pb.truck_target.y);
+  res.start_error_beta = std::abs(wrap_angle(first.beta - truck_target.beta));
+  res.start_error_delta = std::abs(wrap_angle(first.delta - truck_target.delta));
   res.stats.cost =
       length + op.k_ang * (res.start_error_beta + res.start_error_delta) +
       op.k_c * static_cast<double>(res.maneuvers.size() > 0 ? res.maneuvers.size() - 1 : 0);
   res.stats.cost_before_optimization = res.stats.cost;
   res.stats.solutions = 1;
-  res.status = ClRrtStatus::Solved;
+  res.status = PlanStatus::Solved;
   return res;
 }
 

@@ -43,14 +43,14 @@ struct OmplPeerParams {
   double k_c = 5.0;
 };
 
-/// Runs one OMPL control planner on a CL-RRT problem until it finds a path or `should_stop`
-/// returns true. The result uses CL-RRT's value type: Solved, InvalidStart / InvalidGoal, or
-/// Cancelled when the budget ran out without an exact solution; stats.nodes is the size of the
+/// Runs one OMPL control planner on a CL-RRT problem until it finds a path or `stop` fires. The
+/// result uses CL-RRT's value type: Solved, StartInCollision / GoalInCollision, or
+/// stop.stopped_status() when the budget ran out without an exact solution; stats.nodes is the size of the
 /// planner's graph. OMPL seeds its generators once per process (ompl::RNG::setSeed), so runs in
 /// one process differ and a process is reproducible only as a whole.
 ClRrtResult solve_with_ompl(OmplPeerKind kind, const VehicleParams& vehicle,
                             const ClRrtProblem& problem, const StateValidityChecker& checker,
-                            const std::function<bool()>& should_stop,
+                            const StopCondition& stop,
                             const OmplPeerParams& params = {});
 
 /// Seeds OMPL's process-wide generator; call once, before the first solve_with_ompl.

@@ -50,10 +50,8 @@ const OBSTACLE_SIZE: Record<ObstacleType, [number, number]> = {
 /** Why there is no plan, in words, by the planner's status word. */
 const NO_PLAN_WORDS: Record<string, string> = {
   start_in_collision: 'The start pose collides with an obstacle, leaves the workspace or exceeds the hitch-angle bound.',
-  invalid_start: 'The start pose collides with an obstacle, leaves the workspace or exceeds the hitch-angle bound.',
   goal_in_collision: 'The target slot is blocked: the parked truck and trailer would collide there.',
-  invalid_goal: 'The target slot is blocked: the parked truck and trailer would collide there.',
-  no_escape: 'No collision-free way out of the start pose was found.',
+  no_escape: 'No collision-free way out of the target slot was found (the IAM planner plans its path from the slot outwards).',
   no_solution: 'No collision-free path into the slot was found.',
   no_path: 'No collision-free path into the slot was found within the iteration budget.',
   time_budget_spent: 'The time budget ran out before a path was found; a larger budget or CL-RRT may succeed.',

@@ -36,6 +36,8 @@ const char* to_string(PlanStatus s) {
       return "no_solution";
     case PlanStatus::TimeBudgetSpent:
       return "time_budget_spent";
+    case PlanStatus::Cancelled:
+      return "cancelled";
     case PlanStatus::NotSelected:
       return "not_selected";
     case PlanStatus::InvalidInput:

@@ -55,14 +55,19 @@ struct Maneuver {
   }
 };
 
-/// Why a planner did (not) produce a plan. Expected outcomes are values, not exceptions.
+/// Why a planner did (not) produce a plan: the one status vocabulary of every planner (IAM,
+/// CL-RRT, cascade, drivable search). Expected outcomes are values, not exceptions. "Start" is
+/// the truck-trailer's configuration and "goal" the one in the slot, whichever way a planner
+/// searches (the CL-RRT grows its tree from the slot).
 enum class PlanStatus {
   Solved,            ///< a collision-free plan ending exactly in the slot
-  StartInCollision,  ///< the initial configuration is not valid
+  StartInCollision,  ///< the initial configuration is not valid (in collision, outside the
+                     ///< workspace or beyond the hitch bound)
   GoalInCollision,   ///< the final configuration in the slot is not valid
   NoEscape,          ///< IAM: no collision-free escape maneuver M4 from the slot
   NoSolution,        ///< no M1/M2 (IAM) or no path (sampling) within the bounds
-  TimeBudgetSpent,   ///< the caller's should_stop fired before a plan was found
+  TimeBudgetSpent,   ///< the caller's deadline passed before a plan was found
+  Cancelled,         ///< the caller cancelled the call before a plan was found
   NotSelected,       ///< cascade: the selector chose a planner that is not available
   InvalidInput,      ///< the request is malformed (unknown target slot, ...)
 };

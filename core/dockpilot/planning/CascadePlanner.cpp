@@ -10,7 +10,7 @@ CascadePlanner::CascadePlanner(AlgorithmSelector selector, std::unique_ptr<Plann
   if (!iam_) throw std::invalid_argument("CascadePlanner: the IAM planner is required");
 }
 
-Plan CascadePlanner::plan(const PlanningRequest& req) {
+Plan CascadePlanner::plan(const PlanningRequest& req, PlannerData* data) const {
   const ParkingSlot* slot = find_slot(req.scenario, req.target_slot);
   if (!slot) {
     Plan p;
@@ -19,6 +19,7 @@ Plan CascadePlanner::plan(const PlanningRequest& req) {
     return p;
   }
   const SelectorDecision d = selector_.decide(req.scenario, req.start, *slot);
+  if (data) data->selector = d;
   auto tag = [&](Plan p) {
     p.stats.mu_l = d.mu_l;
     p.stats.rho_obs = d.rho_obs;
@@ -27,7 +28,7 @@ Plan CascadePlanner::plan(const PlanningRequest& req) {
   };
   Plan first;
   if (d.choose_iam) {
-    first = iam_->plan(req);
+    first = iam_->plan(req, data);
     if (first.solved() || !fallback_ || first.status == PlanStatus::StartInCollision ||
         first.status == PlanStatus::GoalInCollision || first.status == PlanStatus::InvalidInput)
       return tag(std::move(first));
@@ -38,7 +39,7 @@ Plan CascadePlanner::plan(const PlanningRequest& req) {
     p.status = PlanStatus::NotSelected;
     return tag(std::move(p));
   }
-  Plan second = fallback_->plan(req);
+  Plan second = fallback_->plan(req, data);
   if (d.choose_iam) {
     // Effort of the failed IAM attempt is part of the cascade's effort.
     second.stats.evaluations += first.stats.evaluations;

@@ -11,14 +11,15 @@ namespace dockpilot {
 /// chosen, and the sampling planner runs when IAM is not chosen or fails. Both planners are
 /// behind the Planner interface; `fallback` may be null (then a case IAM does not take ends with
 /// PlanStatus::NotSelected, or IAM's own status when it was chosen and failed). The plan's
-/// `planner` names the planner that produced it; stats carry mu_L, rho_obs and the choice.
+/// `planner` names the planner that produced it; stats carry mu_L, rho_obs and the choice, and so
+/// does PlannerData::selector (with the figures of the planner that ran).
 class CascadePlanner : public Planner {
  public:
   CascadePlanner(AlgorithmSelector selector, std::unique_ptr<Planner> iam,
                  std::unique_ptr<Planner> fallback);
 
   std::string name() const override { return "cascade"; }
-  Plan plan(const PlanningRequest& request) override;
+  Plan plan(const PlanningRequest& request, PlannerData* data = nullptr) const override;
 
   const AlgorithmSelector& selector() const { return selector_; }
 

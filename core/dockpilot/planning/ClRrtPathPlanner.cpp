@@ -40,23 +40,7 @@ Plan ClRrtPathPlanner::to_plan(const ClRrtResult& r, const VehicleParams& vp,
   Plan plan;
   plan.planner = name;
   plan.vehicle = vp;
-  switch (r.status) {
-    case ClRrtStatus::Solved:
-      plan.status = PlanStatus::Solved;
-      break;
-    case ClRrtStatus::InvalidStart:
-      plan.status = PlanStatus::StartInCollision;
-      break;
-    case ClRrtStatus::InvalidGoal:
-      plan.status = PlanStatus::GoalInCollision;
-      break;
-    case ClRrtStatus::NoSolution:
-      plan.status = PlanStatus::NoSolution;
-      break;
-    case ClRrtStatus::Cancelled:
-      plan.status = PlanStatus::TimeBudgetSpent;
-      break;
-  }
+  plan.status = r.status;
   plan.maneuvers = to_maneuvers(r.maneuvers, vp);
   plan.stats.iterations = r.stats.iterations;
   plan.stats.evaluations = r.stats.simulations;
@@ -67,30 +51,34 @@ Plan ClRrtPathPlanner::to_plan(const ClRrtResult& r, const VehicleParams& vp,
   return plan;
 }
 
-Plan ClRrtPathPlanner::plan(const PlanningRequest& request) {
+Plan ClRrtPathPlanner::plan(const PlanningRequest& request, PlannerData* data) const {
   const auto problem = make_clrrt_problem(request.scenario, request.start, request.target_slot);
   if (!problem) {
     Plan p;
     p.planner = name_;
     p.vehicle = request.scenario.vehicle;
     p.status = PlanStatus::InvalidInput;
-    last_ = {};
     return p;
   }
   const ClRrtPlanner planner(request.scenario.vehicle, params_);
+  ClRrtResult result;
   if (trees_ == 1) {
     ClRrtPlanner::AcceptSolution accept;
     if (request.accept)
       accept = [&](const ClRrtResult& r) {
         return request.accept(to_plan(r, request.scenario.vehicle, name_));
       };
-    last_ = planner.solve(*problem, request.checker, request.seed, request.should_stop,
-                          record_tree_, accept);
+    result = planner.solve(*problem, request.checker, request.seed, request.stop,
+                           record_tree_ && data, accept);
   } else {
-    last_ = ParallelClRrt(planner, trees_, threads_)
-                .solve(*problem, request.checker, request.seed, request.should_stop);
+    result = ParallelClRrt(planner, trees_, threads_)
+                 .solve(*problem, request.checker, request.seed, request.stop);
   }
-  return to_plan(last_, request.scenario.vehicle, name_);
+  if (data && result.stats.trees > 0) {
+    data->clrrt = result.stats;
+    data->tree = std::move(result.tree);
+  }
+  return to_plan(result, request.scenario.vehicle, name_);
 }
 
 }  // namespace dockpilot

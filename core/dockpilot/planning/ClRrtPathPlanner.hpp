@@ -12,9 +12,8 @@ namespace dockpilot {
 /// Planner interface, so the cascade and the command line treat it like IAM. The vehicle is the
 /// scenario's; the seed, start, target slot and stop predicate come with each request.
 ///
-/// Status mapping: Solved -> Solved, InvalidStart -> StartInCollision, InvalidGoal ->
-/// GoalInCollision, NoSolution -> NoSolution, Cancelled -> TimeBudgetSpent; an unknown target
-/// slot -> InvalidInput. Plan::stats.cost is Plan::path_cost() (comparable with IAM); the CL-RRT
+/// The plan's status is the search's (one PlanStatus vocabulary); an unknown target slot ->
+/// InvalidInput. Plan::stats.cost is Plan::path_cost() (comparable with IAM); the CL-RRT
 /// cost (4.12) is in ClRrtResult.
 class ClRrtPathPlanner : public Planner {
  public:
@@ -23,13 +22,12 @@ class ClRrtPathPlanner : public Planner {
                             std::string name = "clrrt");
 
   std::string name() const override { return name_; }
-  Plan plan(const PlanningRequest& request) override;
+  /// `data` receives the search's figures (PlannerData::clrrt, when a tree was grown) and, with
+  /// set_record_tree, its last tree.
+  Plan plan(const PlanningRequest& request, PlannerData* data = nullptr) const override;
 
-  /// The last raw result (tree statistics, (4.12) cost, start residual), for benchmarks.
-  const ClRrtResult& last_result() const { return last_; }
-
-  /// Keep the last tree grown in last_result().tree, for display (single-tree searches only;
-  /// the parallel search does not record).
+  /// Hand the last tree grown to PlannerData::tree, for display (single-tree searches only; the
+  /// parallel search does not record).
   void set_record_tree(bool on) { record_tree_ = on; }
 
   /// Converts a CL-RRT result into a Plan for `vehicle` (samples with arc length, poses of both
@@ -46,7 +44,6 @@ class ClRrtPathPlanner : public Planner {
   int threads_;
   std::string name_;
   bool record_tree_ = false;
-  ClRrtResult last_;
 };
 
 }  // namespace dockpilot

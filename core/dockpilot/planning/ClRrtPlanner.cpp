@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "dockpilot/planning/ClRrtSearch.hpp"
+#include "dockpilot/planning/EndpointCheck.hpp"
 
 namespace dockpilot {
 namespace {
@@ -15,22 +16,18 @@ namespace {
 // The outer loop of Table 6.1 over one ClRrtSearch: restarts while nothing is found, stops at
 // Sol_max solutions or, once solved, at the shortened budget TS_max / T_max.
 ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleParams& vp,
-                       const StateValidityChecker& checker,
-                       const std::function<bool()>& should_stop, bool record_tree,
-                       const ClRrtPlanner::AcceptSolution& accept) {
+                       const StateValidityChecker& checker, const StopCondition& stop,
+                       bool record_tree, const ClRrtPlanner::AcceptSolution& accept) {
   ClRrtResult res;
-  const TruckAxleState goal = search.goal();
-  if (std::abs(hitch_angle(goal.beta, goal.delta)) > vp.gamma_max || !checker.is_valid(goal)) {
-    res.status = ClRrtStatus::InvalidStart;
-    return res;
-  }
-  if (!checker.is_valid(search.root())) {
-    res.status = ClRrtStatus::InvalidGoal;
+  const TruckAxleState target = search.truck_target();
+  const PlanStatus ends = check_endpoints(checker, vp, target, search.slot_root());
+  if (ends != PlanStatus::Solved) {
+    res.status = ends;
     return res;
   }
   auto& found = search.solutions();
-  bool cancelled = false;
-  for (int tree = 0; tree < p.max_trees && found.empty() && !cancelled; ++tree) {
+  bool stopped = false;
+  for (int tree = 0; tree < p.max_trees && found.empty() && !stopped; ++tree) {
     ++res.stats.trees;
     search.reset_tree();
     search.try_goal(search.base());
@@ -39,8 +36,8 @@ ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleP
     for (int it = 0; it < p.iterations_per_tree; ++it) {
       if (static_cast<int>(found.size()) >= p.enough_solutions) break;
       if (!found.empty() && it >= solved_budget) break;
-      if (should_stop && should_stop()) {
-        cancelled = true;
+      if (stop.stop_requested()) {
+        stopped = true;
         break;
       }
       ++res.stats.iterations;
@@ -54,7 +51,7 @@ ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleP
   res.stats.simulations = search.simulations();
   res.stats.collision_checks = search.collision_checks();
   if (found.empty()) {
-    res.status = cancelled ? ClRrtStatus::Cancelled : ClRrtStatus::NoSolution;
+    res.status = stopped ? stop.stopped_status() : PlanStatus::NoSolution;
     return res;
   }
   // Cheapest solution first (ties: the first found).
@@ -68,7 +65,7 @@ ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleP
   for (std::size_t k = 0; k < offered; ++k) {
     ClRrtSearch::Solution sol = std::move(found[k]);
     res.stats.cost_before_optimization = sol.cost;
-    if (p.optimize) sol = search.optimize(std::move(sol), should_stop);
+    if (p.optimize) sol = search.optimize(std::move(sol), stop);
     res.stats.cost = sol.cost;
     res.stats.shortcuts = search.shortcuts();
     res.stats.simulations = search.simulations();
@@ -76,15 +73,15 @@ ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleP
     res.maneuvers = search.to_maneuvers(sol);
     const TruckAxleState& first = res.maneuvers.front().states.front();
     const Direction d0 = sol.branches.back().dir;
-    const Pose2 a = guidance_pose(first, vp, d0), g = guidance_pose(goal, vp, d0);
-    res.start_error_distance = std::hypot(a.x - g.x, a.y - g.y);
-    res.start_error_beta = std::abs(wrap_angle(first.beta - goal.beta));
-    res.start_error_delta = std::abs(wrap_angle(first.delta - goal.delta));
-    res.status = ClRrtStatus::Solved;
+    const Pose2 planned = guidance_pose(first, vp, d0), wanted = guidance_pose(target, vp, d0);
+    res.start_error_distance = std::hypot(planned.x - wanted.x, planned.y - wanted.y);
+    res.start_error_beta = std::abs(wrap_angle(first.beta - target.beta));
+    res.start_error_delta = std::abs(wrap_angle(first.delta - target.delta));
+    res.status = PlanStatus::Solved;
     res.solution_rank = static_cast<int>(k);
     if (!accept || accept(res)) return res;
     if (!best) best = res;
-    if (should_stop && should_stop()) break;
+    if (stop.stop_requested()) break;
   }
   // The best one's costs with the effort of every solution offered.
   best->accepted = false;
@@ -96,30 +93,14 @@ ClRrtResult run_search(ClRrtSearch& search, const ClRrtParams& p, const VehicleP
 
 }  // namespace
 
-const char* to_string(ClRrtStatus s) {
-  switch (s) {
-    case ClRrtStatus::Solved:
-      return "solved";
-    case ClRrtStatus::InvalidStart:
-      return "invalid_start";
-    case ClRrtStatus::InvalidGoal:
-      return "invalid_goal";
-    case ClRrtStatus::NoSolution:
-      return "no_solution";
-    case ClRrtStatus::Cancelled:
-      return "cancelled";
-  }
-  return "unknown";
-}
-
 std::optional<ClRrtProblem> make_clrrt_problem(const Scenario& scenario,
-                                               const TrailerAxleState& start,
+                                               const TrailerAxleState& truck,
                                                const std::string& slot_id) {
   for (const ParkingSlot& slot : scenario.slots) {
     if (slot.id != slot_id) continue;
     ClRrtProblem p;
-    p.start = start;
-    p.slot = {slot.pose.yaw, slot.pose.yaw, slot.pose.x, slot.pose.y};
+    p.truck_target = truck;
+    p.slot_root = {slot.pose.yaw, slot.pose.yaw, slot.pose.x, slot.pose.y};
     p.workspace = scenario.workspace;
     p.grid = scenario.grid ? &*scenario.grid : nullptr;
     return p;
@@ -146,15 +127,23 @@ ClRrtPlanner::ClRrtPlanner(const VehicleParams& vehicle, const ClRrtParams& para
     throw std::invalid_argument("ClRrtParams: cell sizes and steps must be > 0");
   if (!(params.root_straight >= 0.0))
     throw std::invalid_argument("ClRrtParams::root_straight: must be >= 0 [m]");
+  for (double sigma : {params.sigma_x_forward_mid, params.sigma_y_forward_mid,
+                       params.sigma_x_forward_interim, params.sigma_y_forward_interim,
+                       params.sigma_interim_min, params.sigma_x_reverse_mid,
+                       params.sigma_y_reverse_mid, params.sigma_x_reverse_goal,
+                       params.sigma_y_reverse_goal})
+    if (!(sigma > 0.0)) throw std::invalid_argument("ClRrtParams: sampling sigmas must be > 0 [m]");
+  if (!(params.sigma_x_interim_slope >= 0.0) || !(params.sigma_y_interim_slope >= 0.0))
+    throw std::invalid_argument("ClRrtParams: interim sigma slopes must be >= 0 [m/m]");
   if (!(params.max_reverse_driven_hitch > 0.0))
     throw std::invalid_argument("ClRrtParams::max_reverse_driven_hitch: must be > 0 [rad]");
 }
 
 ClRrtResult ClRrtPlanner::solve(const ClRrtProblem& problem, const StateValidityChecker& checker,
-                                std::uint64_t seed, const std::function<bool()>& should_stop,
+                                std::uint64_t seed, const StopCondition& stop,
                                 bool record_tree, const AcceptSolution& accept) const {
   ClRrtSearch search(vehicle_, params_, problem, checker, seed);
-  return run_search(search, params_, vehicle_, checker, should_stop, record_tree, accept);
+  return run_search(search, params_, vehicle_, checker, stop, record_tree, accept);
 }
 
 std::vector<ClRrtTreeEdge> tree_edges(const ClRrtSearch& search) {
@@ -172,7 +161,7 @@ std::vector<ClRrtTreeEdge> tree_edges(const ClRrtSearch& search) {
 }
 
 double ClRrtPlanner::cost(const std::vector<ClRrtManeuver>& maneuvers,
-                          const TrailerAxleState& start) const {
+                          const TrailerAxleState& truck_target) const {
   if (maneuvers.empty()) return std::numeric_limits<double>::infinity();
   double len = 0.0;
   for (const ClRrtManeuver& m : maneuvers) {
@@ -182,8 +171,8 @@ double ClRrtPlanner::cost(const std::vector<ClRrtManeuver>& maneuvers,
   }
   const TruckAxleState& f = maneuvers.front().states.front();
   return len +
-         params_.k_ang * (std::abs(wrap_angle(f.beta - start.beta)) +
-                          std::abs(wrap_angle(f.delta - start.delta))) +
+         params_.k_ang * (std::abs(wrap_angle(f.beta - truck_target.beta)) +
+                          std::abs(wrap_angle(f.delta - truck_target.delta))) +
          params_.k_c * static_cast<double>(maneuvers.size() - 1);
 }
 

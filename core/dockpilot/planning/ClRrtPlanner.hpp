@@ -10,13 +10,15 @@
 #include "dockpilot/collision/StateValidityChecker.hpp"
 #include "dockpilot/model/TruckTrailerState.hpp"
 #include "dockpilot/model/VehicleParams.hpp"
+#include "dockpilot/plan/Plan.hpp"
 #include "dockpilot/planning/BranchSimulator.hpp"
+#include "dockpilot/planning/StopCondition.hpp"
 #include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot {
 
-/// Goal requirements of one reaching direction (Table 6.3): the goal is the truck-trailer's
-/// current configuration, reached by the tree that grows from the slot.
+/// Goal requirements of one reaching direction (Table 6.3): the tree grows from the slot root, and
+/// its goal is the truck target, the truck-trailer's current configuration.
 struct ClRrtGoalTolerance {
   double distance = 0.4;  ///< [m] position error of the guidance point (eps_d)
   double beta = 0.15;     ///< [rad] truck yaw error (eps_beta)
@@ -32,7 +34,7 @@ enum class ClRrtSampling {
 
 /// CL-RRT parameters. Defaults: Tables 4.1, 6.1, 6.2 and 6.3, with the thesis's time budgets
 /// (MATLAB, seconds) replaced by iteration budgets, because core reads no clock; the caller
-/// bounds wall time with the should_stop predicate of solve().
+/// bounds wall time with the StopCondition of solve().
 struct ClRrtParams {
   // --- outer loop (Table 6.1) ---
   int iterations_per_tree = 1500;       ///< T_max as expansion iterations of one tree
@@ -68,11 +70,32 @@ struct ClRrtParams {
   double k_rev = 1.0;
 
   // --- sampling (Table 4.1, scaled to the workspace) ---
+  // Four biases, each a probability and the standard deviations [m] of its normal law on the
+  // reference field (scaled by workspace extent / reference extent, see below). The tree's
+  // forward branches are driven in reverse and its reverse branches forward.
   ClRrtSampling sampling = ClRrtSampling::Standard;
+  /// Forward branch towards a sample around the workspace midpoint.
   double p_forward_mid = 0.28;
+  double sigma_x_forward_mid = 67.4;  ///< [m]
+  double sigma_y_forward_mid = 14.7;  ///< [m]
+  /// Forward branch towards a sample around the middle of the workspace midpoint and the
+  /// interim point P_m (L_m from the slot root towards the truck target). The sigmas shrink as
+  /// L_m grows: sigma = max(sigma_min, sigma_interim - slope * L_m), L_m in reference metres.
   double p_forward_interim = 0.52;
+  double sigma_x_forward_interim = 33.7;  ///< [m] at L_m = 0
+  double sigma_y_forward_interim = 14.7;  ///< [m] at L_m = 0
+  double sigma_x_interim_slope = 0.8;     ///< [m/m] decrease of sigma_x per metre of L_m
+  double sigma_y_interim_slope = 0.2;     ///< [m/m] decrease of sigma_y per metre of L_m
+  double sigma_interim_min = 1.0;         ///< [m] lower bound of both interim sigmas
+  /// Reverse branch towards a sample around the workspace midpoint.
   double p_reverse_mid = 0.15;
+  double sigma_x_reverse_mid = 44.5;  ///< [m]
+  double sigma_y_reverse_mid = 14.7;  ///< [m]
+  /// Reverse branch towards a sample around the middle of the workspace midpoint and the truck
+  /// target P_f.
   double p_reverse_goal = 0.05;
+  double sigma_x_reverse_goal = 35.6;  ///< [m]
+  double sigma_y_reverse_goal = 11.8;  ///< [m]
   /// Size of the thesis's test field that the sigmas of Table 4.1 were tuned for [m]; sigmas are
   /// scaled by workspace extent / reference extent (parameters.md).
   double reference_extent_x = 135.0;
@@ -114,32 +137,26 @@ struct ClRrtParams {
   BranchSimulatorParams simulation;
 };
 
-/// A planning request in the frame of the scene.
+/// A planning request in the frame of the scene. The tree grows from the slot root towards the
+/// truck target; the plan drives the other way, from the truck target into the slot.
 struct ClRrtProblem {
-  TrailerAxleState start;  ///< the truck-trailer's current configuration (the tree's goal)
-  TrailerAxleState slot;   ///< final configuration in the slot (the tree's root)
+  TrailerAxleState truck_target;  ///< the truck-trailer's current configuration: where the
+                                  ///< tree has to arrive, where the plan starts
+  TrailerAxleState slot_root;     ///< final configuration in the slot: the tree's root, where
+                                  ///< the plan ends
   Workspace workspace;     ///< sampling bounds
   /// Occupancy map for the cell-based sampling and the arc pre-check; may be null. Collision
   /// checking of the vehicle goes through the StateValidityChecker only.
   const OccupancyGrid* grid = nullptr;
 };
 
-/// Builds the problem of a scene: start = scenario.initial, root = the target slot's pose
-/// (trailer axle, beta = delta = slot yaw). Throws std::invalid_argument for an unknown slot.
+/// Builds the problem of a scene: truck target = scenario.initial, slot root = the target slot's
+/// pose (trailer axle, beta = delta = slot yaw). Throws std::invalid_argument for an unknown slot.
 ClRrtProblem make_clrrt_problem(const Scenario& scenario);
-/// The same for another start and slot id; nullopt when no slot has that id.
+/// The same for another truck configuration and slot id; nullopt when no slot has that id.
 std::optional<ClRrtProblem> make_clrrt_problem(const Scenario& scenario,
-                                               const TrailerAxleState& start,
+                                               const TrailerAxleState& truck,
                                                const std::string& slot_id);
-
-enum class ClRrtStatus {
-  Solved,        ///< a plan was found (possibly before should_stop fired)
-  InvalidStart,  ///< the start configuration is in collision or beyond the hitch bound
-  InvalidGoal,   ///< the slot configuration is in collision
-  NoSolution,    ///< every tree spent its iteration budget without reaching the start
-  Cancelled,     ///< should_stop fired before any solution was found
-};
-const char* to_string(ClRrtStatus s);
 
 struct ClRrtStats {
   int iterations = 0;        ///< expansion iterations over all trees
@@ -168,13 +185,17 @@ struct ClRrtTreeEdge {
 };
 
 struct ClRrtResult {
-  ClRrtStatus status = ClRrtStatus::NoSolution;
+  /// Solved (possibly after the stop condition fired), StartInCollision (the truck target is in
+  /// collision or beyond the hitch bound), GoalInCollision (the slot root is in collision),
+  /// NoSolution (every tree spent its iteration budget without reaching the truck target),
+  /// Cancelled or TimeBudgetSpent (the stop condition fired before any solution).
+  PlanStatus status = PlanStatus::NoSolution;
   ClRrtStats stats;
   /// Driving order: maneuvers[0] starts near the truck's configuration, the last ends exactly in
   /// the slot. Empty unless solved.
   std::vector<ClRrtManeuver> maneuvers;
-  /// Residual between the plan's first pose and the start: guidance-point distance [m] and yaw
-  /// errors [rad], left to the steering connection (4.5).
+  /// Residual between the plan's first pose and the truck target: guidance-point distance [m]
+  /// and yaw errors [rad], left to the steering connection (4.5).
   double start_error_distance = 0.0;
   double start_error_beta = 0.0;
   double start_error_delta = 0.0;
@@ -184,15 +205,15 @@ struct ClRrtResult {
   int solution_rank = 0;
   bool accepted = true;
 
-  bool solved() const { return status == ClRrtStatus::Solved; }
+  bool solved() const { return status == PlanStatus::Solved; }
 };
 
 class ClRrtSearch;
 /// The alive branches of a tree, for pictures (Fig. 4.7, 4.10).
 std::vector<ClRrtTreeEdge> tree_edges(const ClRrtSearch& search);
 
-/// Closed-loop RRT of section 4.3 for the truck-semitrailer: the tree grows from the parking
-/// slot towards the truck's configuration by closed-loop simulations of the model (3.1) under
+/// Closed-loop RRT of section 4.3 for the truck-semitrailer: the tree grows from the slot root
+/// towards the truck target (the truck's configuration) by closed-loop simulations of the model (3.1) under
 /// the forward or reverse controller, so that the final pose error in the slot is zero and the
 /// residual at the start is left to the controller. Deterministic for a seed; thread-safe (solve
 /// is const, every run owns its state; the checker must be callable from several threads).
@@ -200,19 +221,20 @@ class ClRrtPlanner {
  public:
   ClRrtPlanner(const VehicleParams& vehicle, const ClRrtParams& params = {});
 
-  /// Plans. `should_stop` (may be empty) is polled once per iteration: when it returns true the
-  /// best solution so far is returned (status Solved), or Cancelled when there is none.
+  /// Plans. `stop` is polled once per iteration: when it fires the best solution so far is
+  /// returned (status Solved), or stop.stopped_status() when there is none.
   /// `accept` (may be empty) is the caller's verdict on an optimised solution: when it rejects
   /// the best one, up to ClRrtParams::max_alternatives further solutions are optimised and
   /// offered in cost order, and the first accepted is returned; when it rejects every one
   /// offered, the best is returned with `accepted` false.
   using AcceptSolution = std::function<bool(const ClRrtResult&)>;
   ClRrtResult solve(const ClRrtProblem& problem, const StateValidityChecker& checker,
-                    std::uint64_t seed, const std::function<bool()>& should_stop = {},
+                    std::uint64_t seed, const StopCondition& stop = {},
                     bool record_tree = false, const AcceptSolution& accept = {}) const;
 
-  /// (4.12) of maneuvers ending at the slot, starting near `start`.
-  double cost(const std::vector<ClRrtManeuver>& maneuvers, const TrailerAxleState& start) const;
+  /// (4.12) of maneuvers ending at the slot root, starting near `truck_target`.
+  double cost(const std::vector<ClRrtManeuver>& maneuvers,
+              const TrailerAxleState& truck_target) const;
 
   const ClRrtParams& params() const { return params_; }
   const VehicleParams& vehicle() const { return vehicle_; }

@@ -87,7 +87,7 @@ ClRrtSearch::ClRrtSearch(const VehicleParams& vehicle, const ClRrtParams& params
       rng_(seed),
       idx_fwd_(params.index_cell),
       idx_rev_(params.index_cell) {
-  root_ = to_truck_axle(problem.slot, vp_);
+  root_ = to_truck_axle(problem.slot_root, vp_);
   const Workspace& w = problem.workspace;
   mid_ = {0.5 * (w.x_min + w.x_max), 0.5 * (w.y_min + w.y_max)};
   sx_ = std::max(1e-3, (w.x_max - w.x_min) / p_.reference_extent_x);
@@ -96,13 +96,13 @@ ClRrtSearch::ClRrtSearch(const VehicleParams& vehicle, const ClRrtParams& params
   kappa_fwd_ = 0.9 * vp_.max_curvature();
   const double g = p_.simulation.max_hitch_reference;
   kappa_rev_ = std::sin(g) / (vp_.L1 - vp_.H * std::cos(g));
-  set_goal(problem.start);
+  set_truck_target(problem.truck_target);
   build_sampling_cells();
 }
 
-void ClRrtSearch::set_goal(const TrailerAxleState& start) {
-  problem_.start = start;
-  goal_ = to_truck_axle(start, vp_);
+void ClRrtSearch::set_truck_target(const TrailerAxleState& target) {
+  problem_.truck_target = target;
+  target_ = to_truck_axle(target, vp_);
 }
 
 void ClRrtSearch::reset_tree(bool with_straight) {
@@ -297,47 +297,53 @@ bool ClRrtSearch::point_free(double x, double y) const {
 
 void ClRrtSearch::draw_sample(Direction& dir, double& x, double& y) {
   // Table 4.1 rows: {forward mid, forward (mid + P_m)/2, reverse mid, reverse (mid + P_f)/2}.
-  double pr[4] = {p_.p_forward_mid, p_.p_forward_interim, p_.p_reverse_mid, p_.p_reverse_goal};
-  if (p_.sampling == ClRrtSampling::Maze) pr[1] = 0.0;
+  double probability[4] = {p_.p_forward_mid, p_.p_forward_interim, p_.p_reverse_mid,
+                           p_.p_reverse_goal};
+  if (p_.sampling == ClRrtSampling::Maze) probability[1] = 0.0;
   if (p_.sampling == ClRrtSampling::MidpointOnly) {
-    pr[0] += pr[1];
-    pr[1] = 0.0;
-    pr[2] += pr[3];
-    pr[3] = 0.0;
+    probability[0] += probability[1];
+    probability[1] = 0.0;
+    probability[2] += probability[3];
+    probability[3] = 0.0;
   }
-  const double total = pr[0] + pr[1] + pr[2] + pr[3];
+  const double total = probability[0] + probability[1] + probability[2] + probability[3];
   const double u = rng_.uniform() * total;
   int row = 0;
-  for (double acc = pr[0]; row < 3 && u >= acc; acc += pr[++row]) {
+  for (double acc = probability[0]; row < 3 && u >= acc; acc += probability[++row]) {
   }
   dir = row < 2 ? Direction::Forward : Direction::Reverse;
-  double bx = mid_.x, by = mid_.y, sgx = 67.4, sgy = 14.7;
-  const TrailerAxleState& ps = problem_.slot;
-  const TrailerAxleState& pf = problem_.start;
+  // Centre and standard deviations [m] of the row's normal law (reference field, scaled below).
+  double centre_x = mid_.x, centre_y = mid_.y;
+  double sigma_x = p_.sigma_x_forward_mid, sigma_y = p_.sigma_y_forward_mid;
+  const TrailerAxleState& slot = problem_.slot_root;      // P_s
+  const TrailerAxleState& truck = problem_.truck_target;  // P_f
   if (row == 1) {
-    // Interim point P_m: L_m along the line from the slot P_s towards the start P_f.
+    // Interim point P_m: L_m along the line from the slot P_s towards the truck P_f.
     const double lm = rng_.uniform(p_.lm_min, p_.lm_max);
-    const double dx = pf.x - ps.x, dy = pf.y - ps.y;
+    const double dx = truck.x - slot.x, dy = truck.y - slot.y;
     const double d = std::max(1e-9, std::hypot(dx, dy));
-    const double pmx = ps.x + lm * s_len_ * dx / d, pmy = ps.y + lm * s_len_ * dy / d;
-    bx = 0.5 * (mid_.x + pmx);
-    by = 0.5 * (mid_.y + pmy);
-    sgx = std::max(1.0, 33.7 - 0.8 * lm);
-    sgy = std::max(1.0, 14.7 - 0.2 * lm);
+    const double pmx = slot.x + lm * s_len_ * dx / d, pmy = slot.y + lm * s_len_ * dy / d;
+    centre_x = 0.5 * (mid_.x + pmx);
+    centre_y = 0.5 * (mid_.y + pmy);
+    sigma_x = std::max(p_.sigma_interim_min,
+                       p_.sigma_x_forward_interim - p_.sigma_x_interim_slope * lm);
+    sigma_y = std::max(p_.sigma_interim_min,
+                       p_.sigma_y_forward_interim - p_.sigma_y_interim_slope * lm);
   } else if (row == 2) {
-    sgx = 44.5;
+    sigma_x = p_.sigma_x_reverse_mid;
+    sigma_y = p_.sigma_y_reverse_mid;
   } else if (row == 3) {
-    bx = 0.5 * (mid_.x + pf.x);
-    by = 0.5 * (mid_.y + pf.y);
-    sgx = 35.6;
-    sgy = 11.8;
+    centre_x = 0.5 * (mid_.x + truck.x);
+    centre_y = 0.5 * (mid_.y + truck.y);
+    sigma_x = p_.sigma_x_reverse_goal;
+    sigma_y = p_.sigma_y_reverse_goal;
   }
-  sgx *= sx_;
-  sgy *= sy_;
+  sigma_x *= sx_;
+  sigma_y *= sy_;
   const Workspace& w = problem_.workspace;
   for (int t = 0; t < p_.sample_tries; ++t) {
-    x = rng_.normal(bx, sgx);
-    y = rng_.normal(by, sgy);
+    x = rng_.normal(centre_x, sigma_x);
+    y = rng_.normal(centre_y, sigma_y);
     if (!inside(x, y) || !cell_free(x, y)) continue;
     if (!sample_cells_.empty()) {
       // 6.1.2.2: the sample is drawn inside the feasible square cell with a normal law.
@@ -457,11 +463,11 @@ std::optional<ClRrtSearch::Branch> ClRrtSearch::connect(const TruckAxleState& s,
 
 bool ClRrtSearch::goal_reached(const TruckAxleState& s, Direction dir) const {
   const ClRrtGoalTolerance& tol = dir == Direction::Forward ? p_.goal_forward : p_.goal_reverse;
-  const Pose2 g = goal_pose(dir);
-  const Pose2 a = guidance_pose(s, vp_, dir);
-  return std::hypot(a.x - g.x, a.y - g.y) <= tol.distance &&
-         std::abs(wrap_angle(s.beta - goal_.beta)) <= tol.beta &&
-         std::abs(wrap_angle(s.delta - goal_.delta)) <= tol.delta;
+  const Pose2 target = target_pose(dir);
+  const Pose2 reached = guidance_pose(s, vp_, dir);
+  return std::hypot(reached.x - target.x, reached.y - target.y) <= tol.distance &&
+         std::abs(wrap_angle(s.beta - target_.beta)) <= tol.beta &&
+         std::abs(wrap_angle(s.delta - target_.delta)) <= tol.delta;
 }
 
 void ClRrtSearch::try_goal(int node) {
@@ -471,10 +477,10 @@ void ClRrtSearch::try_goal(int node) {
   const Direction dir = rng_.bernoulli(p_.p_goal_forward) ? Direction::Forward : Direction::Reverse;
   const Node n = nodes_[static_cast<std::size_t>(node)];
   const double radius = dir == Direction::Forward ? p_.goal_radius_forward : p_.goal_radius_reverse;
-  const Pose2 g = goal_pose(dir);
+  const Pose2 target = target_pose(dir);
   const Pose2 from = guidance_pose(n.s, vp_, dir);
-  if (std::hypot(g.x - from.x, g.y - from.y) > p_.max_goal_connection) return;
-  auto b = connect(n.s, n.steering, dir, g, radius, false);
+  if (std::hypot(target.x - from.x, target.y - from.y) > p_.max_goal_connection) return;
+  auto b = connect(n.s, n.steering, dir, target, radius, false);
   if (!b) return;
   if (b->to_goal && goal_reached(b->states.back(), dir)) {
     const int id = attach(node, std::move(*b), false);
@@ -525,8 +531,8 @@ double ClRrtSearch::cost(const std::vector<Branch>& bs) const {
   if (bs.empty()) return kInf;
   const TruckAxleState& e = bs.back().states.back();
   return len +
-         p_.k_ang * (std::abs(wrap_angle(e.beta - goal_.beta)) +
-                     std::abs(wrap_angle(e.delta - goal_.delta))) +
+         p_.k_ang * (std::abs(wrap_angle(e.beta - target_.beta)) +
+                     std::abs(wrap_angle(e.delta - target_.delta))) +
          p_.k_c * changes;
 }
 
@@ -555,9 +561,9 @@ std::optional<std::vector<ClRrtSearch::Branch>> ClRrtSearch::resimulate(
   return out;
 }
 
-ClRrtSearch::Solution ClRrtSearch::optimize(Solution sol,
-                                            const std::function<bool()>& should_stop) {
-  // Algorithm 3 over the nodes n_0 (slot) ... n_m (start) of the solution; branch i joins n_i and
+ClRrtSearch::Solution ClRrtSearch::optimize(Solution sol, const StopCondition& stop) {
+  // Algorithm 3 over the nodes n_0 (slot root) ... n_m (truck target) of the solution; branch i
+  // joins n_i and
   // n_{i+1}. A shortcut n_c -> n_t is a Dubins guide for the guidance point, tracked in closed
   // loop; the truck-trailer is then re-simulated along every later branch from where it landed,
   // and the shortcut is kept only if all of that is collision-free, within the limits, still
@@ -567,25 +573,26 @@ ClRrtSearch::Solution ClRrtSearch::optimize(Solution sol,
   std::size_t cur = base_ > 0 ? 1 : 0;
   while (sol.branches.size() >= 2 && cur + 1 < sol.branches.size()) {
     const std::size_t m = sol.branches.size();  // nodes 0..m
-    bool improved = false;
     for (std::size_t tgt = m - 1; tgt > cur + 1; --tgt) {
-      if (attempts >= p_.max_shortcut_attempts || (should_stop && should_stop())) return sol;
+      if (attempts >= p_.max_shortcut_attempts || stop.stop_requested()) return sol;
       ++attempts;
-      const TruckAxleState& cs = cur == 0 ? root_ : sol.branches[cur - 1].states.back();
-      const double csteer = cur == 0 ? 0.0 : sol.branches[cur - 1].steering.back();
-      const TruckAxleState& ts = sol.branches[tgt - 1].states.back();
+      // Shortcut from node n_c (cur) to node n_t (tgt).
+      const TruckAxleState& from = cur == 0 ? root_ : sol.branches[cur - 1].states.back();
+      const double from_steer = cur == 0 ? 0.0 : sol.branches[cur - 1].steering.back();
+      const TruckAxleState& to = sol.branches[tgt - 1].states.back();
       // Drive in the direction in which the target lies ahead of the guidance point.
-      const double ahead = (ts.x - cs.x) * std::cos(cs.beta) + (ts.y - cs.y) * std::sin(cs.beta);
+      const double ahead =
+          (to.x - from.x) * std::cos(from.beta) + (to.y - from.y) * std::sin(from.beta);
       const Direction dir = ahead >= 0.0 ? Direction::Forward : Direction::Reverse;
       const double radius =
           dir == Direction::Forward ? p_.goal_radius_forward : p_.goal_radius_reverse;
-      auto b = connect(cs, csteer, dir, guidance_pose(ts, vp_, dir), radius, false);
+      auto b = connect(from, from_steer, dir, guidance_pose(to, vp_, dir), radius, false);
       if (!b || !b->to_goal) continue;
-      const TruckAxleState& e = b->states.back();
-      const Pose2 ge = guidance_pose(e, vp_, dir), gt = guidance_pose(ts, vp_, dir);
-      if (std::hypot(ge.x - gt.x, ge.y - gt.y) > p_.shortcut_tolerance ||
-          std::abs(wrap_angle(e.beta - ts.beta)) > p_.shortcut_tolerance ||
-          std::abs(wrap_angle(e.delta - ts.delta)) > p_.shortcut_tolerance)
+      const TruckAxleState& end = b->states.back();
+      const Pose2 landed = guidance_pose(end, vp_, dir), wanted = guidance_pose(to, vp_, dir);
+      if (std::hypot(landed.x - wanted.x, landed.y - wanted.y) > p_.shortcut_tolerance ||
+          std::abs(wrap_angle(end.beta - to.beta)) > p_.shortcut_tolerance ||
+          std::abs(wrap_angle(end.delta - to.delta)) > p_.shortcut_tolerance)
         continue;
       b->to_goal = false;
       b->max_time = b->states.size() > 1
@@ -604,11 +611,9 @@ ClRrtSearch::Solution ClRrtSearch::optimize(Solution sol,
         sol.branches = std::move(nb);
         sol.cost = c;
         ++shortcuts_;
-        improved = true;
         break;
       }
     }
-    (void)improved;
     ++cur;
   }
   return sol;

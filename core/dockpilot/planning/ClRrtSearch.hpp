@@ -13,16 +13,18 @@
 #include "dockpilot/planning/ClRrtPlanner.hpp"
 #include "dockpilot/planning/NodeGridIndex.hpp"
 #include "dockpilot/planning/PortableRandom.hpp"
+#include "dockpilot/planning/StopCondition.hpp"
 
 namespace dockpilot {
 
 /// One CL-RRT tree and the steps that grow it (4.3): sampling (4.3.1, Table 4.1, 6.1.2.2), node
 /// choice by the L_b / L_p heuristics with the pure-pursuit arc pre-check, closed-loop branch
 /// simulation under the branch limits of Table 6.2, goal attempts (Table 6.3) and the path
-/// optimisation of Algorithm 3. The tree is rooted at the slot and grows towards the goal, the
-/// truck-trailer's configuration. ClRrtPlanner runs the outer loop of Table 6.1 over it;
-/// OnlineClRrt (4.3.3) keeps one alive while the truck drives, moves its goal, prunes subtrees
-/// and grows it a few iterations per control frame.
+/// optimisation of Algorithm 3. The tree is rooted at the slot (the slot root) and grows towards
+/// the truck target, the truck-trailer's configuration: the thesis's "goal" attempts and goal
+/// tolerances are about reaching the truck target. ClRrtPlanner runs the outer loop of Table 6.1
+/// over it; OnlineClRrt (4.3.3) keeps one alive while the truck drives, moves its truck target,
+/// prunes subtrees and grows it a few iterations per control frame.
 ///
 /// Node ids are stable; removed nodes stay in nodes() with alive = false (their slots are not
 /// reused), so callers may keep ids in their own tables. Deterministic for a seed; not
@@ -51,7 +53,7 @@ class ClRrtSearch {
     bool indexed = false;  ///< in the nearest-node indexes (goal nodes are not)
     std::vector<int> children;
   };
-  /// A path from the root (slot) to a node that reached the goal, in tree order.
+  /// A path from the slot root to a node that reached the truck target, in tree order.
   struct Solution {
     std::vector<Branch> branches;  ///< branches[0] leaves the slot
     double cost = 0.0;             ///< (4.12)
@@ -68,31 +70,34 @@ class ClRrtSearch {
   /// One expansion iteration: sample, choose a node, pre-check, simulate. The new node's id, or
   /// -1 when nothing was added.
   int expand();
-  /// Goal attempt from `node` in a random direction; a solution found is appended to
-  /// solutions(), a failed run may leave a partial branch as a new node.
+  /// Goal attempt (towards the truck target) from `node` in a random direction; a solution found
+  /// is appended to solutions(), a failed run may leave a partial branch as a new node.
   void try_goal(int node);
 
-  /// Moves the goal (the truck-trailer's configuration) and the interim / goal sampling biases
-  /// with it. Solutions found so far are kept (they end at the old goal).
-  void set_goal(const TrailerAxleState& start);
+  /// Moves the truck target (the truck-trailer's configuration) and the interim / goal sampling
+  /// biases with it. Solutions found so far are kept (they end at the old target).
+  void set_truck_target(const TrailerAxleState& target);
   /// Removes `node` and every node below it (Fig. 4.10); the root cannot be removed. Returns the
   /// number of nodes removed.
   int remove_subtree(int node);
 
   /// Algorithm 3 on a solution: shortcuts tracked in closed loop, kept only when the re-simulated
-  /// rest stays valid, reaches the goal and costs less. At most max_shortcut_attempts tries.
-  Solution optimize(Solution sol, const std::function<bool()>& should_stop);
+  /// rest stays valid, reaches the truck target and costs less. At most max_shortcut_attempts
+  /// tries, fewer when `stop` fires.
+  Solution optimize(Solution sol, const StopCondition& stop);
   /// A solution in driving order (the tree's branches reversed, each driven the other way).
   std::vector<ClRrtManeuver> to_maneuvers(const Solution& sol) const;
-  /// (4.12) of tree-order branches ending near the goal.
+  /// (4.12) of tree-order branches ending near the truck target.
   double cost(const std::vector<Branch>& branches) const;
 
   std::vector<Solution>& solutions() { return found_; }
   const std::vector<Node>& nodes() const { return nodes_; }
   const std::vector<Branch>& branches() const { return branches_; }
   int alive_count() const { return alive_; }
-  const TruckAxleState& goal() const { return goal_; }
-  const TruckAxleState& root() const { return root_; }
+  /// The truck target (truck-axle form), where the tree has to arrive.
+  const TruckAxleState& truck_target() const { return target_; }
+  /// The slot root (truck-axle form), where the tree grows from.
+  const TruckAxleState& slot_root() const { return root_; }
   /// The node every expansion hangs from: the end of the straight root branch
   /// (ClRrtParams::root_straight), else the root (0). When the straight branch is removed
   /// (remove_subtree) nothing can grow until reset_tree().
@@ -123,7 +128,7 @@ class ClRrtSearch {
   std::optional<Branch> connect(const TruckAxleState& s, double steer, Direction dir,
                                 const Pose2& target, double radius, bool ranges);
   bool goal_reached(const TruckAxleState& s, Direction dir) const;
-  Pose2 goal_pose(Direction dir) const { return guidance_pose(goal_, vp_, dir); }
+  Pose2 target_pose(Direction dir) const { return guidance_pose(target_, vp_, dir); }
   Solution extract(int node) const;
   std::optional<std::vector<Branch>> resimulate(const TruckAxleState& s, double steer,
                                                 std::vector<Branch>::const_iterator first,
@@ -136,7 +141,7 @@ class ClRrtSearch {
   BranchSimulator sim_;
   PortableRandom rng_;
   NodeGridIndex idx_fwd_, idx_rev_;
-  TruckAxleState goal_, root_;
+  TruckAxleState target_, root_;
   int base_ = 0;
   Point2 mid_;
   double sx_ = 1.0, sy_ = 1.0, s_len_ = 1.0;

@@ -52,8 +52,7 @@ DrivablePlanSearch::Outcome DrivablePlanSearch::run_attempt(
   Outcome o;
   PlanningRequest req = request;
   req.seed = seed;
-  if (cancelled)
-    req.should_stop = [&request, &cancelled] { return cancelled() || request.stop_requested(); };
+  if (cancelled) req.stop = request.stop || StopCondition::cancelled_when(cancelled);
   // Every solved plan the planner offers is post-processed here; a planner with several
   // solutions (the CL-RRT's tree) offers the next one when this says no, which costs one
   // post-processing instead of another search. Only what the candidate itself decides is
@@ -69,7 +68,7 @@ DrivablePlanSearch::Outcome DrivablePlanSearch::run_attempt(
     o.candidates.push_back(std::move(c));
     return drivable;
   };
-  o.raw = attempts_[i].planner->plan(req);
+  o.raw = attempts_[i].planner->plan(req, &o.data);
   // A planner that ignores `accept` returns its plan unchecked.
   if (o.raw.solved() && o.candidates.empty()) (void)req.accept(o.raw);
   return o;
@@ -126,7 +125,7 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
   std::optional<Step> step = scan(0, 0, exhausted);
   while (step) {
     const auto [i, round] = *step;
-    if ((out.attempts > 0 && request.stop_requested()) ||
+    if ((out.attempts > 0 && request.stop.stop_requested()) ||
         (fallback && since_fallback >= kFallbackAttempts))
       break;
     if (fallback) ++since_fallback;
@@ -174,6 +173,7 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
       if (with_margin && !fallback && c.plain && c.plain->drivable) {
         fallback = out;
         fallback->raw = std::move(c.plan);
+        fallback->data = o.data;
         fallback->processed = std::move(*c.plain);
         fallback->accepted_attempt = static_cast<int>(i);
         fallback->accepted_seed = seed;
@@ -189,6 +189,7 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
       out.failures.push_back(who + ": " + to_string(raw.status));
       if (request_failure(raw.status) && !any_solved) {
         out.raw = std::move(raw);
+        out.data = std::move(o.data);
         out.processed.plan = out.raw;
         out.processed.why =
             std::string("the request cannot be planned: ") + to_string(out.raw.status);
@@ -197,6 +198,7 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
       any_no_solution = any_no_solution || raw.status == PlanStatus::NoSolution;
       if (raw.status == PlanStatus::NoSolution) exhausted[i] = true;
       out.raw = std::move(raw);
+      out.data = std::move(o.data);
       step = next_step(*step, exhausted);
       continue;
     }
@@ -207,12 +209,14 @@ DrivablePlanResult DrivablePlanSearch::search(const PlanningRequest& request,
     if (taken) {
       taken->plan.stats = raw.stats;
       out.raw = std::move(raw);
+      out.data = std::move(o.data);
       out.processed = std::move(*taken);
       out.accepted_attempt = static_cast<int>(i);
       out.accepted_seed = seed;
       return out;
     }
     out.raw = std::move(raw);
+    out.data = std::move(o.data);
     step = next_step(*step, exhausted);
   }
   if (fallback) {

@@ -25,6 +25,8 @@ struct DrivableAttempt {
 struct DrivablePlanResult {
   /// The planner's plan of the accepted attempt (or of the last attempt when none was).
   Plan raw;
+  /// What the planner call that made `raw` found besides it (Planner::plan's PlannerData).
+  PlannerData data;
   /// The post-processed plan (PlanPostProcessor). processed.drivable says whether a drivable
   /// plan was found; when not, processed.plan is an unsolved plan (NoSolution, or the planner's
   /// own status when the request itself cannot be planned) and processed.why says why.
@@ -43,7 +45,7 @@ struct DrivablePlanResult {
 /// A plan is a result only when it is drivable: runs the attempts in order, round after round
 /// with new seeds, until one planner's plan survives the post-processing (PlanPostProcessor:
 /// the closed-loop rollout from the vehicle's pose, collision-checked, ending at the planned
-/// end), the request's should_stop fires, or max_rounds rounds are spent. Planners that
+/// end), the request's stop condition fires, or max_rounds rounds are spent. Planners that
 /// sample often find a drivable plan with another seed or another tree configuration when the
 /// first one's rollout collides or ends off the slot; before that, a planner with several
 /// solutions offers the others (PlanningRequest::accept). An attempt whose search ended
@@ -84,6 +86,7 @@ class DrivablePlanSearch {
   };
   struct Outcome {
     Plan raw;
+    PlannerData data;
     std::vector<Candidate> candidates;  ///< in the order the planner offered them
   };
   struct Step {

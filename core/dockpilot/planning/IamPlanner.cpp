@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "dockpilot/model/KinematicModel.hpp"
+#include "dockpilot/planning/EndpointCheck.hpp"
 
 namespace dockpilot {
 
@@ -264,7 +265,7 @@ std::vector<IamPlanner::TwoArcSolution> IamPlanner::solve_two_arcs(const TruckAx
   return out;
 }
 
-Plan IamPlanner::plan(const PlanningRequest& req) {
+Plan IamPlanner::plan(const PlanningRequest& req, PlannerData* /*data: IAM has none*/) const {
   Plan result;
   result.planner = name();
   result.vehicle = vehicle_;
@@ -279,18 +280,13 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
   Checker chk{req.checker, vehicle_, &st.collision_checks};
 
   const TruckAxleState start = to_truck_axle(req.start, vehicle_);
-  ++st.collision_checks;
-  if (std::abs(wrap_angle(req.start.beta - req.start.delta)) > vehicle_.gamma_max ||
-      !req.checker.is_valid(start)) {
-    result.status = PlanStatus::StartInCollision;
-    return result;
-  }
   const double psi = slot->pose.yaw;
   const TruckAxleState goal =
       to_truck_axle(TrailerAxleState{psi, psi, slot->pose.x, slot->pose.y}, vehicle_);
-  ++st.collision_checks;
-  if (!req.checker.is_valid(goal)) {
-    result.status = PlanStatus::GoalInCollision;
+  const PlanStatus ends =
+      check_endpoints(req.checker, vehicle_, start, goal, &st.collision_checks);
+  if (ends != PlanStatus::Solved) {
+    result.status = ends;
     return result;
   }
 
@@ -316,7 +312,7 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
     const double beta2 = psi + sigma * kPi / 2.0;
     bool side_done = false;
     for (int i4 = 0; i4 < params_.k4_levels && !side_done; ++i4) {
-      if (req.stop_requested()) {
+      if (req.stop.stop_requested()) {
         stopped = true;
         break;
       }
@@ -329,7 +325,6 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
       m4.arc.push_back(0.0);
       m4.K.push_back(K4);
       double crossed_at = -1.0;
-      const double len_min = escape_length(K4);
       while (m4.arc.back() < escape_max) {
         append_arc(m4, K4, ds, 1.0, ds, hitch_);
         const TrailerAxleState t = to_trailer_axle(m4.states.back(), vehicle_);
@@ -339,7 +334,7 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
         if (crossed_at < 0.0 && a >= entrance) crossed_at = m4.arc.back();
         if (crossed_at >= 0.0 && m4.arc.back() >= crossed_at + params_.escape_margin) break;
       }
-      (void)len_min;  // (4.6) is only a lower bound here, see the class comment
+      // (4.6) escape_length(K4) is only a lower bound of this run, see the class comment.
       if (crossed_at < 0.0 || !chk.ok(m4, params_.check_ds)) continue;
       any_escape = true;
       // As in Figure 4.3, the first collision-free escape is kept: K3 (not K4) is the fallback.
@@ -351,7 +346,7 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
       double K3 = k3max;
       bool found = false;
       for (int i3 = 0; i3 < params_.k3_max_levels; ++i3, K3 *= params_.k3_factor) {
-        if (req.stop_requested()) {
+        if (req.stop.stop_requested()) {
           stopped = true;
           break;
         }
@@ -393,7 +388,7 @@ Plan IamPlanner::plan(const PlanningRequest& req) {
   }
 
   if (!best.ok) {
-    result.status = stopped ? PlanStatus::TimeBudgetSpent
+    result.status = stopped ? req.stop.stopped_status()
                             : (any_escape ? PlanStatus::NoSolution : PlanStatus::NoEscape);
     return result;
   }

@@ -56,7 +56,7 @@ class IamPlanner : public Planner {
   explicit IamPlanner(const VehicleParams& vehicle, IamParams params = {});
 
   std::string name() const override { return "iam"; }
-  Plan plan(const PlanningRequest& request) override;
+  Plan plan(const PlanningRequest& request, PlannerData* data = nullptr) const override;
 
   /// (4.5): |(w_park - w_truck) / (0.25 (w_park^2 - w_truck^2) + h_park^2)| [1/m].
   static double k4_max(double w_park, double w_truck, double h_park);

@@ -114,7 +114,7 @@ OnlineClRrt::OnlineClRrt(const VehicleParams& vehicle, const OnlineClRrtParams& 
   optimize_ = tree.optimize;
   search_ = std::make_unique<ClRrtSearch>(vehicle_, tree, problem_, zone_checker_, seed);
   search_->reset_tree();
-  truck_ = to_truck_axle(problem.start, vehicle_);
+  truck_ = to_truck_axle(problem.truck_target, vehicle_);
 }
 
 OnlineClRrt::~OnlineClRrt() = default;
@@ -251,7 +251,7 @@ int OnlineClRrt::sample_tree(const TruckAxleState& truck) {
 
 Plan OnlineClRrt::raw_plan(const std::vector<ClRrtManeuver>& maneuvers) const {
   ClRrtResult r;
-  r.status = ClRrtStatus::Solved;
+  r.status = PlanStatus::Solved;
   r.maneuvers = maneuvers;
   return ClRrtPathPlanner::to_plan(r, vehicle_, "online_clrrt");
 }
@@ -454,11 +454,10 @@ bool OnlineClRrt::standing_safe(const TruckAxleState& s, double from_s) const {
   return true;
 }
 
-void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
-                       OnlineStats& stats) {
+void OnlineClRrt::grow(int iterations, const StopCondition& stop, OnlineStats& stats) {
   auto& found = search_->solutions();
   for (int it = 0; it < iterations; ++it) {
-    if (should_stop && should_stop()) break;
+    if (stop.stop_requested()) break;
     ++stats.iterations;
     ++init_iterations_;
     const int id = search_->expand();
@@ -470,13 +469,13 @@ void OnlineClRrt::grow(int iterations, const std::function<bool()>& should_stop,
   // New solutions end at the current goal: they become candidates, cheapest kept.
   for (ClRrtSearch::Solution& sol : found) {
     ClRrtSearch::Solution best = std::move(sol);
-    if (optimize_) best = search_->optimize(std::move(best), should_stop);
+    if (optimize_) best = search_->optimize(std::move(best), stop);
     OnlineCandidate c;
     c.raw = raw_plan(search_->to_maneuvers(best));
-    std::optional<Plan> plan = make_plan(c.raw, search_->goal(), now_, &c.rolled);
+    std::optional<Plan> plan = make_plan(c.raw, search_->truck_target(), now_, &c.rolled);
     if (!plan) continue;
     c.plan = std::move(*plan);
-    c.start = search_->goal();
+    c.start = search_->truck_target();
     c.cost = best.cost;
     candidates_.push_back(std::move(c));
     ++stats.new_candidates;
@@ -555,7 +554,7 @@ std::vector<ClRrtTreeEdge> OnlineClRrt::tree() const {
 
 OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
                                   const std::vector<DynamicObstacle>& objects,
-                                  const std::function<bool()>& should_stop) {
+                                  const StopCondition& stop) {
   OnlineVerdict v;
   object_list_ = objects;
   objects_ =
@@ -624,14 +623,14 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
   if (!current_) {
     // Initialisation (offline CL-RRT): grow with the truck's configuration as the goal; restart
     // the tree when one tree's budget is spent without a solution (Table 6.1).
-    search_->set_goal(to_trailer_axle(truck.state, vehicle_));
+    search_->set_truck_target(to_trailer_axle(truck.state, vehicle_));
     if (init_iterations_ >= params_.planner.iterations_per_tree && candidates_.empty()) {
       search_->reset_tree();
       cell_nodes_.clear();
       indexed_upto_ = 0;
       init_iterations_ = 0;
     }
-    grow(params_.init_iterations_per_update, should_stop, v.stats);
+    grow(params_.init_iterations_per_update, stop, v.stats);
     // The initial trajectory must be feasible with the objects as well.
     std::vector<OnlineCandidate> kept;
     for (OnlineCandidate& c : candidates_)
@@ -707,8 +706,8 @@ OnlineVerdict OnlineClRrt::update(double now_s, const OnlineTruckState& truck,
   const bool needed =
       conflict || standing || static_cast<int>(candidates_.size()) < params_.max_candidates;
   if (v.action != OnlineAction::Switched && needed) {
-    search_->set_goal(to_trailer_axle(goal, vehicle_));
-    grow(params_.iterations_per_update, should_stop, v.stats);
+    search_->set_truck_target(to_trailer_axle(goal, vehicle_));
+    grow(params_.iterations_per_update, stop, v.stats);
   }
   v.stats.alive_nodes = search_->alive_count();
   v.stats.candidates = static_cast<int>(candidates_.size());

@@ -44,7 +44,7 @@ struct OnlineClRrtParams {
     return p;
   }
   /// Expansion iterations per update while a trajectory exists [25]: bounds the work of one
-  /// control frame (also bounded by the caller's should_stop).
+  /// control frame (also bounded by the caller's stop condition).
   int iterations_per_update = 25;
   /// Expansion iterations per update while no trajectory exists yet (initialisation) [1500].
   int init_iterations_per_update = 1500;
@@ -226,7 +226,7 @@ struct OnlineVerdict {
 /// verdict is SmoothStop / NoTrajectory, then Switched with the first trajectory.
 ///
 /// The caller owns time: `now_s` is the time of the frame on the clock of the objects'
-/// predictions (TimedPose::t), `should_stop` bounds the work of the call; core reads no clock.
+/// predictions (TimedPose::t), `stop` bounds the work of the call; core reads no clock.
 /// Deterministic for a seed and the same sequence of calls. Not thread-safe. The planner never
 /// commands the vehicle: it returns a verdict the control loop turns into commands (braking at
 /// decel, following a trajectory with PlanFollower).
@@ -249,7 +249,7 @@ class OnlineClRrt {
   /// object, like ObstacleChecker.
   OnlineVerdict update(double now_s, const OnlineTruckState& truck,
                        const std::vector<DynamicObstacle>& objects,
-                       const std::function<bool()>& should_stop = {});
+                       const StopCondition& stop = {});
 
   /// Follows `trajectory` from now on instead of growing a first one (the initialisation of
   /// 4.3.3.2): e.g. the offline plan a run executes (solved, speed profile applied, t = 0 at its
@@ -300,7 +300,7 @@ class OnlineClRrt {
   void index_new_nodes();
   int remove_in_zones(double now_s, const std::vector<DynamicObstacle>& objects);
   int sample_tree(const TruckAxleState& truck);
-  void grow(int iterations, const std::function<bool()>& should_stop, OnlineStats& stats);
+  void grow(int iterations, const StopCondition& stop, OnlineStats& stats);
   void track(const OnlineTruckState& truck);
   /// Pose at `distance` [m] of truck travel ahead of the cursor on the current trajectory.
   TruckAxleState pose_ahead(double distance) const;

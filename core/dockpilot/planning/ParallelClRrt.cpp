@@ -22,13 +22,13 @@ std::uint64_t ParallelClRrt::tree_seed(std::uint64_t seed, int k) {
 
 ClRrtResult ParallelClRrt::solve(const ClRrtProblem& problem, const StateValidityChecker& checker,
                                  std::uint64_t seed,
-                                 const std::function<bool()>& should_stop) const {
+                                 const StopCondition& stop) const {
   std::vector<ClRrtResult> results(static_cast<std::size_t>(trees_));
   const int nthreads = std::min(threads_, trees_);
   auto work = [&](int t) {
     for (int k = t; k < trees_; k += nthreads)
       results[static_cast<std::size_t>(k)] =
-          planner_.solve(problem, checker, tree_seed(seed, k), should_stop);
+          planner_.solve(problem, checker, tree_seed(seed, k), stop);
   };
   if (nthreads == 1) {
     work(0);
@@ -58,11 +58,12 @@ ClRrtResult ParallelClRrt::solve(const ClRrtProblem& problem, const StateValidit
   if (best >= 0) {
     out = std::move(results[static_cast<std::size_t>(best)]);
   } else {
-    // No tree solved: all share the start / goal validity, so tree 0's status is every tree's,
-    // except that one cancelled tree makes the whole call cancelled.
+    // No tree solved: all share the truck target / slot root validity, so tree 0's status is
+    // every tree's, except that one stopped tree makes the whole call stopped.
     out = std::move(results[0]);
     for (const ClRrtResult& r : results)
-      if (r.status == ClRrtStatus::Cancelled) out.status = ClRrtStatus::Cancelled;
+      if (r.status == PlanStatus::Cancelled || r.status == PlanStatus::TimeBudgetSpent)
+        out.status = r.status;
   }
   const double cost = out.stats.cost, before = out.stats.cost_before_optimization;
   const int shortcuts = out.stats.shortcuts;

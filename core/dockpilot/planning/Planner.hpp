@@ -6,22 +6,24 @@
 
 #include "dockpilot/collision/StateValidityChecker.hpp"
 #include "dockpilot/plan/Plan.hpp"
+#include "dockpilot/planning/PlannerData.hpp"
+#include "dockpilot/planning/StopCondition.hpp"
 #include "dockpilot/scene/Scenario.hpp"
 
 namespace dockpilot {
 
 /// Everything one planning call needs. The planner reads the scene geometry it needs (slot,
 /// workspace, vehicle) from `scenario` and asks `checker` about collisions (it never looks at
-/// obstacles itself). The caller owns time: `should_stop` is polled regularly and, once it
-/// returns true, the planner returns promptly with PlanStatus::TimeBudgetSpent (unless it has a
-/// plan already). Core reads no clock; pass a deadline check from the edge.
+/// obstacles itself). The caller owns time: `stop` is polled regularly and, once it fires, the
+/// planner returns promptly with stop.stopped_status() (Cancelled or TimeBudgetSpent) unless it
+/// has a plan already. Core reads no clock; the edge supplies the deadline check.
 struct PlanningRequest {
   const Scenario& scenario;
   const StateValidityChecker& checker;
   TrailerAxleState start;             ///< initial configuration P (usually scenario.initial)
   std::string target_slot;            ///< id of the slot to park in (usually scenario.target_slot)
   std::uint64_t seed = 1;             ///< for sampling planners; deterministic ones ignore it
-  std::function<bool()> should_stop;  ///< may be empty (= never stop)
+  StopCondition stop;                 ///< default: never stops
   /// The caller's verdict on a solved plan (may be empty = every plan is taken). A planner that
   /// finds several solutions offers them best first and returns the first accepted one, or its
   /// best when none is; a planner with one solution may ignore it (the caller checks that plan).
@@ -29,8 +31,6 @@ struct PlanningRequest {
 
   PlanningRequest(const Scenario& sc, const StateValidityChecker& ch)
       : scenario(sc), checker(ch), start(sc.initial), target_slot(sc.target_slot) {}
-
-  bool stop_requested() const { return should_stop && should_stop(); }
 };
 
 /// A path planner (IAM, CL-RRT, cascade, ...). Plain class; knows nothing of middleware. The
@@ -41,7 +41,10 @@ class Planner {
   virtual ~Planner() = default;
   /// Stable name written into Plan::planner ("iam", "clrrt", "cascade", ...).
   virtual std::string name() const = 0;
-  virtual Plan plan(const PlanningRequest& request) = 0;
+  /// Plans `request`. `data` (may be null) receives what the call found besides the plan (tree,
+  /// selector figures; PlannerData): the explicit query in place of state kept in the planner,
+  /// which keeps nothing of a call.
+  virtual Plan plan(const PlanningRequest& request, PlannerData* data = nullptr) const = 0;
 };
 
 /// Looks up the slot named `id` in the scenario; nullptr when absent.

@@ -66,10 +66,10 @@ void expect_plan_invariants(const ClRrtResult& r, const ClRrtPlanner& planner,
     }
   }
   const TrailerAxleState end = to_trailer_axle(r.maneuvers.back().states.back(), vp);
-  EXPECT_NEAR(end.x, pb.slot.x, 1e-9);
-  EXPECT_NEAR(end.y, pb.slot.y, 1e-9);
-  EXPECT_NEAR(end.delta, pb.slot.delta, 1e-9);
-  EXPECT_NEAR(end.beta, pb.slot.beta, 1e-9);
+  EXPECT_NEAR(end.x, pb.slot_root.x, 1e-9);
+  EXPECT_NEAR(end.y, pb.slot_root.y, 1e-9);
+  EXPECT_NEAR(end.delta, pb.slot_root.delta, 1e-9);
+  EXPECT_NEAR(end.beta, pb.slot_root.beta, 1e-9);
   // The first maneuver is driven opposite to the goal run's tree direction.
   const bool goal_run_forward = r.maneuvers.front().direction == Direction::Reverse;
   const ClRrtGoalTolerance& tol =
@@ -78,7 +78,7 @@ void expect_plan_invariants(const ClRrtResult& r, const ClRrtPlanner& planner,
   EXPECT_LE(r.start_error_beta, tol.beta + 1e-12);
   EXPECT_LE(r.start_error_delta, tol.delta + 1e-12);
   EXPECT_NEAR(r.start_error_beta,
-              std::abs(wrap_angle(r.maneuvers.front().states.front().beta - pb.start.beta)), 1e-12);
+              std::abs(wrap_angle(r.maneuvers.front().states.front().beta - pb.truck_target.beta)), 1e-12);
   EXPECT_GT(r.stats.cost, 0.0);
   EXPECT_LE(r.stats.cost, r.stats.cost_before_optimization + 1e-9);
 }
@@ -259,20 +259,21 @@ TEST(ClRrtPlanner, StatusInvalidStartGoalCancelledNoSolution) {
   {
     // Start overlapping the parked trailer on the left.
     const Case c(dock_scene(aligned(41.0, 8.0, std::numbers::pi / 2)));
-    EXPECT_EQ(planner.solve(c.problem, c.checker, 1).status, ClRrtStatus::InvalidStart);
+    EXPECT_EQ(planner.solve(c.problem, c.checker, 1).status, PlanStatus::StartInCollision);
   }
   {
     // Start folded beyond the hitch bound.
     TrailerAxleState folded = aligned(20.0, 35.0, 0.0);
     folded.beta = 1.0;
     const Case c(dock_scene(folded));
-    EXPECT_EQ(planner.solve(c.problem, c.checker, 1).status, ClRrtStatus::InvalidStart);
+    EXPECT_EQ(planner.solve(c.problem, c.checker, 1).status, PlanStatus::StartInCollision);
   }
   {
     // Cancelled before any solution.
     const Case c(dock_scene());
-    const auto r = planner.solve(c.problem, c.checker, 1, [] { return true; });
-    EXPECT_EQ(r.status, ClRrtStatus::Cancelled);
+    const auto r =
+        planner.solve(c.problem, c.checker, 1, StopCondition::cancelled_when([] { return true; }));
+    EXPECT_EQ(r.status, PlanStatus::Cancelled);
     EXPECT_TRUE(r.maneuvers.empty());
   }
   {
@@ -280,7 +281,7 @@ TEST(ClRrtPlanner, StatusInvalidStartGoalCancelledNoSolution) {
     Scenario s = dock_scene();
     s.obstacles.push_back(box("pallet", ObstacleType::Generic, 45.0, 10.0, 0.0, 1.2, 1.2));
     const Case c(std::move(s));
-    EXPECT_EQ(planner.solve(c.problem, c.checker, 1).status, ClRrtStatus::InvalidGoal);
+    EXPECT_EQ(planner.solve(c.problem, c.checker, 1).status, PlanStatus::GoalInCollision);
   }
   {
     // A wall across the yard: the start is unreachable; small budget -> NoSolution.
@@ -291,7 +292,7 @@ TEST(ClRrtPlanner, StatusInvalidStartGoalCancelledNoSolution) {
     p.iterations_per_tree = 150;
     p.max_trees = 2;
     const auto r = ClRrtPlanner(VehicleParams{}, p).solve(c.problem, c.checker, 1);
-    EXPECT_EQ(r.status, ClRrtStatus::NoSolution);
+    EXPECT_EQ(r.status, PlanStatus::NoSolution);
     EXPECT_EQ(r.stats.trees, 2);
     EXPECT_EQ(r.stats.iterations, 300);
   }
@@ -306,7 +307,8 @@ TEST(ClRrtPlanner, CancelAfterASolutionReturnsIt) {
   // cancelled run returns a solved plan (the best so far) that satisfies the invariants.
   int polls = 0;
   const int limit = full.stats.iterations;
-  const ClRrtResult r = planner.solve(c.problem, c.checker, 3, [&] { return ++polls > limit; });
+  const ClRrtResult r = planner.solve(c.problem, c.checker, 3,
+                                        StopCondition::deadline([&] { return ++polls > limit; }));
   expect_plan_invariants(r, planner, c.checker, c.problem);
 }
 
@@ -350,10 +352,10 @@ TEST(ClRrtPlanner, ProblemFromScenario) {
   s.target_slot = "a";
   s.initial = aligned(30.0, 30.0, 0.0);
   const ClRrtProblem p = make_clrrt_problem(s);
-  EXPECT_EQ(p.slot.x, 10.0);
-  EXPECT_EQ(p.slot.delta, 1.5);
-  EXPECT_EQ(p.slot.beta, 1.5);
-  EXPECT_EQ(p.start.x, 30.0);
+  EXPECT_EQ(p.slot_root.x, 10.0);
+  EXPECT_EQ(p.slot_root.delta, 1.5);
+  EXPECT_EQ(p.slot_root.beta, 1.5);
+  EXPECT_EQ(p.truck_target.x, 30.0);
   s.target_slot = "b";
   EXPECT_THROW(make_clrrt_problem(s), std::invalid_argument);
 }

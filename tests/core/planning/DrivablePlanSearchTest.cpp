@@ -26,7 +26,8 @@ class StraightReverse : public Planner {
   StraightReverse(double y_offset, PlanStatus status = PlanStatus::Solved)
       : y_offset_(y_offset), status_(status) {}
   std::string name() const override { return "straight" + std::to_string(calls); }
-  Plan plan(const PlanningRequest& req) override {
+  // The counters are the test's record of the calls, not planner state (plan() is const).
+  Plan plan(const PlanningRequest& req, PlannerData* = nullptr) const override {
     ++calls;
     seeds.push_back(req.seed);
     Plan p;
@@ -56,8 +57,8 @@ class StraightReverse : public Planner {
     return m;
   }
   std::vector<double> alternative_offsets;  ///< lateral offsets of further solutions [m]
-  int calls = 0;
-  std::vector<std::uint64_t> seeds;
+  mutable int calls = 0;
+  mutable std::vector<std::uint64_t> seeds;
 
  private:
   double y_offset_;
@@ -118,10 +119,10 @@ TEST(DrivablePlanSearch, RequestFailuresAreNotRetriedAndTheBudgetIsKept) {
   EXPECT_EQ(r.processed.plan.status, PlanStatus::StartInCollision);
   EXPECT_EQ(good.calls, 0);
 
-  // should_stop fires after the first call: no further attempt.
+  // The stop condition fires after the first call: no further attempt.
   StraightReverse off(6.0);
   int polls = 0;
-  req.should_stop = [&polls] { return ++polls > 0; };
+  req.stop = StopCondition::deadline([&polls] { return ++polls > 0; });
   const DrivablePlanResult spent =
       DrivablePlanSearch({{&off, true}, {&good, true}}).search(req, s.initial);
   EXPECT_FALSE(spent.found());
@@ -130,7 +131,7 @@ TEST(DrivablePlanSearch, RequestFailuresAreNotRetriedAndTheBudgetIsKept) {
 
   // A deterministic planner runs once however many rounds.
   StraightReverse det(6.0);
-  req.should_stop = nullptr;
+  req.stop = StopCondition();
   (void)DrivablePlanSearch({{&det, false}}, PlanPostProcessor(), 5).search(req, s.initial);
   EXPECT_EQ(det.calls, 1);
 }
@@ -189,23 +190,24 @@ TEST(DrivablePlanSearch, ASearchThatFoundNothingIsNotRepeatedNorItsTighterVarian
 }
 
 
-// Spins until the request's should_stop fires (the budget or the search's cancel).
+// Spins until the request's stop condition fires (the budget or the search's cancel).
 class UntilStopped : public Planner {
  public:
   std::string name() const override { return "until-stopped"; }
-  Plan plan(const PlanningRequest& req) override {
+  // The counters are the test's record of the calls, not planner state (plan() is const).
+  Plan plan(const PlanningRequest& req, PlannerData* = nullptr) const override {
     ++calls;
-    while (!req.stop_requested()) std::this_thread::yield();
+    while (!req.stop.stop_requested()) std::this_thread::yield();
     Plan p;
     p.status = PlanStatus::TimeBudgetSpent;
     return p;
   }
-  std::atomic<int> calls{0};
+  mutable std::atomic<int> calls{0};
 };
 
 // threads 2: the attempt after the running one runs beside it. The search concludes attempts
 // in the same order (same result, failures and seeds as one thread), and an attempt started
-// beside one that is accepted is cancelled through its should_stop, not waited for.
+// beside one that is accepted is cancelled through its stop condition, not waited for.
 TEST(DrivablePlanSearch, ASecondThreadChangesNothingButTheWallTime) {
   const Scenario s = yard();
   const TwoLevelCollisionChecker chk(s);

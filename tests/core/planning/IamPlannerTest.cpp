@@ -52,7 +52,7 @@ Plan run(const Dock& d, const TrailerAxleState& start, std::vector<Box> extra = 
   BoxChecker chk(d.vp, d.ws, boxes);
   const Scenario sc = dock_scenario(d, start);
   PlanningRequest req(sc, chk);
-  req.should_stop = std::move(stop);
+  req.stop = StopCondition::deadline(std::move(stop));
   IamPlanner iam(d.vp);
   return iam.plan(req);
 }

@@ -48,9 +48,13 @@ TEST(ParallelClRrt, StatusWhenNoTreeSolves) {
   p.max_trees = 1;
   ClRrtPlanner planner(VehicleParams{}, p);
   const ClRrtProblem pb = make_clrrt_problem(scene);
-  EXPECT_EQ(ParallelClRrt(planner, 2, 2).solve(pb, checker, 1).status, ClRrtStatus::NoSolution);
-  EXPECT_EQ(ParallelClRrt(planner, 2, 2).solve(pb, checker, 1, [] { return true; }).status,
-            ClRrtStatus::Cancelled);
+  EXPECT_EQ(ParallelClRrt(planner, 2, 2).solve(pb, checker, 1).status, PlanStatus::NoSolution);
+  const StopCondition cancelled = StopCondition::cancelled_when([] { return true; });
+  EXPECT_EQ(ParallelClRrt(planner, 2, 2).solve(pb, checker, 1, cancelled).status,
+            PlanStatus::Cancelled);
+  const StopCondition expired = StopCondition::deadline([] { return true; });
+  EXPECT_EQ(ParallelClRrt(planner, 2, 2).solve(pb, checker, 1, expired).status,
+            PlanStatus::TimeBudgetSpent);
   EXPECT_THROW(ParallelClRrt(planner, 0, 1), std::invalid_argument);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -130,10 +131,20 @@ TEST_P(PlannerContract, StatusSemantics) {
     const Scenario scene = dock_scene();
     const TwoLevelCollisionChecker checker(scene);
     PlanningRequest req(scene, checker);
-    req.should_stop = [] { return true; };
+    req.stop = StopCondition::deadline([] { return true; });
     const Plan p = planner->plan(req);
     // A planner may return a plan it had before polling; otherwise the budget is spent.
     EXPECT_TRUE(p.status == PlanStatus::TimeBudgetSpent || p.solved()) << to_string(p.status);
+  }
+  {
+    // Cancel and deadline are told apart: a cancelled call says so.
+    const Scenario scene = dock_scene();
+    const TwoLevelCollisionChecker checker(scene);
+    PlanningRequest req(scene, checker);
+    const std::atomic<bool> cancel{true};
+    req.stop = StopCondition::cancel_flag(cancel);
+    const Plan p = planner->plan(req);
+    EXPECT_TRUE(p.status == PlanStatus::Cancelled || p.solved()) << to_string(p.status);
   }
 }
 

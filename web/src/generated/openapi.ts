@@ -494,7 +494,7 @@ export interface components {
             status: "queued" | "running" | "succeeded" | "failed" | "cancelled";
             planner: string | null;
             scenario_id: string | null;
-            /** @description the planner's own status word (solved, no_solution, start_in_collision, time_budget_spent, ...) */
+            /** @description the planner's own status word (solved, no_solution, start_in_collision, time_budget_spent, cancelled, ...) */
             outcome: string | null;
             /** @description why no plan, in words */
             reason: string | null;
@@ -893,7 +893,7 @@ export interface components {
              * @description solved, or why there is no plan (then maneuvers is empty)
              * @enum {string}
              */
-            status: "solved" | "start_in_collision" | "goal_in_collision" | "no_escape" | "no_solution" | "time_budget_spent" | "not_selected" | "invalid_input";
+            status: "solved" | "start_in_collision" | "goal_in_collision" | "no_escape" | "no_solution" | "time_budget_spent" | "cancelled" | "not_selected" | "invalid_input";
             stats: {
                 /** @description outer iterations (IAM: K3 levels tried) */
                 iterations: number;
