@@ -74,7 +74,6 @@ TEST(PlanningPipeline, CascadeHandsOverItsSelectorAndTheClRrtFigures) {
   const Plan again = p->plan(req);
   EXPECT_EQ(again.status, plan.status);
   EXPECT_EQ(again.sample_count(), plan.sample_count());
-  }
 }
 
 TEST(PlanningPipeline, PostProcessedPlanIsSmoothedAndSpeedProfiled) {
