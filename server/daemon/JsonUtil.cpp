@@ -1,125 +1,46 @@
 #include "daemon/JsonUtil.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <vector>
 
-#include "daemon/Utf8.hpp"
+#include "io/JsonReader.hpp"
+#include "io/JsonTextError.hpp"
 
 namespace dockpilot::server {
 
 using nlohmann::json;
 
 std::string pointer_child(const std::string& parent, const std::string& key) {
-  std::string k;
-  for (char c : key) {
-    if (c == '~')
-      k += "~0";
-    else if (c == '/')
-      k += "~1";
-    else
-      k += c;
-  }
-  return parent + "/" + k;
+  return io::pointer_join(parent, key);
 }
 
 std::string pointer_child(const std::string& parent, std::size_t index) {
-  return parent + "/" + std::to_string(index);
+  return io::pointer_join(parent, index);
 }
 
-namespace {
-// SAX handler that only tracks where the parser is, so an error nlohmann reports without a
-// location (a number overflow, a byte that is not UTF-8) can be named by its JSON pointer.
-struct PointerTracker : nlohmann::json_sax<json> {
-  struct Level {
-    bool array;
-    std::size_t index;
-    std::string key;
-    bool expecting_key;  ///< objects: the next string read is a key, not a value
-  };
-  std::vector<Level> stack;
-  std::string error_pointer;
-  bool error_in_key = false;
-  std::size_t error_offset = 0;
-
-  std::string pointer() const {
-    std::string p;
-    for (const auto& l : stack) {
-      if (!l.array && l.expecting_key) break;  // inside a key: the object is the location
-      p = l.array ? pointer_child(p, l.index) : pointer_child(p, l.key);
+ApiError api_error_of(const ValidationError& e) {
+  // The document itself is "/" in the daemon's error bodies, except for a syntax error, whose
+  // pointer (where the parser stood) is omitted at the document level.
+  const std::string ptr = e.pointer().empty() ? "/" : e.pointer();
+  if (const auto* text = dynamic_cast<const io::JsonTextError*>(&e)) {
+    switch (text->kind()) {
+      case io::JsonTextError::Kind::Syntax:
+        return ApiError{400, "malformed_json", e.reason(), e.pointer()};
+      case io::JsonTextError::Kind::Encoding:
+        return ApiError{400, "invalid_utf8", e.reason(), ptr};
+      case io::JsonTextError::Kind::DuplicateKey:
+        return ApiError{400, "duplicate_key", e.reason(), ptr};
+      case io::JsonTextError::Kind::Overflow:
+        break;  // a value, as any other that breaks a rule
     }
-    return p;
   }
-  bool value() {
-    if (!stack.empty()) {
-      if (stack.back().array)
-        ++stack.back().index;
-      else
-        stack.back().expecting_key = true;
-    }
-    return true;
-  }
-  bool null() override { return value(); }
-  bool boolean(bool) override { return value(); }
-  bool number_integer(number_integer_t) override { return value(); }
-  bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
-  bool string(string_t&) override { return value(); }
-  bool binary(binary_t&) override { return value(); }
-  bool start_object(std::size_t) override {
-    stack.push_back({false, 0, "", true});
-    return true;
-  }
-  bool key(string_t& k) override {
-    stack.back().key = k;
-    stack.back().expecting_key = false;
-    return true;
-  }
-  bool end_object() override {
-    stack.pop_back();
-    return value();
-  }
-  bool start_array(std::size_t) override {
-    stack.push_back({true, 0, "", false});
-    return true;
-  }
-  bool end_array() override {
-    stack.pop_back();
-    return value();
-  }
-  bool parse_error(std::size_t position, const std::string&,
-                   const nlohmann::detail::exception&) override {
-    error_in_key = !stack.empty() && !stack.back().array && stack.back().expecting_key;
-    error_pointer = pointer();
-    error_offset = position;
-    return false;
-  }
-};
-}  // namespace
+  return ApiError{422, "invalid", e.reason(), ptr};
+}
 
 json parse_json_body(const std::string& body) {
-  // Bytes that are not UTF-8 are refused before parsing: nlohmann's message would quote them,
-  // and JSON (RFC 8259) is UTF-8 by definition.
-  if (auto bad = invalid_utf8_offset(body); bad != std::string_view::npos) {
-    PointerTracker t;
-    json::sax_parse(body.substr(0, bad), &t);  // where the parser stands at that byte
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(body[bad]));
-    const std::string where = t.error_in_key ? "a key of this object" : "this value";
-    throw ApiError{400, "invalid_utf8",
-                   std::string("byte ") + hex + " at offset " + std::to_string(bad) + " in " +
-                       where + " is not UTF-8",
-                   t.error_pointer.empty() ? "/" : t.error_pointer};
-  }
   try {
-    return json::parse(body);
-  } catch (const json::out_of_range& e) {
-    PointerTracker t;
-    json::sax_parse(body, &t);
-    throw ApiError{422, "invalid", "number is not finite (overflows a double)",
-                   t.error_pointer.empty() ? "/" : t.error_pointer};
-  } catch (const json::exception& e) {
-    throw ApiError{400, "malformed_json", e.what(), ""};
+    return io::parse_json_text(body);
+  } catch (const ValidationError& e) {
+    throw api_error_of(e);
   }
 }
 

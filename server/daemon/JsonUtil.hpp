@@ -6,14 +6,22 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon/HttpTypes.hpp"
+#include "io/ValidationError.hpp"
 
 namespace dockpilot::server {
 
-/// Parses a request body. Throws ApiError 400 for malformed JSON, 422 naming the field (JSON
-/// pointer) for a number that overflows a double (JSON itself has no NaN or infinity).
+/// Parses a request body with the edge's one strict reader (io::parse_json_text) and maps its
+/// ValidationError with api_error_of: 400 for malformed JSON, bytes that are not UTF-8 and
+/// duplicate keys, 422 for a number that overflows a double (JSON itself has no NaN or
+/// infinity); every one names the field (JSON pointer).
 nlohmann::json parse_json_body(const std::string& body);
 
-/// JSON pointer of the child `key` / `index` of `parent` (RFC 6901 escaping).
+/// The HTTP error of invalid input, the route edge's one mapping: a JsonTextError by its kind
+/// (400 malformed_json / invalid_utf8 / duplicate_key), any other ValidationError 422 invalid;
+/// the pointer "/" for the document.
+ApiError api_error_of(const ValidationError& e);
+
+/// JSON pointer of the child `key` / `index` of `parent` (RFC 6901 escaping, io::pointer_join).
 std::string pointer_child(const std::string& parent, const std::string& key);
 std::string pointer_child(const std::string& parent, std::size_t index);
 

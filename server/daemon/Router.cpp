@@ -6,7 +6,9 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
+#include "daemon/JsonUtil.hpp"
 #include "daemon/Utf8.hpp"
+#include "io/Utf8.hpp"
 
 namespace dockpilot::server {
 
@@ -53,10 +55,10 @@ bool Router::match(const std::string& pattern, const std::string& raw_path, Path
 
 /// The first part of the request that is not UTF-8, or empty.
 static std::string non_utf8_part(const Request& req) {
-  if (!is_valid_utf8(req.path)) return "the path";
+  if (!io::is_valid_utf8(req.path)) return "the path";
   for (const auto& [k, v] : req.query) {
-    if (!is_valid_utf8(k)) return "a query parameter name";
-    if (!is_valid_utf8(v)) return "query parameter '" + k + "'";
+    if (!io::is_valid_utf8(k)) return "a query parameter name";
+    if (!io::is_valid_utf8(v)) return "query parameter '" + k + "'";
   }
   return "";
 }
@@ -110,6 +112,9 @@ Response Router::handle(const Request& req) const {
       return r.handler(req, params, who);
     } catch (const ApiError& e) {
       return api_error_response(e);
+    } catch (const ValidationError& e) {
+      // Invalid input a handler's reader refused: mapped to HTTP here, at the edge.
+      return api_error_response(api_error_of(e));
     } catch (const std::exception& e) {
       spdlog::error("handler {} {} failed: {}", log_safe(req.method), log_safe(req.path),
                     log_safe(e.what()));

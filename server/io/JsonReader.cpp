@@ -2,9 +2,13 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+
+#include "io/JsonTextError.hpp"
+#include "io/Utf8.hpp"
 
 namespace dockpilot::io {
 
@@ -20,7 +24,8 @@ std::string fmt(double v) {
 }
 
 /// SAX handler that builds the DOM like nlohmann's own, while knowing the JSON pointer of the
-/// value being read, so a syntax error can name the field it broke.
+/// value being read, so a syntax error can name the field it broke. An error inside an object
+/// where a key is due names the object (error_in_key).
 class TrackingSax {
  public:
   using number_integer_t = json::number_integer_t;
@@ -30,8 +35,10 @@ class TrackingSax {
   using binary_t = json::binary_t;
 
   json root;
+  JsonTextError::Kind error_kind = JsonTextError::Kind::Syntax;
   std::string error_pointer;
   std::string error_reason;
+  bool error_in_key = false;
 
   bool null() { return put(nullptr); }
   bool boolean(bool v) { return put(v); }
@@ -50,6 +57,7 @@ class TrackingSax {
   bool key(string_t& k) {
     Frame& f = frames_.back();
     if (!f.keys.insert(k).second) {
+      error_kind = JsonTextError::Kind::DuplicateKey;
       error_pointer = pointer_join(current_pointer_of_container(), k);
       error_reason = "duplicate key";
       return false;
@@ -76,6 +84,14 @@ class TrackingSax {
                    const nlohmann::detail::exception& ex) {
     if (!error_reason.empty()) return false;  // our own error (duplicate key) came first
     error_pointer = value_pointer();
+    error_in_key = !frames_.empty() && !frames_.back().is_array && !frames_.back().has_key;
+    if (ex.id == 406) {
+      // out_of_range 406: the lexer read a number that overflows a double. Valid JSON syntax,
+      // a value no double holds.
+      error_kind = JsonTextError::Kind::Overflow;
+      error_reason = "number is not finite (overflows a double)";
+      return false;
+    }
     std::string what = ex.what();
     // Drop nlohmann's "[json.exception.parse_error.101] " prefix: the user needs the reason.
     if (const auto close = what.find("] "); what.rfind("[json.", 0) == 0 && close != what.npos) {
@@ -134,6 +150,7 @@ class TrackingSax {
     }
     json& slot = (*f.node)[f.key];
     slot = std::move(v);
+    f.has_key = false;  // the next string is a key
     return &slot;
   }
   bool put(json v) { return place(std::move(v)) != nullptr; }
@@ -162,11 +179,23 @@ std::string pointer_join(const std::string& base, std::size_t index) {
 }
 
 json parse_json_text(const std::string& text) {
+  // Bytes that are not UTF-8 are refused before parsing: nlohmann's message would quote them,
+  // and JSON (RFC 8259) is UTF-8 by definition. Where the parser stands at that byte names it.
+  if (const auto bad = invalid_utf8_offset(text); bad != std::string_view::npos) {
+    TrackingSax at;
+    (void)json::sax_parse(text.substr(0, bad), &at, json::input_format_t::json, true, false);
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(text[bad]));
+    throw JsonTextError(JsonTextError::Kind::Encoding, at.error_pointer,
+                        std::string("byte ") + hex + " at offset " + std::to_string(bad) + " in " +
+                            (at.error_in_key ? "a key of this object" : "this value") +
+                            " is not UTF-8");
+  }
   TrackingSax sax;
   const bool ok = json::sax_parse(text, &sax, json::input_format_t::json, true, false);
   if (!ok) {
-    throw InputError(sax.error_pointer,
-                     sax.error_reason.empty() ? "invalid JSON" : sax.error_reason);
+    throw JsonTextError(sax.error_kind, sax.error_pointer,
+                        sax.error_reason.empty() ? "invalid JSON" : sax.error_reason);
   }
   return std::move(sax.root);
 }

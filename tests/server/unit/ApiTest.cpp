@@ -15,6 +15,7 @@
 #include "daemon/App.hpp"
 #include "daemon/Migrations.hpp"
 #include "daemon/Utf8.hpp"
+#include "io/Utf8.hpp"
 
 using namespace dockpilot::server;
 using namespace dockpilot::server::test;
@@ -443,7 +444,7 @@ TEST_F(ApiFixture, InvalidUtf8AnywhereIsRefusedAndNothingIsStored) {
     if (ep.body.size() == 1) in_value = "{\"" + first_key + "\":" + bad_value + "}";
     Response r = call(ep.method, ep.target, in_value);
     EXPECT_EQ(r.status, 400) << ep.method << " " << ep.target << ": " << r.body;
-    ASSERT_TRUE(is_valid_utf8(r.body)) << ep.target;
+    ASSERT_TRUE(dockpilot::io::is_valid_utf8(r.body)) << ep.target;
     json e = json::parse(r.body);
     EXPECT_EQ(e["error"], "invalid_utf8") << ep.target;
     EXPECT_EQ(e["pointer"], "/" + first_key) << ep.target;
@@ -470,13 +471,58 @@ TEST_F(ApiFixture, InvalidUtf8AnywhereIsRefusedAndNothingIsStored) {
       for (const char* method : {"GET", "DELETE", "POST"}) {
         Response r = call(method, target, "", token);
         EXPECT_EQ(r.status, 400) << method << " " << target;
-        ASSERT_TRUE(is_valid_utf8(r.body)) << target;
+        ASSERT_TRUE(dockpilot::io::is_valid_utf8(r.body)) << target;
         EXPECT_EQ(json::parse(r.body)["error"], "invalid_utf8") << target;
       }
     }
   }
   // Valid UTF-8 in an id is an id like any other.
   EXPECT_EQ(call("GET", "/api/v1/runs/B%C3%A4r").status, 404);
+}
+
+TEST_F(ApiFixture, DuplicateKeysInABodyAreRefusedWithThePointerAndNothingIsStored) {
+  // The daemon reads bodies with the edge's one strict reader (io::parse_json_text), as the CLI
+  // reads files: a member named twice is refused (400 duplicate_key), never "last one wins".
+  const std::string sid = call_json("POST", "/api/v1/scenarios", 201, dock_scenario())["id"];
+  const json vehicle = call_json("GET", "/api/v1/vehicle", 200);
+  struct Endpoint {
+    std::string method, target;
+    json body;
+  };
+  std::vector<Endpoint> endpoints = {
+      {"POST", "/api/v1/scenarios", dock_scenario()},
+      {"PUT", "/api/v1/scenarios/" + sid, dock_scenario()},
+      {"PUT", "/api/v1/vehicle", vehicle},
+      {"POST", "/api/v1/plans", {{"scenario_id", sid}, {"planner", "direct"}}},
+      {"POST", "/api/v1/runs", {{"plan_id", "plan-x"}}},
+      {"POST", "/api/v1/dynamic-objects", {{"objects", json::array()}}},
+  };
+  for (const auto& ep : endpoints) {
+    // The body's first member once more, in front: the same key twice at the top level.
+    const std::string text = dump_json(ep.body);
+    const std::string first_key = text.substr(2, text.find('"', 2) - 2);
+    const std::string twice = "{\"" + first_key + "\": null, " + text.substr(1);
+    Response r = call(ep.method, ep.target, twice);
+    EXPECT_EQ(r.status, 400) << ep.method << " " << ep.target << ": " << r.body;
+    json e = json::parse(r.body);
+    EXPECT_EQ(e["error"], "duplicate_key") << ep.target;
+    EXPECT_EQ(e["pointer"], "/" + first_key) << ep.target;
+  }
+  // Nested, with the pointer of the member named twice.
+  Response r = call("PUT", "/api/v1/vehicle",
+                    R"({"vehicle": {"L1": 1, "L1": 2}, "x": {"a~b": [{"c/d": 1, "c/d": 2}]}})");
+  EXPECT_EQ(r.status, 400) << r.body;
+  EXPECT_EQ(json::parse(r.body)["pointer"], "/vehicle/L1");
+  r = call("POST", "/api/v1/plans", R"({"x": {"a~b": [{"c/d": 1, "c/d": 2}]}})");
+  EXPECT_EQ(r.status, 400) << r.body;
+  EXPECT_EQ(json::parse(r.body)["pointer"], "/x/a~0b/0/c~1d");
+  // Nothing of it was stored.
+  EXPECT_EQ(call_json("GET", "/api/v1/scenarios", 200)["scenarios"].size(), 1u);
+  EXPECT_EQ(call_json("GET", "/api/v1/scenarios/" + sid, 200)["scenario"], dock_scenario());
+  EXPECT_EQ(call_json("GET", "/api/v1/vehicle", 200), vehicle);
+  EXPECT_TRUE(call_json("GET", "/api/v1/plans", 200)["plans"].empty());
+  EXPECT_TRUE(call_json("GET", "/api/v1/runs", 200)["runs"].empty());
+  EXPECT_TRUE(call_json("GET", "/api/v1/dynamic-objects", 200)["objects"].empty());
 }
 
 TEST_F(ApiFixture, IdsArePercentDecodedPerSegment) {

@@ -30,6 +30,17 @@ TEST(JsonBody, MalformedIs400OverflowIs422WithPointer) {
   EXPECT_EQ(parse_json_body(R"({"a": 1.5})")["a"], 1.5);
 }
 
+TEST(JsonBody, DuplicateKeyIs400WithThePointerOfTheKey) {
+  auto e = error_of([] { parse_json_body(R"({"plan_id": "a", "plan_id": "b"})"); });
+  EXPECT_EQ(e.status, 400);
+  EXPECT_EQ(e.code, "duplicate_key");
+  EXPECT_EQ(e.pointer, "/plan_id");
+  e = error_of([] { parse_json_body(R"({"a": [{"k": 1}, {"k": 1, "k": 1}]})"); });
+  EXPECT_EQ(e.pointer, "/a/1/k");
+  // Equal keys in different objects are no duplicates.
+  EXPECT_EQ(parse_json_body(R"({"a": {"k": 1}, "b": {"k": 2}})")["b"]["k"], 2);
+}
+
 static const std::string kSchemas = std::string(DOCKPILOT_SOURCE_DIR) + "/api/schemas";
 
 TEST(Schemas, AllCompileAndNameTheDeepestField) {
