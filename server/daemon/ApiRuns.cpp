@@ -172,9 +172,9 @@ void App::register_run_routes() {
         store_->insert_run(row);
         if (auto why =
                 control_->start_run(row.id, std::move(exec), candump_abs, std::move(scene))) {
-          store_->end_run(row.id, "aborted", "not started: " + *why);
-          const bool active = why->rfind("run ", 0) == 0;
-          throw ApiError{409, active ? "run_active" : "truck_not_ready", *why, ""};
+          store_->end_run(row.id, "aborted", "not started: " + why->message);
+          const bool active = why->code == RunStartError::Code::RunActive;
+          throw ApiError{409, active ? "run_active" : "truck_not_ready", why->message, ""};
         }
         if (!profiled)
           store_->add_event(row.id, "speed_profile",

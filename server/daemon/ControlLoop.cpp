@@ -9,9 +9,9 @@
 #include <spdlog/spdlog.h>
 
 #include "can/RealtimeThread.hpp"
-#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "daemon/Store.hpp"
 #include "daemon/Utf8.hpp"
+#include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "dockpilot/execution/FootprintGuard.hpp"
 #include "dockpilot/execution/PlanExecutor.hpp"
 
@@ -65,15 +65,15 @@ struct ControlLoop::ActiveRun {
   // Footprint prediction on the run's static scene (none for a run without a scene).
   std::shared_ptr<const TwoLevelCollisionChecker> guard_checker;
   std::optional<FootprintGuard> guard;
-  bool completed = false;  // the follower ended Completed: finish after this period's sample
-  // Stopping.
-  bool stopping = false;
+  // Where the run is (RunState); Stopping carries its kind, end status and reason.
+  RunState state = RunState::Following;
+  BrakeCause brake = BrakeCause::Verdict;  // Braking / Held: why the replanner holds the truck
   StopKind kind = StopKind::Operator;
   std::string end_status, end_reason;
   SteadyTime stop_deadline{};
-  // Fault-to-stop-command latency of a safety or emergency stop.
-  bool latency_pending = false;
-  SteadyTime evidence{};
+  // Fault-to-stop-command latency of a safety or emergency stop: the evidence's time until the
+  // first stop command is sent (then reset).
+  std::optional<SteadyTime> evidence;
   double fault_to_stop_ms = -1.0;
   // Control-loop period statistics during the run.
   std::vector<float> periods_ms;
@@ -83,12 +83,8 @@ struct ControlLoop::ActiveRun {
   std::uint64_t online_gen = 0;
   SteadyTime start_time{};           // t = 0 of the run clock
   OnlineReplanner::Verdict verdict;  // the latest taken
-  bool online_braking = false;       // a stop verdict: braking along the trajectory
-  bool online_held = false;          // ... and standing: held until a Continue with a follower
-  bool online_emergency = false;
-  bool online_stale = false;  // braking because no fresh verdict came
-  double online_decel = 0.0;  // [m/s^2]
-  int maneuver_offset = 0;    // index in the replanner's trajectory of the follower's maneuver 0
+  double online_decel = 0.0;         // [m/s^2]
+  int maneuver_offset = 0;  // index in the replanner's trajectory of the follower's maneuver 0
   OnlineAction last_action = OnlineAction::Continue;
   OnlineReason last_reason = OnlineReason::None;
   MetricsAccumulator earlier;  // the followers replaced by a resumption or a switch
@@ -134,9 +130,9 @@ void ControlLoop::shutdown(const std::string& reason) {
   thread_.join();
 }
 
-std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Plan plan,
-                                                  const std::string& candump_path,
-                                                  std::optional<Scenario> scene) {
+std::optional<RunStartError> ControlLoop::start_run(const std::string& run_id, Plan plan,
+                                                    const std::string& candump_path,
+                                                    std::optional<Scenario> scene) {
   // The footprint guard's checker of the static scene, built before the lock: its integral
   // image takes milliseconds the control thread must not wait for.
   std::shared_ptr<const TwoLevelCollisionChecker> guard_checker;
@@ -147,13 +143,19 @@ std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Pla
     guard_checker = std::make_shared<const TwoLevelCollisionChecker>(statics);
   }
   std::lock_guard lock(mutex_);
-  if (run_active_) return "run " + (view_ ? view_->run_id : std::string("?")) + " is active";
+  using Code = RunStartError::Code;
+  if (run_active_)
+    return RunStartError{Code::RunActive,
+                         "run " + (view_ ? view_->run_id : std::string("?")) + " is active"};
   if (plan.maneuvers.empty() || plan.maneuvers.front().samples.empty())
-    return "the plan has no maneuvers";
+    return RunStartError{Code::NoManeuvers, "the plan has no maneuvers"};
   const TruckState& st = truck_state_;
-  if (!st.ready) return "the truck is not ready: no feedback from it yet";
-  if (!st.fault.empty()) return "the truck is not ready: " + st.fault;
-  if (st.driver_override) return "the truck is not ready: the driver has taken over";
+  if (!st.ready)
+    return RunStartError{Code::TruckNotReady, "the truck is not ready: no feedback from it yet"};
+  if (!st.fault.empty())
+    return RunStartError{Code::TruckNotReady, "the truck is not ready: " + st.fault};
+  if (st.driver_override)
+    return RunStartError{Code::TruckNotReady, "the truck is not ready: the driver has taken over"};
   // A real truck starts where it is: the plan must start there (max_start_offset/heading). The
   // simulated truck is not moved either when it stands at the plan's start (a plan from the
   // truck's pose or a resumption; within kSimAtStart*, its measurement noise); else it is placed
@@ -176,7 +178,7 @@ std::optional<std::string> ControlLoop::start_run(const std::string& run_id, Pla
                     "%.1f deg)",
                     d, dh * 180.0 / std::numbers::pi, params_.max_start_offset,
                     params_.max_start_heading * 180.0 / std::numbers::pi);
-      return std::string(buf);
+      return RunStartError{Code::AwayFromStart, buf};
     }
   }
   // The candump log is opened here, on the API thread: creating a file can wait on the disk,
@@ -292,7 +294,8 @@ void ControlLoop::thread_main() {
       const auto late = static_cast<std::uint64_t>(
           std::chrono::duration_cast<std::chrono::nanoseconds>(start - scheduled).count());
       auto prev = metrics_.control_max_wakeup_late_ns.load();
-      while (late > prev && !metrics_.control_max_wakeup_late_ns.compare_exchange_weak(prev, late)) {
+      while (late > prev &&
+             !metrics_.control_max_wakeup_late_ns.compare_exchange_weak(prev, late)) {
       }
     }
     double measured = params_.period_s;
@@ -401,24 +404,19 @@ void ControlLoop::begin_stop(StopKind kind, const std::string& status, const std
   if (!run_) return;
   auto& r = *run_;
   // A stop only escalates (operator < safety < emergency); the first reason of a kind stays.
-  if (r.stopping && kind <= r.kind) return;
-  r.stopping = true;
+  if (r.state == RunState::Stopping && kind <= r.kind) return;
+  r.state = RunState::Stopping;
   r.kind = kind;
   r.end_status = status;
   r.end_reason = reason;
   r.phase = RunPhase::Stopping;
-  const double decel = kind == StopKind::Emergency ? params_.estop_decel
-                       : kind == StopKind::Safety  ? params_.safety_decel
-                                                   : params_.decel;
+  const double decel = stop_decel(kind);
   // Without trustworthy speed feedback the stop is timed: the braking time from the last known
   // speed plus a margin.
   r.stop_deadline =
       clock_type::now() + std::chrono::duration_cast<clock_type::duration>(
                               std::chrono::duration<double>(std::abs(st.speed) / decel + 2.0));
-  if (kind != StopKind::Operator) {
-    r.latency_pending = true;
-    r.evidence = evidence;
-  }
+  if (kind != StopKind::Operator) r.evidence = evidence;
   on_event_({{"type", "event"},
              {"kind", kind == StopKind::Emergency ? "emergency_stop"
                       : kind == StopKind::Safety  ? "safety_stop"
@@ -570,7 +568,8 @@ void ControlLoop::online_step(const TruckState& st, SteadyTime now) {
   ts.speed = st.speed;
   ts.maneuver = r.maneuver_offset + std::max(0, r.maneuver);
   const double now_s = std::chrono::duration<double>(now - r.start_time).count();
-  const std::size_t pushed = replanner_->publish(r.online_gen, ts, now_s, now, r.online_held);
+  const std::size_t pushed =
+      replanner_->publish(r.online_gen, ts, now_s, now, r.state == RunState::Held);
   char buf[320];
   // A replacement follower (switch, resumption): the old one's figures count for the run.
   auto take_follower = [&] {
@@ -578,24 +577,26 @@ void ControlLoop::online_step(const TruckState& st, SteadyTime now) {
     r.follower = std::move(v.follower);
     r.maneuver_offset = v.maneuver_offset;
     r.maneuver = 0;
-    r.online_braking = r.online_held = r.online_emergency = r.online_stale = false;
+    r.state = RunState::Following;
+    r.brake = BrakeCause::Verdict;
   };
   if (replanner_->take(r.online_gen, v)) {
     ++r.verdicts;
     r.update_ms_sum += v.update_ms;
     r.update_ms_max = std::max(r.update_ms_max, v.update_ms);
     const bool changed = v.action != r.last_action || v.reason != r.last_reason;
+    const bool braking = r.state == RunState::Braking || r.state == RunState::Held;
+    const bool held = r.state == RunState::Held;
     switch (v.action) {
       case OnlineAction::SmoothStop:
       case OnlineAction::EmergencyStop: {
         const bool emergency = v.action == OnlineAction::EmergencyStop;
-        const bool first = !r.online_braking || r.online_stale;
+        const bool first = !braking || r.brake == BrakeCause::Stale;
         // A new verdict every update: the deceleration follows the remaining room.
         r.online_decel = std::max(v.decel, 0.1);
-        r.online_emergency = emergency && !r.online_held;
-        r.online_stale = false;
-        if (!r.online_braking) {
-          r.online_braking = true;
+        r.brake = emergency && !held ? BrakeCause::Emergency : BrakeCause::Verdict;
+        if (!braking) {
+          r.state = RunState::Braking;
           ++r.stops;
           if (emergency) ++r.emergency_stops;
         } else if (emergency && changed) {
@@ -610,7 +611,7 @@ void ControlLoop::online_step(const TruckState& st, SteadyTime now) {
                           "braking at %.1f m/s^2",
                           v.conflict_object.c_str(), v.conflict_distance, r.online_decel);
           } else if (v.reason == OnlineReason::PredictedCollision) {
-            if (r.online_held || v.stop_distance == 0.0)
+            if (held || v.stop_distance == 0.0)
               std::snprintf(buf, sizeof buf,
                             "collision with %s predicted %.1f m ahead: holding the truck",
                             v.conflict_object.c_str(), v.conflict_distance);
@@ -642,12 +643,13 @@ void ControlLoop::online_step(const TruckState& st, SteadyTime now) {
         }
         break;
       case OnlineAction::Continue:
-        if (r.online_braking && !r.online_held) {
+        if (braking && !held) {
           // Cleared before the truck stood: drive on with the same follower.
-          r.online_braking = r.online_emergency = r.online_stale = false;
+          r.state = RunState::Following;
+          r.brake = BrakeCause::Verdict;
           ++r.resumes;
           online_event("resumed", "the way is clear again (before standstill)", false);
-        } else if (r.online_braking && v.follower) {
+        } else if (braking && v.follower) {
           take_follower();
           ++r.resumes;
           std::snprintf(buf, sizeof buf,
@@ -665,8 +667,9 @@ void ControlLoop::online_step(const TruckState& st, SteadyTime now) {
   // (Until the first verdict, counted from the run's start.)
   const SteadyTime last = v.seq > 0 ? v.at : r.start_time;
   const bool fresh = std::chrono::duration<double>(now - last).count() <= params_.max_verdict_age_s;
-  if (pushed > 0 && !fresh && !r.online_braking) {
-    r.online_braking = r.online_stale = true;
+  if (pushed > 0 && !fresh && r.state != RunState::Braking && r.state != RunState::Held) {
+    r.state = RunState::Braking;
+    r.brake = BrakeCause::Stale;
     r.online_decel = params_.online.online.comfort_decel;
     ++r.stops;
     std::snprintf(buf, sizeof buf,
@@ -677,51 +680,66 @@ void ControlLoop::online_step(const TruckState& st, SteadyTime now) {
   }
 }
 
+double ControlLoop::stop_decel(StopKind kind) const {
+  return kind == StopKind::Emergency ? params_.estop_decel
+         : kind == StopKind::Safety  ? params_.safety_decel
+                                     : params_.decel;
+}
+
 void ControlLoop::tick(SteadyTime now, double measured_period) {
-  const double dt = params_.period_s;
-  // 1. Requests from the API.
-  VehicleParams vehicle;
-  std::uint64_t clear_served = 0;
-  {
-    std::lock_guard lock(mutex_);
-    if (clear_requested_ != clear_served_ && !run_ && !pending_) {
-      truck_->clear_faults();
-      clear_served = clear_requested_;
-    }
-    if (pending_vehicle_ && !run_) {
-      truck_->set_vehicle(*pending_vehicle_);
-      limiter_ = SteeringLimiter(pending_vehicle_->alpha_max, pending_vehicle_->alpha_rate_max);
-      pending_vehicle_.reset();
-    }
-    vehicle = vehicle_;
-    if (pending_) {
-      run_ = std::move(pending_);
-      auto& r = *run_;
-      const PlanSample& s0 = r.plan.maneuvers.front().samples.front();
-      // The simulated truck is placed at the plan's start unless it stands there already (a
-      // real truck starts where it is).
-      if (r.place_truck) truck_->place(s0.trailer_state(), s0.steering);
-      truck_->clear_faults();
-      r.start_time = now;
-      r.follower = std::make_unique<PlanFollower>(vehicle_, params_.execution, r.plan);
-      r.misses_at_start = metrics_.control_deadline_misses.load();
-      r.periods_ms.reserve(1 << 16);
-      metrics_.runs_started.fetch_add(1);
-      on_event_({{"type", "event"},
-                 {"kind", "run_started"},
-                 {"run_id", *r.id},
-                 {"maneuvers", r.plan.maneuvers.size()}});
-    }
-  }
+  const Requests req = take_requests(now);
   const TruckState st = truck_->read(now);
   if (run_) {
     if (run_->seq == 0) limiter_.reset(st.steering);
     run_->periods_ms.push_back(static_cast<float>(measured_period * 1e3));
-    if (!run_->stopping)
+    if (run_->state != RunState::Stopping)
       run_->feedback_age_max_s = std::max(run_->feedback_age_max_s, st.feedback_age_s);
   }
+  take_stop_requests(st, now);
+  safety_checks(st, req.vehicle, now);
+  // The online replanner's verdict: stop, hold, switch, resume.
+  if (run_ && run_->state != RunState::Stopping && run_->online_gen != 0) online_step(st, now);
+  TruckCommand cmd;
+  const double v_ref = command(st, req.vehicle, now, cmd);
+  publish(st, req.vehicle, cmd, v_ref, req.clear_served);
+  end_of_run(st, now);
+}
 
-  // 2. Stops: API, then safety.
+ControlLoop::Requests ControlLoop::take_requests(SteadyTime now) {
+  Requests req;
+  std::lock_guard lock(mutex_);
+  if (clear_requested_ != clear_served_ && !run_ && !pending_) {
+    truck_->clear_faults();
+    req.clear_served = clear_requested_;
+  }
+  if (pending_vehicle_ && !run_) {
+    truck_->set_vehicle(*pending_vehicle_);
+    limiter_ = SteeringLimiter(pending_vehicle_->alpha_max, pending_vehicle_->alpha_rate_max);
+    pending_vehicle_.reset();
+  }
+  req.vehicle = vehicle_;
+  if (pending_) {
+    run_ = std::move(pending_);
+    auto& r = *run_;
+    const PlanSample& s0 = r.plan.maneuvers.front().samples.front();
+    // The simulated truck is placed at the plan's start unless it stands there already (a
+    // real truck starts where it is).
+    if (r.place_truck) truck_->place(s0.trailer_state(), s0.steering);
+    truck_->clear_faults();
+    r.start_time = now;
+    r.follower = std::make_unique<PlanFollower>(vehicle_, params_.execution, r.plan);
+    r.misses_at_start = metrics_.control_deadline_misses.load();
+    r.periods_ms.reserve(1 << 16);
+    metrics_.runs_started.fetch_add(1);
+    on_event_({{"type", "event"},
+               {"kind", "run_started"},
+               {"run_id", *r.id},
+               {"maneuvers", r.plan.maneuvers.size()}});
+  }
+  return req;
+}
+
+void ControlLoop::take_stop_requests(const TruckState& st, SteadyTime now) {
   if (estop_requested_.exchange(false)) {
     std::string why;
     {
@@ -743,7 +761,12 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
     }
     begin_stop(StopKind::Operator, "stopped", why, st, now);
   }
-  if (run_ && !(run_->stopping && run_->kind != StopKind::Operator)) {
+}
+
+void ControlLoop::safety_checks(const TruckState& st, const VehicleParams& vehicle,
+                                SteadyTime now) {
+  if (!run_) return;
+  if (!(run_->state == RunState::Stopping && run_->kind != StopKind::Operator)) {
     const double gamma = hitch_angle(st.pose.beta, st.pose.delta);
     // A fault of the truck or of its feedback latches the emergency stop; a driver override, the
     // hitch angle and a predicted contact do not: they are no defect of the equipment, and the
@@ -765,10 +788,10 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
     }
   }
 
-  // 2a. A predicted contact of the measured footprint stops the truck before it enters a safety
+  // A predicted contact of the measured footprint stops the truck before it enters a safety
   // zone, an occupied cell or the workspace edge: smoothly when the safety deceleration stops
   // it short of the contact, else at the emergency deceleration.
-  if (run_ && !run_->stopping && run_->guard && run_->fc.phase == DrivePhase::Driving &&
+  if (run_->state != RunState::Stopping && run_->guard && run_->fc.phase == DrivePhase::Driving &&
       run_->seq % kGuardEvery == 0) {
     auto& r = *run_;
     const FollowerFeedback fb{st.pose, st.steering, st.speed};
@@ -785,47 +808,46 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
       begin_stop(smooth ? StopKind::Safety : StopKind::Emergency, "contact_stopped", buf, st, now);
     }
   }
+}
 
-  // 2b. The online replanner's verdict: stop, hold, switch, resume.
-  if (run_ && !run_->stopping && run_->online_gen != 0) online_step(st, now);
-
-  // 3. The command.
-  TruckCommand cmd;
+double ControlLoop::command(const TruckState& st, const VehicleParams& vehicle, SteadyTime now,
+                            TruckCommand& cmd) {
+  const double dt = params_.period_s;
   cmd.steering_rate = vehicle.alpha_rate_max;
   cmd.steering = st.steering;
   double v_ref = 0.0;
-  if (run_ && !run_->stopping && run_->online_braking) {
+  if (run_ && (run_->state == RunState::Braking || run_->state == RunState::Held)) {
     // Braking along the trajectory (steering from the follower) at the verdict's deceleration,
     // then held at standstill until the replanner lets the truck go on.
     auto& r = *run_;
     const bool standstill =
         st.speed_age_s < 3.0 * dt && std::abs(st.speed) < params_.standstill_speed;
-    r.online_held = r.online_held || standstill;
+    if (standstill) r.state = RunState::Held;
     r.phase = RunPhase::Paused;
     r.paused_s += dt;
     cmd.mode = TruckMode::Driving;
     cmd.steering_enable = true;
     cmd.accel = -r.online_decel;
-    if (!r.online_held) {
+    if (r.state != RunState::Held) {
       const FollowerCommand fc = r.follower->step({st.pose, st.steering, st.speed}, dt);
       cmd.steering = fc.steering;
       cmd.gear = sign(st.speed) != 0 ? sign(st.speed) : last_cmd_.gear;
-      cmd.emergency_stop = r.online_emergency;
+      cmd.emergency_stop = r.brake == BrakeCause::Emergency;
       r.fc.e_lat = fc.e_lat;
     } else {
       cmd.steering = last_cmd_.steering;  // hold the wheels
       cmd.gear = 0;
     }
-  } else if (run_ && !run_->stopping) {
+  } else if (run_ && run_->state == RunState::Following) {
     auto& r = *run_;
     const FollowerCommand fc = r.follower->step({st.pose, st.steering, st.speed}, dt);
     if (r.follower->finished()) {
       if (r.follower->status() == ExecutionStatus::Completed) {
-        r.completed = true;
+        r.state = RunState::Completed;
       } else {
         begin_stop(StopKind::Safety, "failed",
                    std::string("controller: ") + to_string(r.follower->status()), st, now);
-        r.latency_pending = false;  // not a fault of the feedback: no latency figure
+        r.evidence.reset();  // not a fault of the feedback: no latency figure
       }
     } else {
       if (fc.maneuver != r.maneuver) {
@@ -844,7 +866,7 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
       cmd.accel = fc.gear * fc.accel;  // along the direction of travel
       v_ref = fc.v_ref;
     }
-    if (r.completed) {
+    if (r.state == RunState::Completed) {
       cmd.mode = TruckMode::Driving;
       cmd.steering = last_cmd_.steering;
       cmd.steering_enable = true;
@@ -852,17 +874,14 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
       r.phase = RunPhase::Done;
     }
   }
-  if (run_ && run_->stopping) {
-    auto& r = *run_;
-    const double decel = r.kind == StopKind::Emergency ? params_.estop_decel
-                         : r.kind == StopKind::Safety  ? params_.safety_decel
-                                                       : params_.decel;
-    cmd.mode = r.kind == StopKind::Safety ? TruckMode::Fault : TruckMode::Stopping;
-    cmd.emergency_stop = r.kind == StopKind::Emergency;
+  if (run_ && run_->state == RunState::Stopping) {
+    const StopKind kind = run_->kind;
+    cmd.mode = kind == StopKind::Safety ? TruckMode::Fault : TruckMode::Stopping;
+    cmd.emergency_stop = kind == StopKind::Emergency;
     cmd.steering = last_cmd_.steering;  // hold the wheels
     cmd.steering_enable = !st.driver_override;
     cmd.gear = last_cmd_.gear != 0 ? last_cmd_.gear : sign(st.speed);
-    cmd.accel = -decel;
+    cmd.accel = -stop_decel(kind);
   } else if (!run_) {
     limiter_.reset(st.steering);
     cmd.mode = st.fault.empty() ? TruckMode::Idle : TruckMode::Fault;
@@ -881,15 +900,18 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
   cmd.steering = limiter_.apply(cmd.steering, dt);
   truck_->command(cmd);
   last_cmd_ = cmd;
-  if (run_ && run_->latency_pending) {
-    run_->latency_pending = false;
-    run_->fault_to_stop_ms = ms_between(run_->evidence, clock_type::now());
+  if (run_ && run_->evidence) {
+    run_->fault_to_stop_ms = ms_between(*run_->evidence, clock_type::now());
+    run_->evidence.reset();
     writer_.push_action([id = *run_->id, ms = run_->fault_to_stop_ms](SQLite::Database&) {
       spdlog::info("run {}: stop command {:.3f} ms after the fault evidence", id, ms);
     });
   }
+  return v_ref;
+}
 
-  // 4. Telemetry.
+void ControlLoop::publish(const TruckState& st, const VehicleParams& vehicle,
+                          const TruckCommand& cmd, double v_ref, std::uint64_t clear_served) {
   TelemetrySample s;
   s.truck = st.pose;
   s.trailer = to_trailer_axle(st.pose, vehicle);
@@ -901,7 +923,7 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
     auto& r = *run_;
     s.seq = r.seq++;
     s.t = r.t;
-    r.t += dt;
+    r.t += params_.period_s;
     s.maneuver = r.maneuver_offset + r.maneuver;
     s.phase = r.phase;
     s.e_lat = r.fc.e_lat;
@@ -926,12 +948,14 @@ void ControlLoop::tick(SteadyTime now, double measured_period) {
     }
   }
   if (notify) state_published_.notify_all();
+}
 
-  // 5. End of the run.
+void ControlLoop::end_of_run(const TruckState& st, SteadyTime now) {
   if (!run_) return;
-  if (run_->completed && !run_->stopping) {
+  if (run_->state == RunState::Completed) {
     finish("completed", "", st);
-  } else if (run_->stopping) {
+  } else if (run_->state == RunState::Stopping) {
+    const double dt = params_.period_s;
     const bool fresh_standstill =
         st.speed_age_s < 3.0 * dt && std::abs(st.speed) < params_.standstill_speed;
     if (fresh_standstill) {

@@ -14,12 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "can/PiMutex.hpp"
-#include "dockpilot/control/SteeringLimiter.hpp"
 #include "daemon/Metrics.hpp"
 #include "daemon/OnlineReplanner.hpp"
+#include "daemon/RunStartError.hpp"
 #include "daemon/TelemetrySample.hpp"
 #include "daemon/TelemetryWriter.hpp"
 #include "daemon/Truck.hpp"
+#include "dockpilot/control/SteeringLimiter.hpp"
 #include "dockpilot/execution/PlanFollower.hpp"
 
 namespace dockpilot::server {
@@ -50,7 +51,7 @@ nlohmann::json execution_metrics_json(const ExecutionMetrics& m);
 class ControlLoop {
  public:
   struct Params {
-    double period_s = 0.01;           ///< [s] 100 Hz
+    double period_s = 0.01;  ///< [s] 100 Hz
     /// [-] periods per wall period_s (the simulated truck only, Config::sim_time_scale); every
     /// period still advances the run by period_s
     double time_scale = 1.0;
@@ -89,11 +90,11 @@ class ControlLoop {
   /// non-empty: every CAN frame of the run is logged there; `scene`: the plan's scene (static
   /// environment, slot), the run is then replanned online around the pushed moving objects
   /// (nullopt: not, e.g. a plan without a scene). Returns why not when the run cannot start: a
-  /// run is active, or the truck is not ready (no or faulty feedback, driver override, a real
-  /// truck away from the plan's start).
-  std::optional<std::string> start_run(const std::string& run_id, Plan plan,
-                                       const std::string& candump_path,
-                                       std::optional<Scenario> scene = std::nullopt);
+  /// run is active, the plan is empty, or the truck is not ready (no or faulty feedback, driver
+  /// override, a real truck away from the plan's start).
+  std::optional<RunStartError> start_run(const std::string& run_id, Plan plan,
+                                         const std::string& candump_path,
+                                         std::optional<Scenario> scene = std::nullopt);
   /// The online replanner (moving objects go to it).
   OnlineReplanner& replanner() { return *replanner_; }
   /// Controlled stop of the active run; false when none is active.
@@ -137,8 +138,41 @@ class ControlLoop {
   static constexpr int kGuardEvery = 5;  ///< control periods between footprint predictions
   struct ActiveRun;
   enum class StopKind { Operator = 0, Safety = 1, Emergency = 2 };
+  /// The one state of the active run. Following -> Completed (the follower ended Completed:
+  /// finished after that period's sample); Following <-> Braking -> Held (the online replanner's
+  /// stop: braking along the trajectory, then standing until it lets the truck go on, 4.3.3);
+  /// any -> Stopping (operator, safety or emergency stop, StopKind; ends at standstill).
+  enum class RunState { Following, Completed, Braking, Held, Stopping };
+  /// Why the online replanner brakes or holds the truck (RunState::Braking / Held).
+  enum class BrakeCause {
+    Verdict,    ///< a stop verdict (smooth, or emergency once the truck is held)
+    Emergency,  ///< an emergency-stop verdict before standstill: emergency deceleration
+    Stale,      ///< no fresh verdict with moving objects pushed
+  };
+  /// What tick() took from the API threads for this period.
+  struct Requests {
+    VehicleParams vehicle;
+    std::uint64_t clear_served = 0;  ///< fault-clear request served this period (0: none)
+  };
   void thread_main();
+  /// One control period: the named steps below, in this order.
   void tick(SteadyTime now, double measured_period);
+  /// Fault clearing, a new vehicle and a pending run from the API (they apply between runs).
+  Requests take_requests(SteadyTime now);
+  /// Emergency and operator stops requested by the API.
+  void take_stop_requests(const TruckState& st, SteadyTime now);
+  /// Feedback faults, driver override, hitch angle, predicted footprint contact.
+  void safety_checks(const TruckState& st, const VehicleParams& vehicle, SteadyTime now);
+  /// The period's truck command from the run state (limited, sent); returns v_ref [m/s].
+  double command(const TruckState& st, const VehicleParams& vehicle, SteadyTime now,
+                 TruckCommand& cmd);
+  /// The period's telemetry sample: writer queue (runs), latest_, truck_state_, run view.
+  void publish(const TruckState& st, const VehicleParams& vehicle, const TruckCommand& cmd,
+               double v_ref, std::uint64_t clear_served);
+  /// Finishes a completed run, or a stopping one at standstill or its deadline.
+  void end_of_run(const TruckState& st, SteadyTime now);
+  /// [m/s^2] the deceleration of a stop of `kind`.
+  double stop_decel(StopKind kind) const;
   void finish(const std::string& status, const std::string& reason, const TruckState& st);
   void tick_failed(const std::string& what, SteadyTime now);
   void begin_stop(StopKind kind, const std::string& status, const std::string& reason,
