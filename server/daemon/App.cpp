@@ -9,6 +9,7 @@
 
 #include "daemon/CorePlannerAdapter.hpp"
 #include "daemon/Foxglove.hpp"
+#include "daemon/StaticFiles.hpp"
 #include "daemon/Utf8.hpp"
 #include "daemon/VehicleJson.hpp"
 #include "io/SelectorJson.hpp"
@@ -40,8 +41,7 @@ json estop_json(const EstopLatchState& l) {
           {"by", l.by.empty() ? json(nullptr) : json(l.by)}};
 }
 
-App::App(const Config& config)
-    : config_(config), auth_(config.tokens), router_(auth_), id_rng_(std::random_device{}()) {
+App::App(const Config& config) : config_(config), auth_(config.tokens), router_(auth_) {
   started_ = std::chrono::steady_clock::now();
   schemas_ = std::make_unique<SchemaValidator>(
       config_.schemas_dir,
@@ -120,10 +120,34 @@ App::App(const Config& config)
       config_.planner_threads, std::move(planners), metrics_,
       [this](const PlanJob& j) { on_plan_done(j); }, config_.planner_max_queued);
 
-  register_misc_routes();
-  register_scenario_routes();
-  register_plan_routes();
-  register_run_routes();
+  register_routes();
+}
+
+void App::register_routes() {
+  service_routes_ = std::make_unique<ServiceRoutes>(*this);
+  vehicle_routes_ = std::make_unique<VehicleRoutes>(*this);
+  dynamic_object_routes_ = std::make_unique<DynamicObjectRoutes>(*this);
+  history_routes_ = std::make_unique<HistoryRoutes>(*this);
+  emergency_stop_routes_ = std::make_unique<EmergencyStopRoutes>(*this);
+  scenario_routes_ = std::make_unique<ScenarioRoutes>(*this);
+  plan_routes_ = std::make_unique<PlanRoutes>(*this);
+  run_routes_ = std::make_unique<RunRoutes>(*this);
+  service_routes_->add_to(router_);
+  vehicle_routes_->add_to(router_);
+  dynamic_object_routes_->add_to(router_);
+  history_routes_->add_to(router_);
+  emergency_stop_routes_->add_to(router_);
+  router_.add_listed("GET", "/api/v1/telemetry", Role::Viewer);  // served by HttpSession
+  scenario_routes_->add_to(router_);
+  scenario_routes_->seed();
+  plan_routes_->add_to(router_);
+  run_routes_->add_to(router_);
+
+  // Not an API route: the HMI's files for GET/HEAD paths outside /api/ (StaticFiles).
+  if (!config_.web_dir.empty()) {
+    auto files = std::make_shared<StaticFiles>(config_.web_dir);
+    router_.set_fallback([files](const Request& req) { return files->serve(req); });
+  }
 }
 
 VehicleParams App::initial_vehicle() {
@@ -138,6 +162,66 @@ VehicleParams App::initial_vehicle() {
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("stored vehicle (table vehicle): ") + e.what());
   }
+}
+
+void App::on_plan_done(const PlanJob& job) {
+  const auto snap = job.snapshot();
+  PlanRow row;
+  row.id = job.id;
+  row.status = snap.status;
+  row.planner = job.request.planner;
+  json stats = snap.outcome.stats;
+  stats["elapsed_ms"] = snap.elapsed_ms;
+  stats["outcome"] = snap.outcome.status;
+  // Alternatives (request alternatives > 1): each further plan is a plan of its own (its id is
+  // what POST /runs takes), stored before this one finishes so that a client that sees this
+  // plan succeeded finds them all; this plan lists them, itself first.
+  if (snap.outcome.solved && job.request.alternatives > 1) {
+    const auto mine = store_->get_plan(job.id);
+    json list = json::array();
+    json first = stats.value("figures", json::object());
+    first["id"] = job.id;
+    first["rank"] = 1;
+    first["planner"] = job.request.planner;
+    list.push_back(first);
+    int rank = 1;
+    for (const PlanOutcome& alt : snap.outcome.alternatives) {
+      PlanRow a;
+      a.id = new_id("pl-");
+      a.scenario_id = mine ? mine->scenario_id : "";
+      a.request = mine ? mine->request : "";
+      a.status = "succeeded";
+      a.planner = alt.stats.value("alternative_planner", job.request.planner);
+      a.created_at = mine ? mine->created_at : Store::now_iso();
+      json as = alt.stats;
+      as["outcome"] = alt.status;
+      as["elapsed_ms"] = snap.elapsed_ms;
+      as["alternative_of"] = job.id;
+      as["rank"] = ++rank;
+      a.stats = dump_json(as);
+      a.result = dump_json(alt.plan);
+      store_->insert_plan(a);
+      a.finished_at = Store::now_iso();
+      store_->update_plan(a);
+      json entry = alt.stats.value("figures", json::object());
+      entry["id"] = a.id;
+      entry["rank"] = rank;
+      entry["planner"] = a.planner;
+      list.push_back(entry);
+    }
+    stats["alternatives"] = list;
+  }
+  row.stats = dump_json(stats);
+  row.reason = snap.outcome.reason;
+  if (snap.outcome.solved) row.result = dump_json(snap.outcome.plan);
+  if (!snap.outcome.tree.is_null()) row.tree = dump_json(snap.outcome.tree);
+  row.finished_at = Store::now_iso();
+  store_->update_plan(row);
+  queue_event({{"type", "event"},
+               {"kind", "plan_finished"},
+               {"plan_id", job.id},
+               {"status", snap.status},
+               {"outcome", snap.outcome.status}});
 }
 
 App::~App() {
@@ -159,15 +243,12 @@ void App::shutdown(const std::string& reason) {
   spdlog::info("shutdown complete ({} telemetry rows written)", writer_ ? writer_->written() : 0);
 }
 
-std::string App::new_id(const std::string& prefix) {
-  std::lock_guard lock(id_mutex_);
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(id_rng_()));
-  return prefix + buf;
-}
-
 void App::validate(const std::string& schema, const json& doc) const {
   schemas_->validate(schema, doc);
+}
+
+bool App::has_schema(const std::string& schema) const {
+  return schemas_->has(schema);
 }
 
 void App::latch_estop(const EstopLatchState& cause, bool persist_now) {
@@ -221,23 +302,13 @@ void App::audit(const Principal& who, const Request& req, const std::string& act
   }
 }
 
-void App::queue_event(json event) {
-  std::lock_guard lock(events_mutex_);
-  if (events_.size() < 1000) events_.push_back(std::move(event));
-}
-
 std::vector<TelemetryItem> App::telemetry_items() {
   std::vector<TelemetryItem> out;
   const auto stamp =
       static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
                                      std::chrono::system_clock::now().time_since_epoch())
                                      .count());
-  std::vector<json> events;
-  {
-    std::lock_guard lock(events_mutex_);
-    events.swap(events_);
-  }
-  for (auto& e : events) {
+  for (auto& e : events_.take()) {
     auto text = std::make_shared<const std::string>(dump_json(e));
     out.push_back(TelemetryItem{Channel::Events, stamp, text, text});
   }

@@ -3,33 +3,43 @@
 #include <chrono>
 #include <memory>
 #include <mutex>
-#include <random>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "can/PiMutex.hpp"
 #include "daemon/Auth.hpp"
 #include "daemon/Config.hpp"
 #include "daemon/ControlLoop.hpp"
+#include "daemon/DynamicObjectRoutes.hpp"
+#include "daemon/EmergencyStopRoutes.hpp"
 #include "daemon/EstopLatch.hpp"
+#include "daemon/EventQueue.hpp"
+#include "daemon/HistoryRoutes.hpp"
+#include "daemon/IdGenerator.hpp"
 #include "daemon/Metrics.hpp"
+#include "daemon/PlanRoutes.hpp"
 #include "daemon/PlannerPool.hpp"
 #include "daemon/Router.hpp"
+#include "daemon/RunRoutes.hpp"
+#include "daemon/ScenarioRoutes.hpp"
 #include "daemon/SchemaValidator.hpp"
+#include "daemon/ServiceRoutes.hpp"
 #include "daemon/Store.hpp"
 #include "daemon/TelemetryHub.hpp"
 #include "daemon/TelemetryWriter.hpp"
+#include "daemon/VehicleRoutes.hpp"
 
 namespace dockpilot::server {
 
 /// The latch as the API and the telemetry show it: {latched, source, reason, at, by}.
 nlohmann::json estop_json(const EstopLatchState& l);
 
-/// Everything of dockpilotd except the network: store, planner pool, control loop, the API
-/// routes. Tests drive it through router().handle() without a socket; the network layer
-/// (Server.cpp) serves the same router.
+/// Everything of dockpilotd except the network, the composition root: it builds the store,
+/// planner pool and control loop, and registers the API routes, one class per resource
+/// (ScenarioRoutes, PlanRoutes, RunRoutes, ...; the handlers are their member functions). Tests
+/// drive it through router().handle() without a socket; the network layer (Server.cpp) serves
+/// the same router.
 class App {
  public:
   /// Opens and migrates the store, marks runs left active as aborted, builds the services and
@@ -60,33 +70,37 @@ class App {
   /// The Foxglove advertise message (channel schemas from api/schemas).
   const std::string& foxglove_advertise() const { return foxglove_advertise_; }
 
- private:
-  void register_misc_routes();
-  void register_scenario_routes();
-  void register_plan_routes();
-  void register_run_routes();
-
-  /// The vehicle stored by PUT /api/v1/vehicle, else the configuration file's.
-  VehicleParams initial_vehicle();
-  std::string new_id(const std::string& prefix);
+  // Shared by the route classes (RunRoutes, PlanRoutes, ...): the services and the operations
+  // every resource needs.
+  PlannerPool& planners() { return *planners_; }
+  EstopLatch& latch() { return latch_; }
+  std::chrono::steady_clock::time_point started() const { return started_; }
+  /// A new random id "<prefix><16 hex digits>".
+  std::string new_id(const std::string& prefix) { return ids_.next(prefix); }
+  /// Throws ApiError 422 naming the deepest failing field (SchemaValidator::validate).
   void validate(const std::string& schema, const nlohmann::json& doc) const;
-  void on_plan_done(const PlanJob& job);
+  bool has_schema(const std::string& schema) const;
   /// Latches the emergency stop (first cause kept), stores it and tells the WebSocket clients.
   /// `persist_now`: stored before returning (API threads); else through the telemetry writer
   /// (the control thread never touches the disk).
   void latch_estop(const EstopLatchState& cause, bool persist_now);
   /// Throws ApiError 409 emergency_stop_latched while the emergency stop is latched.
   void refuse_if_latched() const;
-  /// The start of a plan request with from_truck: the truck's measured pose (trailer axle);
-  /// 409 when no truck state is known, its feedback is faulty or it is moving.
-  TrailerAxleState truck_start_for_plan();
-  void queue_event(nlohmann::json event);
+  /// An event for the WebSocket clients (sent with the next telemetry_items()).
+  void queue_event(nlohmann::json event) { events_.push(std::move(event)); }
   /// Appends to the audit trail (Store::add_audit) what `who` did. An action has taken effect
   /// when this is called: a store failure here is logged with the whole row (so the trail is at
   /// least in the log) and counted, never turned into an error response.
   void audit(const Principal& who, const Request& req, const std::string& action,
              const std::string& target, const std::string& detail);
-  nlohmann::json plan_view(const std::string& id, bool with_tree);
+
+ private:
+  /// Every route: one object per resource, then the listed WebSocket route and the HMI's files.
+  void register_routes();
+  /// The vehicle stored by PUT /api/v1/vehicle, else the configuration file's.
+  VehicleParams initial_vehicle();
+  /// A finished plan job: its row (and its alternatives' rows) stored, an event queued.
+  void on_plan_done(const PlanJob& job);
 
   Config config_;
   Auth auth_;
@@ -103,15 +117,17 @@ class App {
   std::string foxglove_advertise_;
   std::chrono::steady_clock::time_point started_;
 
-  std::mutex id_mutex_;
-  std::mt19937_64 id_rng_;
+  IdGenerator ids_;
+  EventQueue events_;
 
-  can::PiMutex events_mutex_;  // queue_event() on the control thread: priority inheritance
-  std::vector<nlohmann::json> events_;
-
-  std::mutex dyn_mutex_;
-  nlohmann::json dynamic_objects_ = nlohmann::json::array();
-  std::string dynamic_updated_at_;
+  std::unique_ptr<ServiceRoutes> service_routes_;
+  std::unique_ptr<VehicleRoutes> vehicle_routes_;
+  std::unique_ptr<DynamicObjectRoutes> dynamic_object_routes_;
+  std::unique_ptr<HistoryRoutes> history_routes_;
+  std::unique_ptr<EmergencyStopRoutes> emergency_stop_routes_;
+  std::unique_ptr<ScenarioRoutes> scenario_routes_;
+  std::unique_ptr<PlanRoutes> plan_routes_;
+  std::unique_ptr<RunRoutes> run_routes_;
 
   bool shut_down_ = false;
   std::mutex shutdown_mutex_;

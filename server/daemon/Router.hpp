@@ -14,6 +14,16 @@ namespace dockpilot::server {
 using PathParams = std::map<std::string, std::string>;
 using Handler = std::function<Response(const Request&, const PathParams&, const Principal&)>;
 
+/// A Handler calling the member function `fn` of `self` (a route class: one named member
+/// function per operation, e.g. RunRoutes::start). `self` must outlive the router.
+template <class Routes>
+Handler bind_handler(Routes* self,
+                     Response (Routes::*fn)(const Request&, const PathParams&, const Principal&)) {
+  return [self, fn](const Request& req, const PathParams& p, const Principal& who) {
+    return (self->*fn)(req, p, who);
+  };
+}
+
 /// One served route. `required` is the least role that may call it (Role::None: public).
 struct Route {
   std::string method;

@@ -74,7 +74,7 @@ void read_body(Kind kind, const std::string& text) {
       check_scenario_fields(body, daemon_vehicle());
       break;
     case kPlanRequest: {
-      // POST /api/v1/plans up to the planner (ApiPlans.cpp; the store lookup of scenario_id and
+      // POST /api/v1/plans up to the planner (PlanRoutes.cpp; the store lookup of scenario_id and
       // the planner name are the Router target's).
       schemas().validate("plan_request", body);
       if (!body.contains("scenario_id")) {
