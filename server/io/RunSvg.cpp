@@ -115,9 +115,9 @@ std::string run_svg(const Scenario& sc, const Plan& plan, const ExecutionResult&
     const std::string clip = doc.add_clip_rect(view.screen());
     doc.begin_group("final-footprints", nullptr, clip);
     const PlanSample& f = run.driven.back().sample;
-    doc.polygon(view, footprint_corners(f.x_trailer, f.y_trailer, f.delta, v.trailer),
+    doc.polygon(view, footprint_points(f.x_trailer, f.y_trailer, f.delta, v.trailer),
                 Style::filled(c::kDrivenTrailer, "#0b3d0b", 1.0, 0.3));
-    doc.polygon(view, footprint_corners(f.x_truck, f.y_truck, f.beta, v.truck),
+    doc.polygon(view, footprint_points(f.x_truck, f.y_truck, f.beta, v.truck),
                 Style::filled(c::kDrivenTruck, "#5a0d4a", 1.0, 0.35));
     doc.end_group();
   }

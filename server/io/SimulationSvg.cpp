@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "dockpilot/scene/SceneGeometry.hpp"
+
 namespace dockpilot::io {
 
 using svg::format_fixed;
@@ -22,12 +24,9 @@ const char* kRefColour = "#2ca02c";
 
 }  // namespace
 
-std::vector<Vec2> footprint_corners(double x, double y, double yaw, const Footprint& f) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const double back = -f.rear_overhang, front = f.length - f.rear_overhang, half = 0.5 * f.width;
-  const Vec2 local[4] = {{back, -half}, {front, -half}, {front, half}, {back, half}};
+std::vector<Vec2> footprint_points(double x, double y, double yaw, const Footprint& f) {
   std::vector<Vec2> out;
-  for (const auto& p : local) out.push_back({x + c * p.x - s * p.y, y + s * p.x + c * p.y});
+  for (const Point2& p : dockpilot::footprint_corners(x, y, yaw, f)) out.push_back({p.x, p.y});
   return out;
 }
 
@@ -93,9 +92,9 @@ std::string simulation_svg(const SimulationInput& in, const SimulationResult& r)
       const auto& p = r.trajectory[idx];
       const auto& t = trailer_states[idx];
       const double op = 0.25 + 0.6 * (k == 1 ? 1.0 : static_cast<double>(i) / (k - 1));
-      doc.polygon(view, footprint_corners(t.x, t.y, t.delta, v.trailer),
+      doc.polygon(view, footprint_points(t.x, t.y, t.delta, v.trailer),
                   Style::filled(kTrailerColour, "#5a0d0d", 0.8, 0.25 * op));
-      doc.polygon(view, footprint_corners(p.state.x, p.state.y, p.state.beta, v.truck),
+      doc.polygon(view, footprint_points(p.state.x, p.state.y, p.state.beta, v.truck),
                   Style::filled(kTruckColour, "#0b3050", 0.8, 0.3 * op));
       doc.circle(view, {t.x, t.y}, 2.5, Style::filled(kTrailerColour));
       doc.circle(view, {p.state.x, p.state.y}, 2.5, Style::filled(kTruckColour));

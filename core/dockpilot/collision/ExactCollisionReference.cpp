@@ -69,15 +69,6 @@ std::vector<Point2> reference_polygon(const Shape& shape) {
   return std::get<Polygon>(shape).vertices;
 }
 
-std::array<Point2, 4> body_corners(double ax, double ay, double yaw, const Footprint& f) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const double back = -f.rear_overhang, front = f.length - f.rear_overhang, hw = 0.5 * f.width;
-  std::array<Point2, 4> r;
-  int i = 0;
-  for (const auto& [lx, ly] : {std::pair{back, -hw}, {front, -hw}, {front, hw}, {back, hw}})
-    r[i++] = {ax + c * lx - s * ly, ay + s * lx + c * ly};
-  return r;
-}
 
 std::vector<Point2> as_vector(const std::array<Point2, 4>& r) {
   return {r.begin(), r.end()};
@@ -115,12 +106,12 @@ ExactCollisionReference::ExactCollisionReference(const Scenario& scenario) : sce
 }
 
 std::array<Point2, 4> ExactCollisionReference::truck_corners(const TruckAxleState& s) const {
-  return body_corners(s.x, s.y, s.beta, scenario_.vehicle.truck);
+  return footprint_corners(s.x, s.y, s.beta, scenario_.vehicle.truck);
 }
 
 std::array<Point2, 4> ExactCollisionReference::trailer_corners(const TruckAxleState& s) const {
   const TrailerAxleState t = to_trailer_axle(s, scenario_.vehicle);
-  return body_corners(t.x, t.y, t.delta, scenario_.vehicle.trailer);
+  return footprint_corners(t.x, t.y, t.delta, scenario_.vehicle.trailer);
 }
 
 double ExactCollisionReference::static_clearance(const TruckAxleState& s) const {
