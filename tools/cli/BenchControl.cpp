@@ -12,12 +12,14 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "ArgCursor.hpp"
 #include "BenchControlBound.hpp"
 #include "Commands.hpp"
 #include "dockpilot/control/BenchmarkGains.hpp"
@@ -546,7 +548,7 @@ std::string robustness_svg(
   return doc.str();
 }
 
-int usage() {
+void print_usage() {
   std::fprintf(stderr,
                "usage: dockpilot bench control [--json PATH] [--svg PATH] [--robustness-svg PATH]\n"
                "                               [--quick] [--only WHAT]\n"
@@ -555,7 +557,6 @@ int usage() {
                "  --robustness-svg PATH  write the robustness study (Fig. 5.12 style) as SVG\n"
                "  --quick      coarse sweeps and robustness grid (for smoke tests)\n"
                "  --only WHAT  run only cases, sweeps, robustness or bounds\n");
-  return 2;
 }
 
 bool write_file(const std::string& path, const std::string& text) {
@@ -575,32 +576,28 @@ int run_bench_control(const std::vector<std::string>& args) {
   std::optional<std::string> json_path, svg_path, rob_svg_path;
   bool quick = false;
   std::string only;  // empty: everything
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--json" || args[i] == "--svg" || args[i] == "--robustness-svg") {
-      if (i + 1 >= args.size() || args[i + 1].empty()) {
-        std::fprintf(stderr, "dockpilot bench control: %s: missing PATH\n", args[i].c_str());
-        return 2;
+  const int rc = parse_arguments("bench control", print_usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return print_usage(), false;
+      if (c.is("--json") || c.is("--svg") || c.is("--robustness-svg")) {
+        auto& slot = c.is("--json") ? json_path : c.is("--svg") ? svg_path : rob_svg_path;
+        const std::string option = c.arg();
+        slot = c.value();
+        if (slot->empty()) throw std::invalid_argument(option + ": missing PATH");
+      } else if (c.is("--quick")) {
+        quick = true;
+      } else if (c.is("--only")) {
+        only = c.value();
+        if (only != "cases" && only != "sweeps" && only != "robustness" && only != "bounds")
+          throw std::invalid_argument("--only: expected cases, sweeps, robustness or bounds");
+      } else {
+        c.reject();
       }
-      (args[i] == "--json"  ? json_path
-       : args[i] == "--svg" ? svg_path
-                            : rob_svg_path) = args[i + 1];
-      ++i;
-    } else if (args[i] == "--quick") {
-      quick = true;
-    } else if (args[i] == "--only") {
-      if (i + 1 >= args.size() || (args[i + 1] != "cases" && args[i + 1] != "sweeps" &&
-                                   args[i + 1] != "robustness" && args[i + 1] != "bounds")) {
-        std::fprintf(
-            stderr,
-            "dockpilot bench control: --only: expected cases, sweeps, robustness or bounds\n");
-        return 2;
-      }
-      only = args[++i];
-    } else {
-      std::fprintf(stderr, "dockpilot bench control: unknown option '%s'\n", args[i].c_str());
-      return usage();
     }
-  }
+    return true;
+  });
+  if (rc >= 0) return rc;
 
   nlohmann::json out;
   out["cases"] = nlohmann::json::array();

@@ -2,9 +2,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/ScenarioCertificate.hpp"
@@ -29,78 +31,43 @@ void usage() {
       "  check, written to DIR/certificates/<case>.json.\n");
 }
 
-bool parse_u64(const std::string& s, std::uint64_t& v) {
-  if (s.empty() || s.size() > 19) return false;
-  for (char c : s) {
-    if (c < '0' || c > '9') return false;
-  }
-  v = std::stoull(s);
-  return true;
-}
-
 }  // namespace
 
 int run_generate(const std::vector<std::string>& args) {
   std::string layout, out;
   std::uint64_t seed = 0, count = 0;
   bool have_seed = false, have_count = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      usage();
-      return 0;
-    }
-    if (a != "--layout" && a != "--seed" && a != "--count" && a != "--out") {
-      std::fprintf(stderr, "dockpilot generate: unknown argument '%s'\n", a.c_str());
-      usage();
-      return 2;
-    }
-    if (i + 1 >= args.size()) {
-      std::fprintf(stderr, "dockpilot generate: %s needs a value\n", a.c_str());
-      return 2;
-    }
-    const std::string v = args[++i];
-    if (a == "--layout") {
-      layout = v;
-    } else if (a == "--out") {
-      out = v;
-    } else if (a == "--seed") {
-      if (!parse_u64(v, seed)) {
-        std::fprintf(stderr, "dockpilot generate: --seed: must be a non-negative integer\n");
-        return 2;
-      }
-      have_seed = true;
-    } else {
-      if (!parse_u64(v, count) || count == 0 || count > 100000) {
-        std::fprintf(stderr, "dockpilot generate: --count: must be an integer in 1..100000\n");
-        return 2;
-      }
-      have_count = true;
-    }
-  }
   const std::map<std::string, Layout> layouts = {{"docking", Layout::Docking},
                                                  {"construction", Layout::ConstructionSite},
                                                  {"maze", Layout::Maze}};
-  const bool fixed_set = layout == "standard" || layout == "hard";
-  if (!fixed_set && !layouts.count(layout)) {
-    std::fprintf(
-        stderr,
-        "dockpilot generate: --layout: must be docking, construction, maze, standard or hard\n");
-    return 2;
-  }
-  if (!have_seed) {
-    std::fprintf(stderr, "dockpilot generate: --seed: missing (the set must be reproducible)\n");
-    return 2;
-  }
-  if (out.empty()) {
-    std::fprintf(stderr, "dockpilot generate: --out: missing\n");
-    return 2;
-  }
-  if (fixed_set && have_count) {
-    std::fprintf(stderr, "dockpilot generate: --count: not used with --layout %s\n",
-                 layout.c_str());
-    return 2;
-  }
+  const int rc = parse_arguments("generate", usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return usage(), false;
+      if (c.is("--layout")) {
+        layout = c.value();
+      } else if (c.is("--out")) {
+        out = c.value();
+      } else if (c.is("--seed")) {
+        seed = c.unsigned_value();
+        have_seed = true;
+      } else if (c.is("--count")) {
+        count = static_cast<std::uint64_t>(c.int_value(1, 100000));
+        have_count = true;
+      } else {
+        c.reject();
+      }
+    }
+    if (layout != "standard" && layout != "hard" && !layouts.count(layout))
+      throw std::invalid_argument(
+          "--layout: must be docking, construction, maze, standard or hard");
+    if (!have_seed) throw std::invalid_argument("--seed: missing (the set must be reproducible)");
+    if (out.empty()) throw std::invalid_argument("--out: missing");
+    if ((layout == "standard" || layout == "hard") && have_count)
+      throw std::invalid_argument("--count: not used with --layout " + layout);
+    return true;
+  });
+  if (rc >= 0) return rc;
 
   std::vector<GeneratedCase> cases;
   std::map<std::string, io::Certificate> certificates;

@@ -2,9 +2,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "io/ScenarioJson.hpp"
 #include "io/SceneSvg.hpp"
@@ -24,44 +26,24 @@ void usage() {
 int run_render(const std::vector<std::string>& args) {
   std::string in, out;
   SceneSvgOptions opt;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      usage();
-      return 0;
-    } else if (a == "--out" || a == "--scale") {
-      if (i + 1 >= args.size()) {
-        std::fprintf(stderr, "dockpilot render: %s needs a value\n", a.c_str());
-        return 2;
-      }
-      const std::string v = args[++i];
-      if (a == "--out") {
-        out = v;
+  const int rc = parse_arguments("render", usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return usage(), false;
+      if (c.is("--out")) {
+        out = c.value();
+      } else if (c.is("--scale")) {
+        opt.px_per_m = c.positive_value();
+        if (opt.px_per_m > 1000.0)
+          throw std::invalid_argument("--scale: must be a number in (0, 1000]");
       } else {
-        try {
-          std::size_t used = 0;
-          opt.px_per_m = std::stod(v, &used);
-          if (used != v.size() || !(opt.px_per_m > 0.0) || opt.px_per_m > 1000.0) throw 0;
-        } catch (...) {
-          std::fprintf(stderr, "dockpilot render: --scale: must be a number in (0, 1000]\n");
-          return 2;
-        }
+        c.positional(in);
       }
-    } else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "dockpilot render: unknown option '%s'\n", a.c_str());
-      usage();
-      return 2;
-    } else if (in.empty()) {
-      in = a;
-    } else {
-      std::fprintf(stderr, "dockpilot render: only one scenario file, got '%s' too\n", a.c_str());
-      return 2;
     }
-  }
-  if (in.empty()) {
-    usage();
-    return 2;
-  }
+    if (in.empty()) throw std::invalid_argument("SCENARIO.json is required");
+    return true;
+  });
+  if (rc >= 0) return rc;
   if (out.empty()) out = std::filesystem::path(in).replace_extension(".svg").string();
   Scenario s;
   try {

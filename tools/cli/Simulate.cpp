@@ -12,9 +12,11 @@
 #include <exception>
 #include <iostream>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ArgCursor.hpp"
 #include "Commands.hpp"
 #include "dockpilot/control/ClosedLoopSimulator.hpp"
 #include "io/AtomicFile.hpp"
@@ -28,8 +30,7 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-int usage(const char* why) {
-  if (why != nullptr) std::fprintf(stderr, "dockpilot simulate: %s\n", why);
+void print_usage() {
   std::fprintf(stderr,
                "usage: dockpilot simulate FILE.json [--out OUT.json] [--svg OUT.svg]\n"
                "  FILE.json  simulation input (api/schemas/simulation_input.schema.json)\n"
@@ -37,7 +38,6 @@ int usage(const char* why) {
                "  --svg      also write a plot: path, traces, e_lat, steering, hitch angle\n"
                "exit: 0 run ended normally, 2 bad usage/input, 3 run failed (jackknife,\n"
                "diverged, timeout), 4 cannot write outputs\n");
-  return 2;
 }
 
 void print_summary(std::FILE* to, const io::SimulationInput& in, const SimulationResult& r) {
@@ -74,25 +74,23 @@ void print_summary(std::FILE* to, const io::SimulationInput& in, const Simulatio
 
 int run_simulate(const std::vector<std::string>& args) {
   std::string input, out_json, out_svg;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      usage(nullptr);
-      return 0;
+  const int rc = parse_arguments("simulate", print_usage, [&] {
+    ArgCursor c(args);
+    while (c.next()) {
+      if (c.is_help()) return print_usage(), false;
+      if (c.is("--out"))
+        out_json = c.value();
+      else if (c.is("--svg"))
+        out_svg = c.value();
+      else
+        c.positional(input);
     }
-    if (a == "--out" || a == "--svg") {
-      if (i + 1 >= args.size()) return usage((a + " needs a file name").c_str());
-      (a == "--out" ? out_json : out_svg) = args[++i];
-    } else if (!a.empty() && a[0] == '-') {
-      return usage(("unknown option " + a).c_str());
-    } else if (input.empty()) {
-      input = a;
-    } else {
-      return usage("more than one input file");
-    }
-  }
-  if (input.empty()) return usage("no input file");
-  if (!out_json.empty() && out_json == out_svg) return usage("--out and --svg name the same file");
+    if (input.empty()) throw std::invalid_argument("no input file");
+    if (!out_json.empty() && out_json == out_svg)
+      throw std::invalid_argument("--out and --svg name the same file");
+    return true;
+  });
+  if (rc >= 0) return rc;
 
   io::SimulationInput in;
   try {
