@@ -192,8 +192,8 @@ void App::register_plan_routes() {
         pr.seed = body.value("seed", std::uint64_t{1});
         pr.want_tree = body.value("tree", false);
         pr.alternatives = body.value("alternatives", 1);
-        pr.forward_speed = config_.forward_speed;
-        pr.reverse_speed = config_.reverse_speed;
+        pr.forward_speed = config_.forward_speed();
+        pr.reverse_speed = config_.reverse_speed();
         if (!planners_->knows(pr.planner)) throw_invalid("/planner", "unknown planner");
         // A place in the queue before anything is stored: a full queue leaves no trace.
         PlannerPool::Reservation place = planners_->reserve();

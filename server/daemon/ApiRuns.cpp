@@ -138,7 +138,7 @@ void App::register_run_routes() {
         }
         bool profiled = false;
         Plan exec = executable_plan(json::parse(plan->result), control_->vehicle(),
-                                    config_.forward_speed, config_.reverse_speed, profiled);
+                                    config_.forward_speed(), config_.reverse_speed(), profiled);
         RunRow row;
         row.id = new_id("run-");
         row.plan_id = plan_id;

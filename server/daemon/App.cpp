@@ -83,19 +83,9 @@ App::App(const Config& config)
         std::to_string(writer_->errors()) + "\n";
   });
 
-  ControlLoop::Params cp;
-  cp.period_s = config_.control_period_s;
-  cp.time_scale = config_.sim_time_scale;
-  cp.decel = config_.decel;
-  cp.safety_decel = config_.safety_decel;
-  cp.realtime_priority = config_.realtime_priority;
-  // New and resumed trajectories of the online replanner get the daemon's cruise speeds.
-  cp.online.online.speed.v_forward = config_.forward_speed;
-  cp.online.online.speed.v_reverse = config_.reverse_speed;
-  // A truck standing for an object about to pass waits up to 10 s before taking a detour: the
-  // first candidate may be a forward-and-back maneuver of a hundred metres for a pedestrian
-  // crossing in 8 s (seen in OnlineReplanning.StopsForAPredictedCrossingThenResumesAndParks).
-  cp.online.online.switch_after = 10.0;
+  // The configuration holds the loop's parameters (daemon_settings(): period, stops, priority,
+  // the online replanner's cruise speeds and switch delay).
+  ControlLoop::Params cp = config_.control;
   // The standstill steering waits out the truck's dead time: the simulated truck's is known.
   if (config_.can.transport == "sim") cp.execution.plant.dead_time = config_.plant.dead_time;
   control_ = std::make_unique<ControlLoop>(cp, initial_vehicle(), make_truck(config_), metrics_,

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "daemon/Auth.hpp"
+#include "daemon/ControlLoop.hpp"
+#include "daemon/SettingTable.hpp"
 #include "dockpilot/model/PlantModel.hpp"
 #include "dockpilot/model/TruckTrailerState.hpp"
 #include "dockpilot/model/VehicleParams.hpp"
@@ -42,8 +44,9 @@ struct TlsConfig {
 /// Whether `host` (an IP address or "localhost") is a loopback address (127.0.0.0/8, ::1).
 bool is_loopback_host(const std::string& host);
 
-/// Everything dockpilotd needs. Required in the file: "tokens", "vehicle", "can"; the rest have
-/// the defaults written here (documented in config/dockpilotd.example.json).
+/// Everything dockpilotd needs. The file's settings, their ranges and defaults are declared once,
+/// in daemon_settings() (Config.cpp); the defaults it does not state are the member initializers
+/// here and in the parameter structs held (ControlLoop::Params, PlantOptions, VehicleParams).
 struct Config {
   std::string config_path;  ///< --config FILE (required)
   std::string listen_host = "127.0.0.1";
@@ -98,32 +101,30 @@ struct Config {
   /// ("dynamic_objects/max_objects").
   std::size_t max_dynamic_objects = 256;
 
-  // Control loop ("control").
-  double control_period_s = 0.01;  ///< [s] 100 Hz
-  /// [m/s] cruise cap of forward maneuvers (direct planner; speed profile of plans without one)
-  double forward_speed = 1.0;
-  double reverse_speed = 0.6;  ///< [m/s] same, magnitude, reverse maneuvers
-  double decel = 0.5;          ///< [m/s^2] controlled-stop deceleration (operator stop)
-  double safety_decel = 2.0;   ///< [m/s^2] controlled stop on a fault
-  /// SCHED_FIFO priority of the control and CAN threads (0 = normal scheduling; refused by the
-  /// OS without CAP_SYS_NICE: logged, the daemon carries on).
-  int realtime_priority = 20;
+  /// "control" and "sim/time_scale": the control loop's own parameters, read into it directly
+  /// (the daemon's cruise speeds are its online replanner's, control.online.online.speed).
+  ControlLoop::Params control;
+  /// [m/s] the daemon's cruise caps, forward and reverse (magnitude): "control/forward_speed",
+  /// "control/reverse_speed"; they also profile plans that come without a speed profile.
+  double forward_speed() const { return control.online.online.speed.v_forward; }
+  double reverse_speed() const { return control.online.online.speed.v_reverse; }
 
   VehicleParams vehicle;         ///< "vehicle" (required, every field)
   /// "sim/plant" options of the simulated truck; default and keys not given: the lagged plant
   /// (0.2 s steering lag, 0.1 s dead time, 0.3 s speed lag); zeros give the ideal one.
   PlantOptions plant = PlantOptions::lagged();
   TrailerAxleState sim_initial;  ///< "sim/initial": where the simulated truck starts
-  /// "sim/time_scale" [-] in [1, 50]: the simulated truck's control loop runs this many periods
-  /// per wall period (each still advances the plant by period_s), for tests and demos of whole
-  /// parking runs. Refused with a CAN truck, whose time is the bus's.
-  double sim_time_scale = 1.0;
   std::vector<ApiToken> tokens;  ///< "tokens" (required, at least one)
   CanConfig can;                 ///< "can" (required)
 };
 
+/// The settings of the configuration file (issue 16 item 3): reading, defaults, ranges,
+/// usage(), config/dockpilotd.example.json and the table in docs/daemon.md all come from it.
+const SettingTable& daemon_settings();
+
 /// Reads flags and the config file. Throws ConfigError naming the flag or the JSON pointer of
-/// the setting. `--help` is handled by the caller (see usage()).
+/// the setting. `--help`, `--example-config` and `--settings-markdown` are handled by the caller
+/// (see usage()).
 Config load_config(const std::vector<std::string>& args);
 std::string usage();
 

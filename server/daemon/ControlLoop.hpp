@@ -51,7 +51,7 @@ class ControlLoop {
  public:
   struct Params {
     double period_s = 0.01;           ///< [s] 100 Hz
-    /// [-] periods per wall period_s (the simulated truck only, Config::sim_time_scale); every
+    /// [-] periods per wall period_s (the simulated truck only, setting "sim/time_scale"); every
     /// period still advances the run by period_s
     double time_scale = 1.0;
     double decel = 0.5;               ///< [m/s^2] operator's controlled stop
@@ -60,7 +60,10 @@ class ControlLoop {
     double standstill_speed = 0.005;  ///< [m/s] |v| below this (fresh feedback) is a standstill
     double max_start_offset = 1.0;    ///< [m] a real truck this far from the plan start: refused
     double max_start_heading = 0.2;   ///< [rad] same for the heading
-    int realtime_priority = 0;        ///< SCHED_FIFO priority of the control thread, 0 = none
+    /// SCHED_FIFO priority of the control and CAN threads, 0 = normal scheduling (refused by the
+    /// OS without CAP_SYS_NICE: logged, the daemon carries on). The daemon's default, so that
+    /// the configuration does not declare a second one ("control/realtime_priority").
+    int realtime_priority = 20;
     ExecutionParams execution;        ///< controllers, state machine, 5.1 criteria
     OnlineReplanner::Params online;   ///< the online replanner of the runs
     /// [s] with moving objects pushed, a verdict older than this stops the truck [1.0]

@@ -16,7 +16,7 @@ std::unique_ptr<Truck> make_truck(const Config& config) {
   p.transport.local_path = config.can.local;
   p.transport.peer_path = config.can.remote;
   p.feedback_timeout_s = config.can.feedback_timeout_s;
-  p.realtime_priority = config.realtime_priority;
+  p.realtime_priority = config.control.realtime_priority;
   return std::make_unique<CanTruck>(p);
 }
 

@@ -20,6 +20,15 @@ int main(int argc, char** argv) {
       std::cout << usage();
       return 0;
     }
+    // Generated from the settings table: config/dockpilotd.example.json and docs/daemon.md.
+    if (a == "--example-config") {
+      std::cout << daemon_settings().example().dump(2) << "\n";
+      return 0;
+    }
+    if (a == "--settings-markdown") {
+      std::cout << daemon_settings().markdown();
+      return 0;
+    }
   }
   Config config;
   try {
@@ -38,7 +47,7 @@ int main(int argc, char** argv) {
   // threshold; docs/daemon.md "Memory"). Setting it also fixes it (no dynamic adjustment).
   if (mallopt(M_MMAP_THRESHOLD, 128 * 1024) != 1)
     spdlog::warn("mallopt(M_MMAP_THRESHOLD) failed: memory may grow under planning load");
-  if (config.realtime_priority > 0) {
+  if (config.control.realtime_priority > 0) {
     // Before any thread exists: the 100 Hz threads' stacks and everything the daemon maps later
     // are resident, so a period never includes a page fault, which can wait for the memory-map
     // lock held by a normally scheduled thread (mmap/munmap in the planners, SQLite, malloc).

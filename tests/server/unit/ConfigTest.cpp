@@ -295,3 +295,70 @@ TEST(Config, HashedTokensAreReadAndMalformedOnesNamed) {
   EXPECT_NE(error_of(d.path, twice).find("/tokens/1/token: duplicate token"), std::string::npos)
       << error_of(d.path, twice);
 }
+
+static std::string read_source_file(const std::string& relative) {
+  std::ifstream in(std::string(DOCKPILOT_SOURCE_DIR) + "/" + relative);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Issue 16 item 3: the settings are declared once (daemon_settings()); the example file and the
+// docs table are generated from that declaration, so neither can drift from what is read.
+TEST(Config, ExampleFileIsTheOneTheSettingsTableGenerates) {
+  const std::string generated = daemon_settings().example().dump(2) + "\n";
+  EXPECT_EQ(read_source_file("config/dockpilotd.example.json"), generated)
+      << "regenerate: dockpilotd --example-config > config/dockpilotd.example.json";
+}
+
+TEST(Config, DocsSettingsTableIsTheOneTheSettingsTableGenerates) {
+  const std::string doc = read_source_file("docs/daemon.md");
+  const std::string begin = "<!-- settings table: dockpilotd --settings-markdown -->\n";
+  const auto at = doc.find(begin);
+  ASSERT_NE(at, std::string::npos) << "docs/daemon.md lacks the marker line " << begin;
+  const std::string table = daemon_settings().markdown();
+  EXPECT_EQ(doc.substr(at + begin.size(), table.size()), table)
+      << "regenerate the table after the marker with dockpilotd --settings-markdown";
+}
+
+TEST(Config, EverySettingIsInTheHelpAndEveryDefaultIsTheOneRead) {
+  TempDir d;
+  const std::string help = usage();
+  // A file that names only what is required reads every other setting's default.
+  const Config c = load(d.path, config_json(d.path));
+  for (const auto& row : daemon_settings().rows()) {
+    EXPECT_NE(help.find("  " + row.pointer.substr(1) + " "), std::string::npos) << row.pointer;
+    const nlohmann::json def = daemon_settings().default_of(row);
+    if (def.is_null() || !row.get || row.pointer == "/planner/threads" ||
+        row.pointer == "/telemetry/store_flush_interval_s")
+      continue;  // the test config sets these two
+    Config copy = c;
+    EXPECT_EQ(row.get(copy), def) << row.pointer;
+  }
+  EXPECT_EQ(c.control.realtime_priority, 20);
+  EXPECT_DOUBLE_EQ(c.forward_speed(), 1.0);
+  EXPECT_DOUBLE_EQ(c.reverse_speed(), 0.6);
+  EXPECT_DOUBLE_EQ(c.control.online.online.switch_after, 10.0);
+}
+
+TEST(Config, RangeErrorsNameTheSettingAndTheRange) {
+  TempDir d;
+  const auto j = config_json(d.path);
+  const std::vector<std::pair<std::string, nlohmann::json>> cases{
+      {"/control/period_s: must be in (0, 0.1] s", 0.2},
+      {"/control/realtime_priority: must be an integer in [0, 99]", 100},
+      {"/control/realtime_priority: must be an integer in [0, 99]", 1.5},
+      {"/control/switch_after_s: must be >= 0 s", -1},
+      {"/sim/time_scale: must be in [1, 50]", 0.5},
+      {"/planner/search_threads: must be an integer in [1, 2]", 3},
+      {"/telemetry/rate_hz: must be in (0, 100] Hz", 200},
+      {"/can/feedback_timeout_s: must be in (0, 0.5] s (a stale truck must stop)", 0.6},
+      {"/log_level: must be \"trace\", \"debug\", \"info\", \"warn\" or \"error\"", "loud"},
+      {"/http/timeout_s: must be a number", "30"},
+  };
+  for (const auto& [expected, value] : cases) {
+    auto bad = j;
+    const std::string ptr = expected.substr(0, expected.find(':'));
+    bad[nlohmann::json::json_pointer(ptr)] = value;
+    const std::string e = error_of(d.path, bad);
+    EXPECT_NE(e.find(expected), std::string::npos) << expected << " <- " << e;
+  }
+}
