@@ -74,8 +74,8 @@ Response PlanRoutes::submit(const Request& req, const PathParams&, const Princip
   pr.seed = body.value("seed", std::uint64_t{1});
   pr.want_tree = body.value("tree", false);
   pr.alternatives = body.value("alternatives", 1);
-  pr.forward_speed = app_.config().forward_speed;
-  pr.reverse_speed = app_.config().reverse_speed;
+  pr.forward_speed = app_.config().forward_speed();
+  pr.reverse_speed = app_.config().reverse_speed();
   if (!app_.planners().knows(pr.planner)) throw_invalid("/planner", "unknown planner");
   // A place in the queue before anything is stored: a full queue leaves no trace.
   PlannerPool::Reservation place = app_.planners().reserve();

@@ -149,7 +149,7 @@ Response RunRoutes::start(const Request& req, const PathParams&, const Principal
   }
   bool profiled = false;
   Plan exec = executable_plan(json::parse(plan->result), app_.control().vehicle(),
-                              app_.config().forward_speed, app_.config().reverse_speed, profiled);
+                              app_.config().forward_speed(), app_.config().reverse_speed(), profiled);
   RunRow row;
   row.id = app_.new_id("run-");
   row.plan_id = plan_id;
