@@ -12,7 +12,7 @@ endif()
 target_include_directories(dockpilot_io ${_scope} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dockpilot_io ${_scope} dockpilot_core nlohmann_json::nlohmann_json)
 add_subdirectory(daemon)
-# The selector file shipped with the repository (data/selector_v1.json) is found from the source
-# tree unless DOCKPILOT_SELECTOR names another.
-set_source_files_properties(io/SelectorJson.cpp PROPERTIES COMPILE_DEFINITIONS
-                            DOCKPILOT_SOURCE_DIR_IO="${PROJECT_SOURCE_DIR}")
+# Data files (data/selector_v1.json, web/dist, default scenes) are found at run time by
+# io::data_dir(): in a build tree through this marker, which names the checkout; an installed
+# prefix has them in share/dockpilot. Nothing source-specific is compiled into the binaries.
+file(WRITE ${CMAKE_BINARY_DIR}/dockpilot-source-dir "${PROJECT_SOURCE_DIR}\n")

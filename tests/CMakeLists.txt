@@ -58,6 +58,9 @@ if(DOCKPILOT_IO_TESTS)
   target_compile_options(io_tests PRIVATE ${DOCKPILOT_WARNINGS})
   target_compile_definitions(io_tests PRIVATE DOCKPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              DOCKPILOT_CLI="$<TARGET_FILE:dockpilot>")
+  # The OMPL rows' tests skip in a build without the peers (DOCKPILOT_WITH_OMPL=OFF).
+  set_source_files_properties(cli/BenchClrrtCliTest.cpp cli/BenchPlanCliTest.cpp PROPERTIES
+                              COMPILE_DEFINITIONS DOCKPILOT_WITH_OMPL=$<BOOL:${DOCKPILOT_WITH_OMPL}>)
   add_dependencies(io_tests dockpilot)
   # tests/cli: the suites that run the dockpilot CLI as a process.
   set(_cli "*Cli.*:ParkingSample.*")
@@ -133,4 +136,13 @@ if(DOCKPILOT_NODE AND TARGET hmi)
   endif()
 else()
   message(WARNING "node or the hmi target missing: the HMI end-to-end tests are not registered")
+endif()
+
+# The installed tree on its own (tests/install/install_test.sh, docs/install.md): installs into a
+# temporary prefix, moves it, hides the source and build trees, runs the installed CLI and daemon.
+# Needs the HMI in the prefix (the daemon's / is checked), so only with the hmi target.
+if(TARGET hmi)
+  add_test(NAME install_prefix COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+                                       ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_prefix PROPERTIES TIMEOUT ${DOCKPILOT_T300} LABELS install)
 endif()

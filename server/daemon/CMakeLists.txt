@@ -23,10 +23,6 @@ target_link_libraries(dockpilot_daemon PUBLIC dockpilot_core dockpilot_io dockpi
                       SQLiteCpp spdlog::spdlog)
 target_compile_options(dockpilot_daemon PRIVATE ${DOCKPILOT_WARNINGS})
 
-# Default web root (paths/web absent): the HMI built by tools/build.sh in this source tree.
-set_source_files_properties(Config.cpp PROPERTIES COMPILE_DEFINITIONS
-                            DOCKPILOT_DEFAULT_WEB_DIR="${PROJECT_SOURCE_DIR}/web/dist")
-
 add_executable(dockpilotd main.cpp)
 target_link_libraries(dockpilotd PRIVATE dockpilot_daemon)
 target_compile_options(dockpilotd PRIVATE ${DOCKPILOT_WARNINGS})

@@ -11,6 +11,7 @@
 
 #include "daemon/JsonUtil.hpp"
 #include "daemon/VehicleJson.hpp"
+#include "io/DataDir.hpp"
 
 namespace dockpilot::server {
 
@@ -82,12 +83,13 @@ static void read_file_settings(const json& j, const fs::path& base, Config& c) {
   check_keys(paths, "/paths", {"schemas", "migrations", "web"});
   c.schemas_dir = resolve(base, get_string(paths, "schemas", "/paths"));
   c.migrations_dir = resolve(base, get_string(paths, "migrations", "/paths"));
-  // The built HMI of this source tree unless the file names another web root ("" serves none).
+  // The built HMI in data_dir() (this source tree's web/dist, or an installed prefix's) unless
+  // the file names another web root ("" serves none).
   if (paths.contains("web")) {
     const std::string web = get_string(paths, "web", "/paths");
     c.web_dir = web.empty() ? "" : resolve(base, web);
   } else {
-    c.web_dir = DOCKPILOT_DEFAULT_WEB_DIR;
+    c.web_dir = (io::data_dir() / "web" / "dist").string();
   }
   if (!fs::is_directory(c.schemas_dir))
     throw_invalid("/paths/schemas", "not a directory: " + c.schemas_dir);

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "io/DataDir.hpp"
+
 namespace dockpilot::io {
 
 using nlohmann::json;
@@ -120,11 +122,7 @@ SelectorModel load_selector_file(const std::filesystem::path& path) {
 
 std::filesystem::path default_selector_path() {
   if (const char* env = std::getenv("DOCKPILOT_SELECTOR")) return env;
-#ifdef DOCKPILOT_SOURCE_DIR_IO
-  return std::filesystem::path(DOCKPILOT_SOURCE_DIR_IO) / "data" / "selector_v1.json";
-#else
-  return "data/selector_v1.json";
-#endif
+  return data_dir() / "data" / "selector_v1.json";
 }
 
 }  // namespace dockpilot::io

@@ -14,7 +14,7 @@ SelectorModel selector_from_json(const nlohmann::json& j);
 /// Reads and parses a selector file; errors name the file and the pointer.
 SelectorModel load_selector_file(const std::filesystem::path& path);
 /// The repository's calibrated selector: $DOCKPILOT_SELECTOR if set, else data/selector_v1.json
-/// found next to the source tree the binary was built from.
+/// in data_dir() (the source tree of a build tree, or an installed prefix's share/dockpilot).
 std::filesystem::path default_selector_path();
 
 }  // namespace dockpilot::io

@@ -15,6 +15,9 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(BenchClrrtCli, WritesTheSchemaFormatWithRowsMatchingTheAttempts) {
+#if !DOCKPILOT_WITH_OMPL
+  GTEST_SKIP() << "the OMPL peers are not built (DOCKPILOT_WITH_OMPL=OFF)";
+#endif
   const fs::path dir = fs::temp_directory_path() / "dockpilot_bench_clrrt_cli";
   fs::remove_all(dir);
   fs::create_directories(dir);

@@ -58,6 +58,9 @@ TEST(BenchPlanCli, WritesTheSchemaFormatWithTheExecutionOfEverySolvedIamPlan) {
 }
 
 TEST(BenchPlanCli, OneEntryPerPlannerIncludingOmplWithItsOwnRunCount) {
+#if !DOCKPILOT_WITH_OMPL
+  GTEST_SKIP() << "the OMPL peers are not built (DOCKPILOT_WITH_OMPL=OFF)";
+#endif
   const fs::path dir = fs::temp_directory_path() / "dockpilot_bench_plan_cli_all";
   fs::remove_all(dir);
   fs::create_directories(dir);

@@ -28,6 +28,7 @@
 #include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "dockpilot/execution/PlanExecutor.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/DataDir.hpp"
 #include "io/ScenarioJson.hpp"
 
 namespace dockpilot::cli {
@@ -806,11 +807,9 @@ int run_bench_park(const std::vector<std::string>& args) {
   if (rc >= 0) return rc;
   try {
     if (merging) return merge(merge_files, json_path, markdown_path);
-    fs::path dir = cfg.scenes;
-    // Relative to the working directory first, then to the source tree (a build directory).
-    if (!fs::is_directory(dir) && dir.is_relative() &&
-        fs::is_directory(fs::path(DOCKPILOT_SOURCE_DIR) / dir))
-      dir = fs::path(DOCKPILOT_SOURCE_DIR) / dir;
+    // Relative to the working directory first, then to the data directory (the source tree of
+    // a build tree, or an installed prefix's share/dockpilot).
+    const fs::path dir = io::resolve_data_path(cfg.scenes);
     if (!fs::is_directory(dir)) throw std::runtime_error("--scenes: no directory " + cfg.scenes);
     std::vector<std::string> stems;
     for (const auto& e : fs::directory_iterator(dir))

@@ -18,6 +18,7 @@
 #include "PlanningPipeline.hpp"
 #include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
 #include "dockpilot/execution/PlanExecutor.hpp"
+#include "io/DataDir.hpp"
 #include "io/ScenarioJson.hpp"
 
 namespace dockpilot::cli {
@@ -65,6 +66,7 @@ int run_bench_plan(const std::vector<std::string>& args) {
   std::string json_path, scenes = "tests/data/scenarios/standard";
   std::vector<std::string> planners = {"cascade",  "clrrt",        "clrrt_midpoint", "iam",
                                        "ompl_rrt", "ompl_kpiece1", "ompl_sst"};
+  if (!ompl_peers_available()) std::erase_if(planners, is_ompl_peer);
   int runs = 10;
   int ompl_runs = 2;  // OMPL rows: fewer runs per case (each spends the whole budget when it fails)
   std::string glob = "*", markdown_path;
@@ -101,7 +103,8 @@ int run_bench_plan(const std::vector<std::string>& args) {
   if (rc >= 0) return rc;
   try {
     std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(scenes))
+    // Relative to the working directory first, then to the data directory (io::data_dir()).
+    for (const auto& e : std::filesystem::directory_iterator(io::resolve_data_path(scenes)))
       if (e.path().extension() == ".json" &&
           fnmatch(glob.c_str(), e.path().stem().string().c_str(), 0) == 0)
         files.push_back(e.path());

@@ -16,6 +16,7 @@
 #include "Commands.hpp"
 #include "OmplControlPeer.hpp"
 #include "dockpilot/collision/TwoLevelCollisionChecker.hpp"
+#include "io/DataDir.hpp"
 #include "io/ScenarioJson.hpp"
 #include "dockpilot/planning/ClRrtPlanner.hpp"
 
@@ -133,11 +134,12 @@ std::vector<PeerRow> run_peer_rows(const std::vector<std::string>& planners,
 
 int run_bench_clrrt(const std::vector<std::string>& args) {
   std::vector<std::string> planners = kKnown;
+  if (!ompl_peers_available()) std::erase_if(planners, is_ompl_peer);
   int runs = 10;
   double budget_ms = 2000.0;
   std::string glob = "*";
   std::string json_path;
-  std::string dir = std::string(DOCKPILOT_SOURCE_DIR) + "/tests/data/scenarios/standard";
+  std::string dir = io::resolve_data_path("tests/data/scenarios/standard").string();
   const int rc = parse_arguments("bench clrrt", clrrt_usage, [&] {
     ArgCursor c(args);
     while (c.next()) {
@@ -157,6 +159,9 @@ int run_bench_clrrt(const std::vector<std::string>& args) {
         for (const std::string& p : planners)
           if (std::find(kKnown.begin(), kKnown.end(), p) == kKnown.end())
             throw std::invalid_argument("--planners: unknown planner '" + p + "'");
+          else if (is_ompl_peer(p) && !ompl_peers_available())
+            throw std::invalid_argument("--planners: '" + p +
+                                        "' needs OMPL (built with DOCKPILOT_WITH_OMPL=OFF)");
       } else
         c.reject();
     }

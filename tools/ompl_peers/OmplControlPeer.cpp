@@ -194,6 +194,8 @@ const char* to_string(OmplPeerKind k) {
   return "ompl";
 }
 
+bool ompl_peers_available() { return true; }
+
 void seed_ompl(std::uint64_t seed) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed % 4294967295u + 1u));

@@ -56,4 +56,12 @@ ClRrtResult solve_with_ompl(OmplPeerKind kind, const VehicleParams& vehicle,
 /// Seeds OMPL's process-wide generator; call once, before the first solve_with_ompl.
 void seed_ompl(std::uint64_t seed);
 
+/// False in a build configured with DOCKPILOT_WITH_OMPL=OFF (OmplControlPeerStub.cpp): the bench
+/// commands then leave the ompl_* rows out of their defaults, and solve_with_ompl throws.
+bool ompl_peers_available();
+/// True for the names of the OMPL rows ("ompl_rrt", "ompl_kpiece1", "ompl_sst").
+inline bool is_ompl_peer(const std::string& planner_name) {
+  return planner_name.rfind("ompl_", 0) == 0;
+}
+
 }  // namespace dockpilot
