@@ -1,7 +1,8 @@
 # `dockpilot bench park` as a Kubernetes Indexed Job: one pod per shard, JOB_COMPLETION_INDEX
 # (set by the Job controller for completionMode: Indexed) picks the shard, and every shard writes
 # its JSON to a shared volume; the merge Job joins them (docs/bench_park.md). On paper: written
-# without a cluster to try it on. The image is docker/Dockerfile (it builds the dockpilot CLI);
+# without a cluster to try it on. The image is docker/Dockerfile (the runtime stage: the Debian
+# package, dockpilot on the PATH, the standard scenes in /usr/share/dockpilot);
 # push it where the cluster can pull it and set `image` below.
 #   kubectl apply -f docker/bench-park.k8s.yaml -l bench-park/step=shards   # PVC + shard Job
 #   kubectl wait --for=condition=complete job/bench-park-shards --timeout=2h
@@ -36,7 +37,6 @@ spec:
       containers:
         - name: bench
           image: dockpilot:latest
-          workingDir: /opt/dockpilot
           env:
             - name: SHARDS
               value: "8"
@@ -45,7 +45,7 @@ spec:
           command: ["sh", "-c"]
           args:
             - >-
-              ./build/tools/cli/dockpilot bench park $BENCH_ARGS
+              dockpilot bench park $BENCH_ARGS
               --shard "$JOB_COMPLETION_INDEX/$SHARDS"
               --json "/results/shard-$JOB_COMPLETION_INDEX.json"
           resources:
@@ -73,11 +73,10 @@ spec:
       containers:
         - name: merge
           image: dockpilot:latest
-          workingDir: /opt/dockpilot
           command: ["sh", "-c"]
           args:
             - >-
-              ./build/tools/cli/dockpilot bench park --merge /results/shard-*.json
+              dockpilot bench park --merge /results/shard-*.json
               --json /results/bench_park.json --markdown /results/bench_park.md
           volumeMounts:
             - {name: results, mountPath: /results}
