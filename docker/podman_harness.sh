@@ -4,6 +4,7 @@
 # Debian 12 base made with debootstrap, starts dockpilotd in the runtime container and runs the
 # harness container against it until the truck parked. Exit status: the harness's.
 #   docker/podman_harness.sh            # PORT=18080 BASE=localhost/debian:12 by default
+#   RT_LIMITS="--ulimit memlock=-1:-1 --ulimit rtprio=20:20" docker/podman_harness.sh
 #   docker/podman_harness.sh --prebuilt # the package built on the host (packaging/build_deb.sh,
 #                                       # with ccache) instead of the image's build stage
 # Not part of ctest or CI: the image build compiles the project without ccache (tens of minutes).
@@ -54,10 +55,12 @@ echo "image build: runtime $((t1 - t0)) s, harness $((t2 - t1)) s"
 
 cleanup() { "${PODMAN[@]}" rm -f "$NAME" >/dev/null 2>&1 || true; }
 trap cleanup EXIT
-# Loopback on the host network, so plain HTTP needs no --allow-insecure. The real-time limits of
-# the systemd unit (packaging/dockpilotd.service.in) as container ulimits.
-"${PODMAN[@]}" run -d --name "$NAME" "${LIMITS[@]}" --ulimit memlock=-1:-1 --ulimit rtprio=20:20 \
-  "$IMAGE" dockpilotd --config /etc/dockpilot/dockpilotd.json --listen "127.0.0.1:$PORT" \
+# Loopback on the host network, so plain HTTP needs no --allow-insecure. RT_LIMITS: the real-time
+# limits of the systemd unit (packaging/dockpilotd.service.in) as container ulimits, where the
+# host's hard limits allow them (not on the development machine: memlock 8 MiB, rtprio 0; the
+# daemon then warns that memory is not locked and runs at normal priority).
+# shellcheck disable=SC2086
+"${PODMAN[@]}" run -d --name "$NAME" "${LIMITS[@]}" ${RT_LIMITS:-} "$IMAGE" dockpilotd --config /etc/dockpilot/dockpilotd.json --listen "127.0.0.1:$PORT" \
   --db /var/lib/dockpilot/dockpilot.db >/dev/null
 echo "$(stamp) daemon container $NAME on 127.0.0.1:$PORT as $("${PODMAN[@]}" exec "$NAME" id -un)"
 # Healthy as docker/compose.yaml's healthcheck tells it (bash /dev/tcp inside the container).

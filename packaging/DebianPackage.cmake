@@ -7,10 +7,10 @@ set(CPACK_PACKAGE_VENDOR "DockPilot")
 set(CPACK_PACKAGE_CONTACT "DockPilot maintainers <dockpilot@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "Autonomous parking of tractor + semi-trailer: daemon, CLI and simulated truck")
-set(CPACK_PACKAGE_DESCRIPTION
-    "dockpilotd (REST/WebSocket API, planner pool, 100 Hz control loop, CAN, HMI), the dockpilot\n"
-    "CLI, dockpilot-trucksim, the schemas, migrations, DBC and default scenes, and the core\n"
-    "planning library with its headers and CMake package (find_package(dockpilot)).")
+string(CONCAT CPACK_PACKAGE_DESCRIPTION
+       "dockpilotd (REST/WebSocket API, planner pool, 100 Hz control loop, CAN, HMI), the "
+       "dockpilot CLI, dockpilot-trucksim, the schemas, migrations, DBC and default scenes, and "
+       "the core planning library with its headers and CMake package (find_package(dockpilot)).")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_STRIP_FILES ON)
