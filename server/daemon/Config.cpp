@@ -13,6 +13,7 @@
 
 #include "daemon/JsonUtil.hpp"
 #include "daemon/VehicleJson.hpp"
+#include "io/DataDir.hpp"
 
 namespace dockpilot::server {
 
@@ -199,9 +200,10 @@ std::vector<Row> daemon_rows() {
   Row web = text("/paths/web", Kind::Path,
                    "HMI files served at / (\"\" = none); may not exist yet (HMI not built)",
                    [](Config& c) -> std::string& { return c.web_dir; });
-  // The built HMI of this source tree unless the file names another web root.
-  web.fallback = DOCKPILOT_DEFAULT_WEB_DIR;
-  web.default_text = "this tree's web/dist";
+  // The built HMI in io::data_dir() (this source tree's web/dist, or an installed prefix's)
+  // unless the file names another web root.
+  web.fallback = (io::data_dir() / "web" / "dist").string();
+  web.default_text = "web/dist of the data directory";
   web.example = "../web/dist";
   web.set = [](Config& c, const json& v, const std::string& ptr) {
     c.web_dir = v.get<std::string>();
