@@ -11,7 +11,7 @@ bool ompl_peers_available() { return false; }
 void seed_ompl(std::uint64_t) {}
 
 ClRrtResult solve_with_ompl(OmplPeerKind, const VehicleParams&, const ClRrtProblem&,
-                            const StateValidityChecker&, const std::function<bool()>&,
+                            const StateValidityChecker&, const StopCondition&,
                             const OmplPeerParams&) {
   throw std::runtime_error("the OMPL peers are not built (configured with DOCKPILOT_WITH_OMPL=OFF)");
 }
