@@ -130,7 +130,7 @@ PlanOutcome CorePlannerAdapter::plan(const PlanRequest& r, const StopCondition& 
   DrivablePlanResult found = planning.search->search(req, r.start, &margin);
   Plan& raw = found.raw;
   raw.stats.planning_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-  const io::PostProcessed& pp = found.processed;
+  const PostProcessed& pp = found.processed;
 
   PlanOutcome o;
   o.status = to_string(pp.drivable ? PlanStatus::Solved : pp.plan.status);

@@ -202,10 +202,10 @@ json parse_json_text(const std::string& text) {
 
 json read_json_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("", "cannot read '" + path + "': " + std::strerror(errno));
+  if (!in) throw ValidationError("", "cannot read '" + path + "': " + std::strerror(errno));
   std::ostringstream buf;
   buf << in.rdbuf();
-  if (in.bad()) throw InputError("", "cannot read '" + path + "'");
+  if (in.bad()) throw ValidationError("", "cannot read '" + path + "'");
   return parse_json_text(buf.str());
 }
 
@@ -216,9 +216,9 @@ std::string json_type_name(const json& j) {
 }
 
 double check_number(const json& j, const std::string& ptr, const NumberRange& r) {
-  if (!j.is_number()) throw InputError(ptr, "must be a number, got " + json_type_name(j));
+  if (!j.is_number()) throw ValidationError(ptr, "must be a number, got " + json_type_name(j));
   const double v = j.get<double>();
-  if (!std::isfinite(v)) throw InputError(ptr, "must be finite");
+  if (!std::isfinite(v)) throw ValidationError(ptr, "must be finite");
   const bool below = r.min_exclusive ? !(v > r.min) : !(v >= r.min);
   const bool above = r.max_exclusive ? !(v < r.max) : !(v <= r.max);
   if (below || above) {
@@ -230,14 +230,14 @@ double check_number(const json& j, const std::string& ptr, const NumberRange& r)
              fmt(r.max) + (r.max_exclusive ? ")" : "]");
     }
     const std::string unit = r.unit[0] != '\0' ? std::string(" ") + r.unit : std::string();
-    throw InputError(ptr, rule + unit + " (got " + fmt(v) + unit + ")");
+    throw ValidationError(ptr, rule + unit + " (got " + fmt(v) + unit + ")");
   }
   return v;
 }
 
 ObjectReader::ObjectReader(const json& j, std::string pointer)
     : j_(j), pointer_(std::move(pointer)) {
-  if (!j_.is_object()) throw InputError(pointer_, "must be an object, got " + json_type_name(j_));
+  if (!j_.is_object()) throw ValidationError(pointer_, "must be an object, got " + json_type_name(j_));
 }
 
 bool ObjectReader::has(const std::string& key) const {
@@ -247,7 +247,7 @@ bool ObjectReader::has(const std::string& key) const {
 const json& ObjectReader::required(const std::string& key) {
   used_.insert(key);
   const auto it = j_.find(key);
-  if (it == j_.end()) throw InputError(pointer(key), "required field is missing");
+  if (it == j_.end()) throw ValidationError(pointer(key), "required field is missing");
   return *it;
 }
 
@@ -276,14 +276,14 @@ bool ObjectReader::boolean_or(const std::string& key, bool fallback) {
   const json* v = optional(key);
   if (v == nullptr) return fallback;
   if (!v->is_boolean()) {
-    throw InputError(pointer(key), "must be a boolean, got " + json_type_name(*v));
+    throw ValidationError(pointer(key), "must be a boolean, got " + json_type_name(*v));
   }
   return v->get<bool>();
 }
 
 std::string ObjectReader::string(const std::string& key) {
   const json& v = required(key);
-  if (!v.is_string()) throw InputError(pointer(key), "must be a string, got " + json_type_name(v));
+  if (!v.is_string()) throw ValidationError(pointer(key), "must be a string, got " + json_type_name(v));
   return v.get<std::string>();
 }
 
@@ -302,20 +302,20 @@ std::uint64_t ObjectReader::uint_or(const std::string& key, std::uint64_t fallba
   const std::string p = pointer(key);
   if (v->is_number_unsigned()) {
     const auto u = v->get<std::uint64_t>();
-    if (u > max) throw InputError(p, "must be at most " + std::to_string(max));
+    if (u > max) throw ValidationError(p, "must be at most " + std::to_string(max));
     return u;
   }
-  if (v->is_number_integer()) throw InputError(p, "must be >= 0");
+  if (v->is_number_integer()) throw ValidationError(p, "must be >= 0");
   if (v->is_number_float()) {
     const double d = v->get<double>();
-    if (!std::isfinite(d) || d != std::floor(d)) throw InputError(p, "must be an integer");
-    if (d < 0.0) throw InputError(p, "must be >= 0");
+    if (!std::isfinite(d) || d != std::floor(d)) throw ValidationError(p, "must be an integer");
+    if (d < 0.0) throw ValidationError(p, "must be >= 0");
     if (d > static_cast<double>(max)) {
-      throw InputError(p, "must be at most " + std::to_string(max));
+      throw ValidationError(p, "must be at most " + std::to_string(max));
     }
     return static_cast<std::uint64_t>(d);
   }
-  throw InputError(p, "must be a non-negative integer, got " + json_type_name(*v));
+  throw ValidationError(p, "must be a non-negative integer, got " + json_type_name(*v));
 }
 
 std::string ObjectReader::choice(const std::string& key, const std::vector<std::string>& allowed) {
@@ -325,7 +325,7 @@ std::string ObjectReader::choice(const std::string& key, const std::vector<std::
   }
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
-  throw InputError(pointer(key), "unknown value \"" + s + "\" (expected one of " + list + ")");
+  throw ValidationError(pointer(key), "unknown value \"" + s + "\" (expected one of " + list + ")");
 }
 
 std::string ObjectReader::choice_or(const std::string& key, const std::string& fallback,
@@ -341,9 +341,9 @@ std::vector<double> ObjectReader::number_array(const std::string& key, std::size
                                                const NumberRange& r) {
   const json& v = required(key);
   const std::string p = pointer(key);
-  if (!v.is_array()) throw InputError(p, "must be an array, got " + json_type_name(v));
+  if (!v.is_array()) throw ValidationError(p, "must be an array, got " + json_type_name(v));
   if (v.size() != size) {
-    throw InputError(p, "must have exactly " + std::to_string(size) + " numbers, got " +
+    throw ValidationError(p, "must have exactly " + std::to_string(size) + " numbers, got " +
                             std::to_string(v.size()));
   }
   std::vector<double> out;
@@ -357,7 +357,7 @@ ObjectReader ObjectReader::object(const std::string& key) {
 
 void ObjectReader::finish() const {
   for (const auto& item : j_.items()) {
-    if (used_.count(item.key()) == 0) throw InputError(pointer(item.key()), "unknown field");
+    if (used_.count(item.key()) == 0) throw ValidationError(pointer(item.key()), "unknown field");
   }
 }
 

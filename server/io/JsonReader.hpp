@@ -14,19 +14,16 @@
 
 namespace dockpilot::io {
 
-/// Invalid input: the project's one edge error type (io/ValidationError.hpp), pointer + reason.
-using InputError = ::dockpilot::ValidationError;
-
 /// Appends one reference token to a JSON pointer, escaping '~' and '/' (RFC 6901).
 std::string pointer_join(const std::string& base, const std::string& token);
 std::string pointer_join(const std::string& base, std::size_t index);
 
 /// Parses JSON text strictly: syntax errors (including NaN / Infinity literals, which JSON does
-/// not have), numbers that overflow a double and duplicate object keys throw InputError naming
+/// not have), numbers that overflow a double and duplicate object keys throw ValidationError naming
 /// the pointer of the value being read.
 nlohmann::json parse_json_text(const std::string& text);
 
-/// Reads a whole file and parses it with parse_json_text. An unreadable file throws InputError
+/// Reads a whole file and parses it with parse_json_text. An unreadable file throws ValidationError
 /// with pointer "" and the OS reason.
 nlohmann::json read_json_file(const std::string& path);
 
@@ -52,7 +49,7 @@ struct NumberRange {
   }
 };
 
-/// Checks a number at `pointer` and returns it; throws InputError naming the pointer otherwise.
+/// Checks a number at `pointer` and returns it; throws ValidationError naming the pointer otherwise.
 double check_number(const nlohmann::json& j, const std::string& pointer, const NumberRange& r);
 
 /// Typed, pointer-aware access to the members of one JSON object. Every member read is
@@ -60,7 +57,7 @@ double check_number(const nlohmann::json& j, const std::string& pointer, const N
 /// default).
 class ObjectReader {
  public:
-  /// Throws InputError if `j` is not an object.
+  /// Throws ValidationError if `j` is not an object.
   ObjectReader(const nlohmann::json& j, std::string pointer);
 
   const std::string& pointer() const { return pointer_; }
@@ -90,7 +87,7 @@ class ObjectReader {
   /// Object member; throws if present but not an object.
   ObjectReader object(const std::string& key);
 
-  /// Throws InputError for the first member that was never read: "unknown field".
+  /// Throws ValidationError for the first member that was never read: "unknown field".
   void finish() const;
 
  private:

@@ -29,7 +29,9 @@ bool is_planner_name(const std::string& name) {
 namespace {
 std::unique_ptr<Planner> make_planner_with(const std::string& name, const VehicleParams& vehicle,
                                            const PlannerOptions& options,
-                                           const ClRrtParams& params) {
+                                           ClRrtParams params) {
+  if (options.forward_steering_reserve)
+    params.simulation.forward_steering_reserve = *options.forward_steering_reserve;
   auto clrrt = [&] {
     auto p = std::make_unique<ClRrtPathPlanner>(params);
     p->set_record_tree(options.record_tree);

@@ -5,6 +5,7 @@
 // implementation, so a plan from `dockpilot plan` and one from POST /api/v1/plans go through the
 // same steps.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct PlannerOptions {
   /// DrivablePlanSearch threads: 2 runs the attempt that follows a failing one beside it (same
   /// result, less wall time on idle cores, more CPU time), 1 one after the other.
   int search_threads = 1;
+  /// [rad] replaces the CL-RRT's BranchSimulatorParams::forward_steering_reserve (a margin for
+  /// the lagged steering of execution) when set; the scenario certificate proves feasibility at
+  /// the vehicle's full steering authority with 0.
+  std::optional<double> forward_steering_reserve;
 };
 
 /// Builds the planner `name` for `vehicle`. Throws std::invalid_argument for another name or a
@@ -65,20 +70,5 @@ inline constexpr double kTrackingMargin = 0.15;
 /// Throws std::invalid_argument as make_planner does.
 DrivablePlanning make_drivable_planning(const std::string& name, const VehicleParams& vehicle,
                                         const PlannerOptions& options = {});
-
-/// The post-processing of 1.4 lives in core (planning/PlanPostProcessor), so that the online
-/// planner's trajectories go through the same chain; these names keep the edge's callers.
-using PostProcessed = dockpilot::PostProcessed;
-
-/// PlanPostProcessor::default_limits(): 40 % of alpha_rate_max for the cruise speed.
-inline SpeedLimits post_process_speed_limits() {
-  return PlanPostProcessor::default_limits();
-}
-
-/// PlanPostProcessor().process(raw, chk, vehicle_pose).
-inline PostProcessed post_process(const Plan& raw, const StateValidityChecker& chk,
-                                  const TrailerAxleState& vehicle_pose) {
-  return PlanPostProcessor().process(raw, chk, vehicle_pose);
-}
 
 }  // namespace dockpilot::io

@@ -55,6 +55,7 @@ ClRrtParams tight_params() {
   p.max_trees = 8;
   p.goal_forward = {0.1, 0.04, 0.05};
   p.goal_reverse = {0.15, 0.075, 0.1};
+  p.simulation.forward_steering_reserve = 0.0;  // feasibility at full steering authority
   return p;
 }
 
@@ -124,13 +125,15 @@ std::optional<Certificate> certify_scenario(const Scenario& s, const CertifyOpti
       if (name == kTightClRrt) {
         planner = std::make_unique<ClRrtPathPlanner>(tight_params(), 1, 1, kTightClRrt);
       } else {
-        planner = make_planner(name, s.vehicle);
+        PlannerOptions full_authority;
+        full_authority.forward_steering_reserve = 0.0;
+        planner = make_planner(name, s.vehicle, full_authority);
       }
       PlanningRequest req(s, chk);
       req.seed = static_cast<std::uint64_t>(seed);
       const Plan raw = planner->plan(req);
       if (!raw.solved()) continue;
-      const PostProcessed pp = post_process(raw, chk, s.initial);
+      const PostProcessed pp = PlanPostProcessor().process(raw, chk, s.initial);
       if (!pp.drivable || !pp.plan.solved()) continue;
       Certificate c = from_plan(pp.plan, name, req.seed);
       if (check_certificate(s, c).ok) return c;

@@ -55,7 +55,7 @@ double parse_ds(ObjectReader& r) {
 
 void check_sample_count(const ObjectReader& r, const std::string& field, double length, double ds) {
   if (length / ds > static_cast<double>(kMaxSamples)) {
-    throw InputError(r.pointer(field), "path of " + fmt(length) + " m at ds " + fmt(ds) +
+    throw ValidationError(r.pointer(field), "path of " + fmt(length) + " m at ds " + fmt(ds) +
                                            " m needs more than " + std::to_string(kMaxSamples) +
                                            " samples; increase ds");
   }
@@ -93,10 +93,10 @@ void append_piece(std::vector<PathSample>& samples, Cursor& c, double length, do
 ReferencePath parse_samples(ObjectReader& r) {
   const json& arr = r.required("samples");
   const std::string p = r.pointer("samples");
-  if (!arr.is_array()) throw InputError(p, "must be an array, got " + json_type_name(arr));
-  if (arr.size() < 2) throw InputError(p, "needs at least 2 samples");
+  if (!arr.is_array()) throw ValidationError(p, "must be an array, got " + json_type_name(arr));
+  if (arr.size() < 2) throw ValidationError(p, "needs at least 2 samples");
   if (arr.size() > kMaxSamples)
-    throw InputError(p, "more than " + std::to_string(kMaxSamples) + " samples");
+    throw ValidationError(p, "more than " + std::to_string(kMaxSamples) + " samples");
   std::vector<PathSample> out;
   out.reserve(arr.size());
   for (std::size_t i = 0; i < arr.size(); ++i) {
@@ -111,7 +111,7 @@ ReferencePath parse_samples(ObjectReader& r) {
       const PathSample& q = out.back();
       const double d = std::hypot(s.x - q.x, s.y - q.y);
       if (!(d > 1e-6)) {
-        throw InputError(e.pointer(),
+        throw ValidationError(e.pointer(),
                          "coincides with the previous sample (arc length must increase)");
       }
       s.s = q.s + d;
@@ -120,7 +120,7 @@ ReferencePath parse_samples(ObjectReader& r) {
       const double chord = std::atan2(s.y - q.y, s.x - q.x);
       const double dev = std::abs(wrap_angle(q.heading - chord));
       if (dev > kPi / 4) {
-        throw InputError(pointer_join(pointer_join(p, i - 1), "heading"),
+        throw ValidationError(pointer_join(pointer_join(p, i - 1), "heading"),
                          "differs by " + fmt(dev) +
                              " rad from the direction to the next sample (headings are radians "
                              "along the direction of travel)");
@@ -134,18 +134,18 @@ ReferencePath parse_samples(ObjectReader& r) {
 ReferencePath parse_polyline(ObjectReader& r, double ds) {
   const json& arr = r.required("points");
   const std::string p = r.pointer("points");
-  if (!arr.is_array()) throw InputError(p, "must be an array, got " + json_type_name(arr));
-  if (arr.size() < 2) throw InputError(p, "needs at least 2 points");
+  if (!arr.is_array()) throw ValidationError(p, "must be an array, got " + json_type_name(arr));
+  if (arr.size() < 2) throw ValidationError(p, "needs at least 2 points");
   std::vector<std::pair<double, double>> pts;
   double length = 0.0;
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const std::string pi = pointer_join(p, i);
-    if (!arr[i].is_array() || arr[i].size() != 2) throw InputError(pi, "must be [x, y]");
+    if (!arr[i].is_array() || arr[i].size() != 2) throw ValidationError(pi, "must be [x, y]");
     const double x = check_number(arr[i][0], pointer_join(pi, 0), kCoord);
     const double y = check_number(arr[i][1], pointer_join(pi, 1), kCoord);
     if (!pts.empty()) {
       const double d = std::hypot(x - pts.back().first, y - pts.back().second);
-      if (!(d > 1e-6)) throw InputError(pi, "coincides with the previous point");
+      if (!(d > 1e-6)) throw ValidationError(pi, "coincides with the previous point");
       length += d;
     }
     pts.emplace_back(x, y);
@@ -166,8 +166,8 @@ ReferencePath parse_polyline(ObjectReader& r, double ds) {
 ReferencePath parse_segments(ObjectReader& r, Cursor c, double ds) {
   const json& arr = r.required("segments");
   const std::string p = r.pointer("segments");
-  if (!arr.is_array()) throw InputError(p, "must be an array, got " + json_type_name(arr));
-  if (arr.empty()) throw InputError(p, "needs at least 1 segment");
+  if (!arr.is_array()) throw ValidationError(p, "must be an array, got " + json_type_name(arr));
+  if (arr.empty()) throw ValidationError(p, "needs at least 1 segment");
   struct Piece {
     double length, k;
   };
@@ -181,7 +181,7 @@ ReferencePath parse_segments(ObjectReader& r, Cursor c, double ds) {
     } else {
       const double radius = e.number("radius", NumberRange::any(kMaxCoord, "m"));
       if (!(std::abs(radius) >= 0.5)) {
-        throw InputError(e.pointer("radius"), "|radius| must be >= 0.5 m (> 0 turns left)");
+        throw ValidationError(e.pointer("radius"), "|radius| must be >= 0.5 m (> 0 turns left)");
       }
       const double angle = e.number("angle", NumberRange::positive(4 * kPi, "rad"));
       pieces.push_back({angle * std::abs(radius), 1.0 / radius});
@@ -219,11 +219,11 @@ ReferencePath parse_path(const json& j, std::string& type_out) {
     const Cursor c = parse_start(r);
     const double radius = r.number("radius", NumberRange::any(kMaxCoord, "m"));
     if (!(std::abs(radius) >= 0.5)) {
-      throw InputError(r.pointer("radius"), "|radius| must be >= 0.5 m (> 0 turns left)");
+      throw ValidationError(r.pointer("radius"), "|radius| must be >= 0.5 m (> 0 turns left)");
     }
     const bool has_len = r.has("length"), has_angle = r.has("angle");
     if (has_len == has_angle) {
-      throw InputError(r.pointer(has_len ? "angle" : "length"),
+      throw ValidationError(r.pointer(has_len ? "angle" : "length"),
                        "give exactly one of length [m] and angle [rad]");
     }
     const double length =
@@ -329,7 +329,7 @@ ControllerSpec parse_controller(const json& j) {
     if (g->is_object()) {
       for (const auto& item : g->items()) {
         if (!is_gain_of(item.key().c_str(), fwd) && is_gain_of(item.key().c_str(), !fwd)) {
-          throw InputError(gr.pointer(item.key()), "is not a gain of " + type);
+          throw ValidationError(gr.pointer(item.key()), "is not a gain of " + type);
         }
       }
     }
@@ -339,7 +339,7 @@ ControllerSpec parse_controller(const json& j) {
       L_l = spec.forward.L_l;
       L_u = spec.forward.L_u;
       if (!(spec.forward.area_factor_min <= spec.forward.area_factor_max)) {
-        throw InputError(gr.pointer("area_factor_max"), "must be >= area_factor_min");
+        throw ValidationError(gr.pointer("area_factor_max"), "must be >= area_factor_min");
       }
     } else {
       read_gains(gr, reverse_gains(), spec.reverse);
@@ -351,11 +351,11 @@ ControllerSpec parse_controller(const json& j) {
         gr.optional("constant_q");
       }
       if (!(spec.reverse.Q_l <= spec.reverse.Q_u)) {
-        throw InputError(gr.pointer("Q_u"), "must be >= Q_l (" + fmt(spec.reverse.Q_l) + ")");
+        throw ValidationError(gr.pointer("Q_u"), "must be >= Q_l (" + fmt(spec.reverse.Q_l) + ")");
       }
     }
     gr.finish();
-    if (!(L_l <= L_u)) throw InputError(gr.pointer("L_u"), "must be >= L_l (" + fmt(L_l) + " m)");
+    if (!(L_l <= L_u)) throw ValidationError(gr.pointer("L_u"), "must be >= L_l (" + fmt(L_l) + " m)");
   }
   r.finish();
   return spec;
@@ -393,7 +393,7 @@ StopConditions parse_stop(const json& j, double dt) {
   StopConditions s;
   s.duration = r.number("duration", NumberRange::positive(36000.0, "s"));
   if (s.duration / dt > 2e7) {
-    throw InputError(r.pointer("duration"),
+    throw ValidationError(r.pointer("duration"),
                      "more than 2e7 plant steps; shorten it or raise /plant/dt");
   }
   s.at_path_end = r.boolean_or("at_path_end", s.at_path_end);
@@ -421,7 +421,7 @@ void parse_initial(const json& j, SimulationInput& in) {
   ObjectReader r(j, "/initial_state");
   const int forms = int(r.has("P")) + int(r.has("truck_axle")) + int(r.has("errors"));
   if (forms != 1) {
-    throw InputError(r.pointer(), forms == 0 ? "needs one of P, truck_axle or errors"
+    throw ValidationError(r.pointer(), forms == 0 ? "needs one of P, truck_axle or errors"
                                              : "give only one of P, truck_axle and errors");
   }
   const VehicleParams& vp = in.vehicle;
@@ -454,7 +454,7 @@ void parse_initial(const json& j, SimulationInput& in) {
 
   const double gamma = hitch_angle(in.initial.beta, in.initial.delta);
   if (std::abs(gamma) > vp.gamma_max) {
-    throw InputError(field, "hitch angle beta - delta = " + fmt(gamma) +
+    throw ValidationError(field, "hitch angle beta - delta = " + fmt(gamma) +
                                 " rad is beyond gamma_max " + fmt(vp.gamma_max) +
                                 " rad (a jackknifed start)");
   }
@@ -476,7 +476,7 @@ SimulationInput parse_simulation_input(const json& doc) {
   SimulationInput in;
   r.optional("$schema");
   if (const json* d = r.optional("description"); d != nullptr && !d->is_string()) {
-    throw InputError(r.pointer("description"), "must be a string");
+    throw ValidationError(r.pointer("description"), "must be a string");
   }
   if (const json* v = r.optional("vehicle"))
     in.vehicle = vehicle_from_json(*v, "/vehicle", MissingFields::UseDefaults);
@@ -486,17 +486,17 @@ SimulationInput parse_simulation_input(const json& doc) {
   in.controller = parse_controller(r.required("controller"));
   const bool fwd_ctrl = in.controller.type == ControllerType::ForwardPurePursuit;
   if (fwd_ctrl != (in.direction == Direction::Forward)) {
-    throw InputError("/controller/type", std::string(controller_type_name(in.controller.type)) +
+    throw ValidationError("/controller/type", std::string(controller_type_name(in.controller.type)) +
                                              " cannot drive /direction \"" +
                                              direction_name(in.direction) + "\"");
   }
   in.speed = r.number("speed", NumberRange::any(10.0, "m/s"));
   if (in.direction == Direction::Reverse && !(in.speed < 0.0)) {
-    throw InputError(r.pointer("speed"), "must be negative when /direction is \"reverse\" (got " +
+    throw ValidationError(r.pointer("speed"), "must be negative when /direction is \"reverse\" (got " +
                                              fmt(in.speed) + " m/s)");
   }
   if (in.direction == Direction::Forward && !(in.speed > 0.0)) {
-    throw InputError(r.pointer("speed"), "must be positive when /direction is \"forward\" (got " +
+    throw ValidationError(r.pointer("speed"), "must be positive when /direction is \"forward\" (got " +
                                              fmt(in.speed) + " m/s)");
   }
   in.plant = parse_plant(r.optional("plant"));

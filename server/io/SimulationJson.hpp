@@ -63,7 +63,7 @@ struct SimulationInput {
 };
 
 /// Validates a parsed simulate input (schema: api/schemas/simulation_input.schema.json) and
-/// builds the reference path and initial state. Throws InputError naming the field (JSON pointer)
+/// builds the reference path and initial state. Throws ValidationError naming the field (JSON pointer)
 /// and the reason for anything missing, mistyped, non-finite, out of range, unknown or
 /// inconsistent (e.g. a positive speed in reverse).
 SimulationInput parse_simulation_input(const nlohmann::json& doc);

@@ -1,6 +1,6 @@
 // Every JSON body reader of the daemon, as the handlers chain them: parse_json_body, the
 // body's JSON Schema (SchemaValidator), then the reader. The first byte picks the body kind.
-// Contract: ApiError (400/422) for request bodies, io::ValidationError from io's scenario
+// Contract: ApiError (400/422) for request bodies, ValidationError from io's scenario
 // reader, ConfigError from the configuration loader; anything else is a finding.
 #include <unistd.h>
 

@@ -7,14 +7,14 @@ namespace {
 
 using nlohmann::json;
 
-InputError parse_error_of(const std::string& text) {
+ValidationError parse_error_of(const std::string& text) {
   try {
     (void)parse_json_text(text);
-  } catch (const InputError& e) {
+  } catch (const ValidationError& e) {
     return e;
   }
   ADD_FAILURE() << "no error for: " << text;
-  return InputError("?", "?");
+  return ValidationError("?", "?");
 }
 
 TEST(JsonReader, SyntaxErrorsNameTheFieldBeingRead) {
@@ -59,7 +59,7 @@ TEST(JsonReader, ObjectReaderChecksTypesRangesAndUnknownFields) {
     try {
       f();
       ADD_FAILURE() << "expected an error at " << ptr;
-    } catch (const InputError& e) {
+    } catch (const ValidationError& e) {
       EXPECT_EQ(e.pointer(), ptr);
       EXPECT_NE(e.reason().find(reason_part), std::string::npos) << e.what();
     }
@@ -86,14 +86,14 @@ TEST(JsonReader, ObjectReaderChecksTypesRangesAndUnknownFields) {
   EXPECT_DOUBLE_EQ(r.number_or("absent", 7.0, NumberRange::positive()), 7.0);
   // Everything but "typo" has been read by now.
   expect([&] { r.finish(); }, "/vehicle/typo", "unknown field");
-  EXPECT_THROW(ObjectReader(json::array(), "/x"), InputError);
+  EXPECT_THROW(ObjectReader(json::array(), "/x"), ValidationError);
 }
 
 TEST(JsonReader, CheckNumberRejectsBooleansAndHugeValues) {
-  EXPECT_THROW(check_number(json(true), "/b", NumberRange::any()), InputError);
-  EXPECT_THROW(check_number(json(1e300), "/b", NumberRange::any()), InputError);
+  EXPECT_THROW(check_number(json(true), "/b", NumberRange::any()), ValidationError);
+  EXPECT_THROW(check_number(json(1e300), "/b", NumberRange::any()), ValidationError);
   EXPECT_DOUBLE_EQ(check_number(json(-3), "/b", NumberRange::any()), -3.0);
-  EXPECT_THROW(check_number(json(0.0), "/b", NumberRange::positive()), InputError);
+  EXPECT_THROW(check_number(json(0.0), "/b", NumberRange::positive()), ValidationError);
   EXPECT_NO_THROW(check_number(json(0.0), "/b", NumberRange::non_negative()));
 }
 
@@ -101,7 +101,7 @@ TEST(JsonReader, UnreadableFileIsAnInputError) {
   try {
     (void)read_json_file("/nonexistent/dir/file.json");
     FAIL();
-  } catch (const InputError& e) {
+  } catch (const ValidationError& e) {
     EXPECT_EQ(e.pointer(), "");
     EXPECT_NE(e.reason().find("cannot read"), std::string::npos);
   }

@@ -86,7 +86,7 @@ TEST(PlanningPipeline, PostProcessedPlanIsSmoothedAndSpeedProfiled) {
   for (const auto& m : raw.maneuvers)
     for (const auto& s : m.samples) ASSERT_EQ(s.v, 0.0);  // a planner sets no speeds
 
-  const io::PostProcessed pp = io::post_process(raw, chk, sc.initial);
+  const PostProcessed pp = PlanPostProcessor().process(raw, chk, sc.initial);
   ASSERT_TRUE(pp.drivable);
   EXPECT_NE(pp.smoothing, SmoothingStatus::Rejected);
   const SpeedLimits lim;
@@ -108,7 +108,7 @@ TEST(PlanningPipeline, PostProcessedPlanIsSmoothedAndSpeedProfiled) {
   // An unsolved plan passes through unchanged and is not drivable.
   Plan none = raw;
   none.status = PlanStatus::NoSolution;
-  const io::PostProcessed np = io::post_process(none, chk, sc.initial);
+  const PostProcessed np = PlanPostProcessor().process(none, chk, sc.initial);
   EXPECT_FALSE(np.drivable);
   EXPECT_EQ(np.plan.sample_count(), raw.sample_count());
 }

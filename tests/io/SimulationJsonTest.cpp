@@ -206,7 +206,7 @@ TEST(SimulationJson, BadInputNamesTheFieldAndWhy) {
     try {
       (void)parse_simulation_input(j);
       ADD_FAILURE() << c.what << ": accepted";
-    } catch (const InputError& e) {
+    } catch (const ValidationError& e) {
       EXPECT_EQ(e.pointer(), c.expect_pointer) << c.what << ": " << e.what();
       EXPECT_NE(std::string(e.what()).find(c.expect_reason), std::string::npos)
           << c.what << ": " << e.what();
@@ -223,14 +223,14 @@ TEST(SimulationJson, SampleHeadingsMustAgreeWithTheGeometry) {
   try {
     (void)parse_simulation_input(j);
     FAIL();
-  } catch (const InputError& e) {
+  } catch (const ValidationError& e) {
     EXPECT_EQ(e.pointer(), "/path/samples/0/heading");
   }
   j["path"]["samples"][1]["x"] = 0.0;
   try {
     (void)parse_simulation_input(j);
     FAIL();
-  } catch (const InputError& e) {
+  } catch (const ValidationError& e) {
     EXPECT_EQ(e.pointer(), "/path/samples/1");
   }
 }

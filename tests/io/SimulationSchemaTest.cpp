@@ -50,12 +50,12 @@ TEST(SimulationSchema, MistakesAreRejectedByBoth) {
     json j = good;
     j[json::json_pointer(ptr)] = value;
     EXPECT_FALSE(schema.valid(j)) << ptr;
-    EXPECT_THROW((void)parse_simulation_input(j), InputError) << ptr;
+    EXPECT_THROW((void)parse_simulation_input(j), ValidationError) << ptr;
   }
   json j = good;
   j.erase("speed");
   EXPECT_FALSE(schema.valid(j));
-  EXPECT_THROW((void)parse_simulation_input(j), InputError);
+  EXPECT_THROW((void)parse_simulation_input(j), ValidationError);
 }
 
 TEST(SimulationSchema, OutputOfARunMatchesTheOutputSchema) {

@@ -190,7 +190,7 @@ int run_bench_plan(const std::vector<std::string>& args) {
                                                         : nlohmann::json(nullptr)},
                               {"maneuvers", tp.plan.maneuvers.size()}});
           if (execute && pname == "iam" && r == 0 && tp.plan.solved()) {
-            const PostProcessed pp = post_process(tp.plan, chk, sc.initial);
+            const PostProcessed pp = PlanPostProcessor().process(tp.plan, chk, sc.initial);
             const ExecutionResult er = PlanExecutor(sc.vehicle).run(pp.plan, sc.initial);
             ++exec_runs;
             met += er.metrics.success;

@@ -57,9 +57,6 @@ DrivableTimedPlan plan_drivable(const PlanOptions& o, const Scenario& sc,
                                 const StateValidityChecker& chk,
                                 const TrailerAxleState& vehicle_pose);
 
-using io::post_process;
-using io::post_process_speed_limits;
-using io::PostProcessed;
 
 /// `--start-offset dx,dy,dyaw`: the vehicle displaced from the scenario's start by (dx, dy) [m]
 /// in the truck frame at the truck rear axle (x forward, y left) and rotated by dyaw [rad]

@@ -95,7 +95,7 @@ int run_simulate(const std::vector<std::string>& args) {
   io::SimulationInput in;
   try {
     in = io::load_simulation_input(input);
-  } catch (const io::InputError& e) {
+  } catch (const ValidationError& e) {
     std::fprintf(stderr, "dockpilot simulate: %s: %s\n", input.c_str(), e.what());
     return 2;
   }
