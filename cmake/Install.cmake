@@ -43,6 +43,8 @@ if(DOCKPILOT_INSTALL_SYSTEM_FILES)
   set(_example ${PROJECT_SOURCE_DIR}/config/dockpilotd.example.json)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_example})
   file(READ ${_example} _config)
+  # The database is state, not data: the service's StateDirectory, not share/dockpilot.
+  string(REPLACE "\"../dockpilot.db\"" "\"/var/lib/dockpilot/dockpilot.db\"" _config "${_config}")
   string(REPLACE "\"../" "\"${CMAKE_INSTALL_FULL_DATADIR}/dockpilot/" _config "${_config}")
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/packaging/dockpilotd.json "${_config}")
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/packaging/dockpilotd.json DESTINATION /etc/dockpilot

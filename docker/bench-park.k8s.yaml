@@ -34,6 +34,9 @@ spec:
   template:
     spec:
       restartPolicy: Never
+      # The image runs as the unprivileged user dockpilot; a freshly provisioned volume is
+      # root's, so the shards (and the merge) write their JSON as root, as compose does.
+      securityContext: {runAsUser: 0}
       containers:
         - name: bench
           image: dockpilot:latest
@@ -70,6 +73,9 @@ spec:
   template:
     spec:
       restartPolicy: Never
+      # The image runs as the unprivileged user dockpilot; a freshly provisioned volume is
+      # root's, so the shards (and the merge) write their JSON as root, as compose does.
+      securityContext: {runAsUser: 0}
       containers:
         - name: merge
           image: dockpilot:latest

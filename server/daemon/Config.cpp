@@ -238,7 +238,9 @@ std::vector<Row> daemon_rows() {
                                                 ? "certificate chain (the server's first)"
                                                 : "private key of that certificate") +
                          ": with both, HTTPS and WSS only",
-                     [](Config& c) -> std::string& { return c.tls.certificate; });
+                     key == std::string("certificate")
+                         ? +[](Config& c) -> std::string& { return c.tls.certificate; }
+                         : +[](Config& c) -> std::string& { return c.tls.private_key; });
     const bool cert = key == std::string("certificate");
     pem.in_example = false;
     pem.set = [cert](Config& c, const json& v, const std::string& ptr) {
@@ -359,7 +361,8 @@ std::vector<Row> daemon_rows() {
     Row r = text(std::string("/can/") + key, Kind::Path,
                    local ? "unix: this daemon's socket path (required)"
                          : "unix: the truck's socket path (required)",
-                   [](Config& c) -> std::string& { return c.can.local; });
+                   local ? +[](Config& c) -> std::string& { return c.can.local; }
+                         : +[](Config& c) -> std::string& { return c.can.remote; });
     r.set = [local](Config& c, const json& v, const std::string&) {
       (local ? c.can.local : c.can.remote) = v.get<std::string>();
     };

@@ -144,6 +144,7 @@ class ControlLoop {
   /// The one state of the active run. Following -> Completed (the follower ended Completed:
   /// finished after that period's sample); Following <-> Braking -> Held (the online replanner's
   /// stop: braking along the trajectory, then standing until it lets the truck go on, 4.3.3);
+  /// Held -> Following (the replanner resumes the trajectory or switches to a new one);
   /// any -> Stopping (operator, safety or emergency stop, StopKind; ends at standstill).
   enum class RunState { Following, Completed, Braking, Held, Stopping };
   /// Why the online replanner brakes or holds the truck (RunState::Braking / Held).

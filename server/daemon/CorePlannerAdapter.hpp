@@ -11,7 +11,7 @@ namespace dockpilot::server {
 /// seam. Per request it builds the planner with server/io's make_planner (the same construction
 /// as the command line), the two-level collision checker for the decoded scene, plans for the
 /// request's start, slot and seed under the daemon's stop check, and then runs the shared
-/// post-processing (io::post_process: steering connection (4.5) from the start, smoothing (4.6)
+/// post-processing (PlanPostProcessor::process: steering connection (4.5) from the start, smoothing (4.6)
 /// with re-check, speed profile (4.7)), so every sample carries t and a signed v. A plan whose
 /// connection collides or jackknifes is not solved (status "not_drivable"). The plan is written in the plan format (PlanJson); the
 /// CL-RRT's search tree is kept when the request asks for it.

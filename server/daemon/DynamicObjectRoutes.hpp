@@ -22,7 +22,8 @@ class DynamicObjectRoutes {
   DynamicObjectRoutes(const DynamicObjectRoutes&) = delete;
   DynamicObjectRoutes& operator=(const DynamicObjectRoutes&) = delete;
 
-  /// Registers every operation of this resource on `router` (this object outlives it).
+  /// Registers every operation of this resource on `router`, whose handlers call this object: it
+  /// must not be called after this object is gone (App stops the server before it goes).
   void add_to(Router& router);
 
   /// GET /api/v1/dynamic-objects: the last pushed document and when

@@ -17,7 +17,8 @@ class EmergencyStopRoutes {
   EmergencyStopRoutes(const EmergencyStopRoutes&) = delete;
   EmergencyStopRoutes& operator=(const EmergencyStopRoutes&) = delete;
 
-  /// Registers every operation of this resource on `router` (this object outlives it).
+  /// Registers every operation of this resource on `router`, whose handlers call this object: it
+  /// must not be called after this object is gone (App stops the server before it goes).
   void add_to(Router& router);
 
   /// POST /api/v1/emergency-stop: 202; latches the emergency stop

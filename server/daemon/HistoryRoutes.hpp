@@ -17,7 +17,8 @@ class HistoryRoutes {
   HistoryRoutes(const HistoryRoutes&) = delete;
   HistoryRoutes& operator=(const HistoryRoutes&) = delete;
 
-  /// Registers every operation of this resource on `router` (this object outlives it).
+  /// Registers every operation of this resource on `router`, whose handlers call this object: it
+  /// must not be called after this object is gone (App stops the server before it goes).
   void add_to(Router& router);
 
   /// GET /api/v1/events: newest first, at most ?limit

@@ -22,7 +22,8 @@ class PlanRoutes {
   PlanRoutes(const PlanRoutes&) = delete;
   PlanRoutes& operator=(const PlanRoutes&) = delete;
 
-  /// Registers every operation of this resource on `router` (this object outlives it).
+  /// Registers every operation of this resource on `router`, whose handlers call this object: it
+  /// must not be called after this object is gone (App stops the server before it goes).
   void add_to(Router& router);
 
   /// POST /api/v1/plans: 202 with Location; 503 with Retry-After when the queue is full

@@ -182,8 +182,10 @@ Response RunRoutes::start(const Request& req, const PathParams&, const Principal
   app_.store().insert_run(row);
   if (auto why = app_.control().start_run(row.id, std::move(exec), candump_abs, std::move(scene))) {
     app_.store().end_run(row.id, "aborted", "not started: " + why->message);
-    const bool active = why->code == RunStartError::Code::RunActive;
-    throw ApiError{409, active ? "run_active" : "truck_not_ready", why->message, ""};
+    const char* code = why->code == RunStartError::Code::RunActive     ? "run_active"
+                       : why->code == RunStartError::Code::NoManeuvers ? "plan_not_executable"
+                                                                       : "truck_not_ready";
+    throw ApiError{409, code, why->message, ""};
   }
   if (!profiled)
     app_.store().add_event(row.id, "speed_profile",

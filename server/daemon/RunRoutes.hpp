@@ -17,7 +17,8 @@ class RunRoutes {
   RunRoutes(const RunRoutes&) = delete;
   RunRoutes& operator=(const RunRoutes&) = delete;
 
-  /// Registers every operation of this resource on `router` (this object outlives it).
+  /// Registers every operation of this resource on `router`, whose handlers call this object: it
+  /// must not be called after this object is gone (App stops the server before it goes).
   void add_to(Router& router);
 
   /// POST /api/v1/runs: starts a run of a solved plan (201); typed refusals of

@@ -19,7 +19,8 @@ class ScenarioRoutes {
   ScenarioRoutes(const ScenarioRoutes&) = delete;
   ScenarioRoutes& operator=(const ScenarioRoutes&) = delete;
 
-  /// Registers every operation of this resource on `router` (this object outlives it).
+  /// Registers every operation of this resource on `router`, whose handlers call this object: it
+  /// must not be called after this object is gone (App stops the server before it goes).
   void add_to(Router& router);
 
   /// GET /api/v1/scenarios

@@ -16,7 +16,8 @@ class VehicleRoutes {
   VehicleRoutes(const VehicleRoutes&) = delete;
   VehicleRoutes& operator=(const VehicleRoutes&) = delete;
 
-  /// Registers every operation of this resource on `router` (this object outlives it).
+  /// Registers every operation of this resource on `router`, whose handlers call this object: it
+  /// must not be called after this object is gone (App stops the server before it goes).
   void add_to(Router& router);
 
   /// GET /api/v1/vehicle

@@ -39,6 +39,9 @@ class TrackingSax {
   std::string error_pointer;
   std::string error_reason;
   bool error_in_key = false;
+  /// Only locating a byte (parse_json_text's UTF-8 check): a duplicate key before it must not
+  /// end the walk there.
+  bool allow_duplicate_keys = false;
 
   bool null() { return put(nullptr); }
   bool boolean(bool v) { return put(v); }
@@ -56,7 +59,7 @@ class TrackingSax {
   }
   bool key(string_t& k) {
     Frame& f = frames_.back();
-    if (!f.keys.insert(k).second) {
+    if (!f.keys.insert(k).second && !allow_duplicate_keys) {
       error_kind = JsonTextError::Kind::DuplicateKey;
       error_pointer = pointer_join(current_pointer_of_container(), k);
       error_reason = "duplicate key";
@@ -183,6 +186,7 @@ json parse_json_text(const std::string& text) {
   // and JSON (RFC 8259) is UTF-8 by definition. Where the parser stands at that byte names it.
   if (const auto bad = invalid_utf8_offset(text); bad != std::string_view::npos) {
     TrackingSax at;
+    at.allow_duplicate_keys = true;
     (void)json::sax_parse(text.substr(0, bad), &at, json::input_format_t::json, true, false);
     char hex[8];
     std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(text[bad]));

@@ -2,7 +2,7 @@
 // Certificates of the hard set (tests/data/scenarios/hard/certificates): a reference path per
 // feasible scene, found by the project's planners and checked sample by sample against the exact
 // collision reference and the vehicle limits. Deterministic: the planners run without a
-// should_stop (their iteration budgets bound them), so a seed gives the same path on every run.
+// stop condition (their iteration budgets bound them), so a seed gives the same path on every run.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -57,7 +57,7 @@ struct CertifyOptions {
   int seeds = 8;  ///< seeds 1..seeds per planner
 };
 
-/// Plans (io::make_planner, no time budget: deterministic), post-processes (io::post_process
+/// Plans (io::make_planner, no time budget: deterministic), post-processes (PlanPostProcessor::process
 /// from the scene's start) and checks; nullopt when no planner and seed gave a passing path.
 std::optional<Certificate> certify_scenario(const Scenario& s, const CertifyOptions& o = {});
 

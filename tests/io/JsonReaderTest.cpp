@@ -1,4 +1,5 @@
 #include "io/JsonReader.hpp"
+#include "io/JsonTextError.hpp"
 
 #include <gtest/gtest.h>
 
@@ -36,6 +37,20 @@ TEST(JsonReader, SyntaxErrorsNameTheFieldBeingRead) {
   e = parse_error_of(R"({"a": 1,)");
   EXPECT_NE(e.reason().find("invalid JSON"), std::string::npos);
   EXPECT_EQ(std::string(parse_error_of("").what()).rfind("(document): invalid JSON", 0), 0u);
+}
+
+TEST(JsonReader, ABadByteIsNamedWhereItStandsEvenAfterADuplicateKey) {
+  // The duplicate comes first in the text, but the encoding is checked first: the error names
+  // the byte's value, not the duplicate key.
+  const std::string text = "{\"a\": 1, \"a\": 2, \"b\": {\"c\": \"x\xFFy\"}}";
+  try {
+    (void)parse_json_text(text);
+    ADD_FAILURE() << "no error";
+  } catch (const JsonTextError& e) {
+    EXPECT_EQ(e.kind(), JsonTextError::Kind::Encoding);
+    EXPECT_EQ(e.pointer(), "/b/c");
+    EXPECT_NE(e.reason().find("0xFF"), std::string::npos) << e.what();
+  }
 }
 
 TEST(JsonReader, ParsesLikeTheDomParser) {

@@ -9,7 +9,7 @@
 
 namespace dockpilot::server::test {
 
-/// The plan went through the shared post-processing (io::post_process): t is non-decreasing over
+/// The plan went through the shared post-processing (PlanPostProcessor::process): t is non-decreasing over
 /// the whole plan and increasing inside each maneuver, v has the maneuver's sign within the speed
 /// limits (+2.78 m/s forward, -1.39 m/s reverse), is zero at both ends of every maneuver (so at
 /// every direction change) and reaches a real cruise speed in between.

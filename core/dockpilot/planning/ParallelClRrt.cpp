@@ -59,11 +59,15 @@ ClRrtResult ParallelClRrt::solve(const ClRrtProblem& problem, const StateValidit
     out = std::move(results[static_cast<std::size_t>(best)]);
   } else {
     // No tree solved: all share the truck target / slot root validity, so tree 0's status is
-    // every tree's, except that one stopped tree makes the whole call stopped.
+    // every tree's, except that one stopped tree makes the whole call stopped, and a cancel
+    // (the caller's) outranks a spent budget whichever tree saw which.
     out = std::move(results[0]);
-    for (const ClRrtResult& r : results)
-      if (r.status == PlanStatus::Cancelled || r.status == PlanStatus::TimeBudgetSpent)
-        out.status = r.status;
+    for (const ClRrtResult& r : results) {
+      if (r.status == PlanStatus::Cancelled)
+        out.status = PlanStatus::Cancelled;
+      else if (r.status == PlanStatus::TimeBudgetSpent && out.status != PlanStatus::Cancelled)
+        out.status = PlanStatus::TimeBudgetSpent;
+    }
   }
   const double cost = out.stats.cost, before = out.stats.cost_before_optimization;
   const int shortcuts = out.stats.shortcuts;
